@@ -1,0 +1,163 @@
+"""The impact problem (paper §4): an infinite-mass striker hitting the rim.
+
+World frame: REP-103 planar axes (x forward, y left, yaw counter-clockwise).
+The contact point of a round object lies on its rim; the inward contact
+normal ``n`` passes through the centre, so in contact coordinates (``n``, and
+the tangent ``t = ẑ × n``) the object's inverse inertia is diagonal:
+``1/M`` along n and ``1/M + R²/I`` along t.  With the object at rest and the
+striker velocity ``V`` unchanged by the impact (infinite mass), Routh's method
+gives (Poisson, Newton and energetic restitution coincide here)::
+
+    P_n = M (1 + e) (V·n)
+    P_t = (V·t) / (1/M + R²/I)              if |that| ≤ μ_s P_n (sticking)
+    P_t = μ_s P_n sign(V·t)                 otherwise (slipping throughout)
+
+and the object leaves with ``v0 = P/M`` and ``ω0 = −R P_t / I``.  The reachable
+set is the friction cone of eq. 38, ``v0 ≥ |ω0| (I/(M R)) √(1 + 1/μ_s²)``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+__all__ = ['Striker', 'Strike', 'ImpactResult', 'impact', 'strike_for', 'cone_limit', 'InfeasibleStrike', 'rotate']
+
+
+class InfeasibleStrike(ValueError):
+    """The requested velocities cannot be produced by one strike."""
+
+
+def _check_range(name, value, low, high, low_open=False):
+    """Reject non-finite values and values outside [low, high] (or (low, high])."""
+    v = float(value)
+    if not math.isfinite(v) or v < low or (low_open and v == low) or v > high:
+        raise ValueError(f"{name} must be in {'(' if low_open else '['}{low}, {high}]; got {value!r}")
+    return v
+
+
+@dataclass(frozen=True)
+class Striker:
+    """Striker properties: contact friction μ_s, restitution e ∈ [0, 1], speed limit [m/s]."""
+
+    friction: float = 0.3
+    restitution: float = 0.5
+    max_speed: float = 3.0
+
+    def __post_init__(self):
+        _check_range('striker friction', self.friction, 0.0, math.inf)
+        _check_range('striker restitution', self.restitution, 0.0, 1.0)
+        _check_range('striker max_speed', self.max_speed, 0.0, math.inf, low_open=True)
+
+
+@dataclass(frozen=True)
+class ImpactResult:
+    """Object velocities just after impact (world frame)."""
+
+    velocity: tuple      #: (vx, vy) [m/s]
+    omega: float         #: [rad/s], counter-clockwise positive
+    impulse: tuple       #: (P_n, P_t) [N s] in contact coordinates
+    sticking: bool       #: whether the contact stuck (inside the friction cone)
+
+    @property
+    def speed(self):
+        return math.hypot(*self.velocity)
+
+    @property
+    def heading(self):
+        return math.atan2(self.velocity[1], self.velocity[0])
+
+
+@dataclass(frozen=True)
+class Strike:
+    """Where and how to strike: contact point, approach heading and striker velocity (world)."""
+
+    contact: tuple       #: (x, y) [m], on the rim
+    heading: float       #: yaw of the inward contact normal [rad] (the striker's approach)
+    velocity: tuple      #: striker velocity (vx, vy) [m/s] at impact
+
+    @property
+    def speed(self):
+        return math.hypot(*self.velocity)
+
+
+def _rim_frame(center, contact, radius, tol):
+    dx, dy = contact[0] - center[0], contact[1] - center[1]
+    dist = math.hypot(dx, dy)
+    if not (math.isfinite(dist) and abs(dist - radius) <= tol):
+        raise ValueError(f'contact point is {dist:.6g} m from the centre, not on the rim (radius {radius} m ± {tol} m)')
+    n = (-dx / dist, -dy / dist)
+    t = (-n[1], n[0])  # ẑ × n
+    return n, t
+
+
+def impact(obj, striker: Striker, center, contact, velocity, rim_tolerance=None):
+    """Object velocities after a strike at ``contact`` with striker velocity ``velocity``.
+
+    ``obj`` needs ``mass``, ``inertia`` and ``radius``.  Raises ``ValueError``
+    when the contact is off the rim or the striker does not approach (V·n ≤ 0).
+    """
+    m, inertia, r = obj.mass, obj.inertia, obj.radius
+    tol = 1e-3 * r if rim_tolerance is None else rim_tolerance
+    n, t = _rim_frame(center, contact, r, tol)
+    vx, vy = float(velocity[0]), float(velocity[1])
+    if not (math.isfinite(vx) and math.isfinite(vy)):
+        raise ValueError('striker velocity must be finite')
+    un = vx * n[0] + vy * n[1]
+    ut = vx * t[0] + vy * t[1]
+    if un <= 0.0:
+        raise ValueError(f'striker does not approach the object (normal speed {un:.3g} m/s ≤ 0)')
+    pn = m * (1.0 + striker.restitution) * un
+    pt_stick = ut / (1.0 / m + r * r / inertia)
+    sticking = abs(pt_stick) <= striker.friction * pn
+    pt = pt_stick if sticking else math.copysign(striker.friction * pn, ut)
+    px, py = pn * n[0] + pt * t[0], pn * n[1] + pt * t[1]
+    return ImpactResult((px / m, py / m), -r * pt / inertia, (pn, pt), sticking)
+
+
+def cone_limit(obj, striker: Striker):
+    """Largest R|ω0|/v0 one strike can give (eq. 38): κ / √(1 + 1/μ_s²), κ = M R²/I."""
+    mu = striker.friction
+    if mu == 0.0:
+        return 0.0
+    return obj.mass * obj.radius ** 2 / obj.inertia / math.sqrt(1.0 + 1.0 / (mu * mu))
+
+
+def strike_for(obj, striker: Striker, center, heading, v0, omega0, check_speed=True):
+    """The strike that sends the object off at speed ``v0`` along ``heading`` spinning at ``omega0``.
+
+    Inverse of :func:`impact`: the impulse ``P = M v0 (cos, sin)(heading)`` is
+    split into ``P_t = −I ω0 / R`` and ``P_n = √(|P|² − P_t²)``, which fixes the
+    contact normal; the striker velocity follows from eqs. 30–31.  Raises
+    :class:`InfeasibleStrike` outside the friction cone (eq. 38) or above the
+    striker's speed limit (when ``check_speed``).
+    """
+    m, inertia, r = obj.mass, obj.inertia, obj.radius
+    p_mag = m * float(v0)
+    pt = -inertia * float(omega0) / r
+    if p_mag <= 0.0:
+        raise InfeasibleStrike('a strike cannot give spin without translation (v0 = 0 lies outside the friction cone)')
+    pn2 = p_mag * p_mag - pt * pt
+    if pn2 <= 0.0 or abs(pt) > striker.friction * math.sqrt(pn2) * (1.0 + 1e-12):
+        raise InfeasibleStrike(
+            f'(v0={v0:.4g} m/s, ω0={omega0:.4g} rad/s) is outside the friction cone: '
+            f'R|ω0|/v0 = {r * abs(omega0) / v0:.4g} > {cone_limit(obj, striker):.4g}')
+    pn = math.sqrt(pn2)
+    delta = math.atan2(pt, pn)           # P is n rotated by +δ
+    normal_yaw = float(heading) - delta
+    n = (math.cos(normal_yaw), math.sin(normal_yaw))
+    t = (-n[1], n[0])
+    contact = (center[0] - r * n[0], center[1] - r * n[1])
+    vn = pn / (m * (1.0 + striker.restitution))
+    vt = pt * (1.0 / m + r * r / inertia)
+    vel = (vn * n[0] + vt * t[0], vn * n[1] + vt * t[1])
+    s = Strike(contact, normal_yaw, vel)
+    if check_speed and s.speed > striker.max_speed * (1.0 + 1e-12):
+        raise InfeasibleStrike(f'the strike needs {s.speed:.4g} m/s, above striker.max_speed = {striker.max_speed} m/s')
+    return s
+
+
+def rotate(vec, angle):
+    """Rotate a planar vector by ``angle`` [rad]."""
+    c, s = math.cos(angle), math.sin(angle)
+    return (c * vec[0] - s * vec[1], s * vec[0] + c * vec[1])
+

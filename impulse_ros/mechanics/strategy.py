@@ -1,0 +1,185 @@
+"""Planning strikes between planar poses: angle branches and multi-strike strategies (§5.4).
+
+Poses are (x [m], y [m], θ [rad]) in a fixed world frame (REP-105 ``odom``).
+A rotationally symmetric object slides in a straight line along its initial
+velocity, so one strike from ``start`` to ``goal`` is the inverse sliding
+problem for ``d = |goal − start|`` and a rotation α ≡ θ_goal − θ_start (mod 2π),
+followed by the impact problem for heading ``atan2(goal − start)``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+from .impact import InfeasibleStrike, Strike, Striker, cone_limit, strike_for
+
+__all__ = ['Pose2D', 'StrikePlan', 'wrap_angle', 'plan_strike', 'plan_strikes', 'rest_pose']
+
+_TWO_PI = 2.0 * math.pi
+
+
+def wrap_angle(a):
+    """Angle in (−π, π]."""
+    w = math.remainder(float(a), _TWO_PI)
+    return math.pi if w == -math.pi else w
+
+
+@dataclass(frozen=True)
+class Pose2D:
+    """Planar pose: position [m] and yaw [rad] in the world frame."""
+
+    x: float
+    y: float
+    theta: float = 0.0
+
+    def __post_init__(self):
+        for name in ('x', 'y', 'theta'):
+            if not math.isfinite(getattr(self, name)):
+                raise ValueError(f'pose {name} must be finite; got {getattr(self, name)!r}')
+
+    def distance_to(self, other):
+        return math.hypot(other.x - self.x, other.y - self.y)
+
+    def angle_error(self, other):
+        return abs(wrap_angle(other.theta - self.theta))
+
+
+@dataclass(frozen=True)
+class StrikePlan:
+    """One planned strike and what it is predicted to do."""
+
+    start: Pose2D
+    goal: Pose2D             #: the rest pose this strike aims at
+    rotation: float          #: α [rad]: the branch θ_goal − θ_start + 2πk chosen
+    branch: int              #: k
+    v0: float                #: [m/s] object speed after impact
+    omega0: float            #: [rad/s]
+    heading: float           #: [rad] direction of v0
+    strike: Strike           #: contact point and striker velocity (world)
+    energy: float            #: [J] kinetic energy given to the object
+    duration: float          #: [s] predicted slide time
+
+    @property
+    def distance(self):
+        return self.start.distance_to(self.goal)
+
+
+def rest_pose(obj, start: Pose2D, heading, v0, omega0):
+    """Rest pose after leaving ``start`` with speed v0 along ``heading`` and spin ω0."""
+    d, th = obj.slide(v0, omega0)
+    return Pose2D(start.x + d * math.cos(heading), start.y + d * math.sin(heading), start.theta + th)
+
+
+def _candidates(delta, max_turns):
+    base = wrap_angle(delta)
+    ks = sorted(range(-max_turns, max_turns + 1), key=lambda k: abs(base + _TWO_PI * k))
+    return [(k, base + _TWO_PI * k) for k in ks]
+
+
+def plan_strike(obj, striker: Striker, start: Pose2D, goal: Pose2D, max_turns=2, rotation=None):
+    """Least-energy feasible single strike from ``start`` to rest at ``goal``.
+
+    Tries the rotations α = wrap(θ_goal − θ_start) + 2πk, |k| ≤ max_turns (both
+    directions of spin) unless ``rotation`` fixes α.  Raises
+    :class:`InfeasibleStrike` (with every branch's reason) when none is inside
+    the friction cone and the speed limit.
+    """
+    d = start.distance_to(goal)
+    heading = math.atan2(goal.y - start.y, goal.x - start.x)
+    options = [(0, float(rotation))] if rotation is not None else _candidates(goal.theta - start.theta, max_turns)
+    best, reasons = None, []
+    for k, alpha in options:
+        if d == 0.0 and alpha == 0.0:
+            raise InfeasibleStrike('start and goal coincide: nothing to strike')
+        v0, omega0 = obj.solve_inverse(d, alpha)
+        try:
+            strike = strike_for(obj, striker, (start.x, start.y), heading, v0, omega0)
+        except InfeasibleStrike as exc:
+            reasons.append(f'α={alpha:+.3f} rad: {exc}')
+            continue
+        energy = 0.5 * obj.mass * v0 * v0 + 0.5 * obj.inertia * omega0 * omega0
+        if best is None or energy < best.energy:
+            duration = obj.slide_full(v0, omega0).duration
+            best = StrikePlan(start, goal, alpha, k, v0, omega0, heading, strike, energy, duration)
+    if best is None:
+        raise InfeasibleStrike('no single strike reaches the goal: ' + '; '.join(reasons))
+    return best
+
+
+def _ratio_limit(obj, striker):
+    """Largest |α| R / d one strike can produce (cone edge mapped through Θ/X)."""
+    beta = math.atan(cone_limit(obj, striker))
+    x, th, _ = obj.table.evaluate1(beta)
+    return th / x
+
+
+def _legs(obj, striker, start, goal, margin):
+    """Waypoints for the two-strike plan: out to the bisector and back."""
+    d = start.distance_to(goal)
+    alpha = wrap_angle(goal.theta - start.theta)
+    q = _ratio_limit(obj, striker)
+    if q <= 0.0:
+        raise InfeasibleStrike('the striker has no friction (μ_s = 0): it cannot turn the object at all')
+    reach = max(0.5 * d, margin * abs(alpha) * obj.radius / (2.0 * q))
+    mx, my = 0.5 * (start.x + goal.x), 0.5 * (start.y + goal.y)
+    off = math.sqrt(max(reach * reach - 0.25 * d * d, 0.0))
+    ux, uy = ((goal.x - start.x) / d, (goal.y - start.y) / d) if d > 0 else (1.0, 0.0)
+    mid = Pose2D(mx - uy * off, my + ux * off, start.theta + 0.5 * alpha)
+    return [(start, mid, 0.5 * alpha), (mid, goal, 0.5 * alpha)]
+
+
+def _subdivide(legs, parts):
+    out = []
+    for a, b, alpha in legs:
+        for i in range(parts):
+            f0, f1 = i / parts, (i + 1) / parts
+            p0 = Pose2D(a.x + f0 * (b.x - a.x), a.y + f0 * (b.y - a.y), a.theta + f0 * alpha)
+            p1 = Pose2D(a.x + f1 * (b.x - a.x), a.y + f1 * (b.y - a.y), a.theta + f1 * alpha)
+            out.append((p0, p1, alpha / parts))
+    return out
+
+
+def plan_strikes(obj, striker: Striker, start: Pose2D, goal: Pose2D, max_strikes=8,
+                 final_distance=None, margin=1.02):
+    """A sequence of strikes from ``start`` to ``goal`` (error-free model).
+
+    One strike when one suffices.  Otherwise, without errors, two always do
+    when the speed limit allows (§5.4): out to a point on the bisector far
+    enough that each leg, turning α/2, lies inside the friction cone, then in.
+    Legs beyond the speed limit are split evenly (same α/d, so same cone).
+    ``final_distance`` [m] asks for a last approach strike no longer than that
+    (errors scale with the energy transferred, §5.3).  Raises
+    :class:`InfeasibleStrike` when more than ``max_strikes`` would be needed.
+    """
+    if start.distance_to(goal) == 0.0 and start.angle_error(goal) == 0.0:
+        return []
+    if final_distance is not None and start.distance_to(goal) > final_distance:
+        # Approach point on the straight line, at final_distance before the goal.
+        d = start.distance_to(goal)
+        f = 1.0 - final_distance / d
+        alpha = wrap_angle(goal.theta - start.theta)
+        waypoint = Pose2D(start.x + f * (goal.x - start.x), start.y + f * (goal.y - start.y),
+                          start.theta + f * alpha)
+        head = plan_strikes(obj, striker, start, waypoint, max_strikes - 1, None, margin)
+        tail = plan_strikes(obj, striker, waypoint, goal, max_strikes - len(head), None, margin)
+        return head + tail
+    try:
+        return [plan_strike(obj, striker, start, goal)]
+    except InfeasibleStrike as single_failure:
+        first_reason = str(single_failure)
+    legs = _legs(obj, striker, start, goal, margin)
+    if start.distance_to(goal) > 0.0 and abs(wrap_angle(goal.theta - start.theta)) * obj.radius <= \
+            _ratio_limit(obj, striker) * start.distance_to(goal) / margin:
+        legs = [(start, goal, wrap_angle(goal.theta - start.theta))]  # only the speed limit binds
+    for parts in range(1, max_strikes + 1):
+        pieces = _subdivide(legs, parts)
+        if len(pieces) > max_strikes:
+            break
+        try:
+            plans = [plan_strike(obj, striker, a, b, rotation=alpha) for a, b, alpha in pieces]
+        except InfeasibleStrike:
+            continue
+        # Report the goal pose exactly as asked (θ as given, not unwrapped).
+        plans[-1] = replace(plans[-1], goal=goal)
+        return plans
+    raise InfeasibleStrike(f'goal not reachable within {max_strikes} strikes ({first_reason})')

@@ -1,0 +1,107 @@
+import math
+
+import numpy as np
+import pytest
+from scipy import integrate
+
+from impulse_ros.mechanics import Annulus, Disc, RadialProfile, Ring, ring_factors
+
+from brute_force import friction_by_points, support_points
+
+
+def ring_direct(e, n=400000):
+    phi = (np.arange(n) + 0.5) * 2 * np.pi / n
+    s = np.sin(phi)
+    den = np.sqrt(1 + e * e - 2 * e * s)
+    return np.mean((1 - e * s) / den), np.mean((e - s) / den)
+
+
+@pytest.mark.parametrize('e', [0.0, 1e-9, 0.2, 0.7, 0.95, 1.3, 3.0, 50.0])
+def test_ring_factors_match_direct_average(e):
+    f, t = ring_factors(1.0, e)
+    fd, td = ring_direct(e)
+    assert f == pytest.approx(fd, abs=1e-9)
+    assert t == pytest.approx(td, abs=1e-9)
+
+
+def test_ring_factors_notes_closed_form_away_from_singularity():
+    from scipy.special import ellipe, ellipk
+    for e in (0.3, 0.8, 1.6):
+        m = 4 * e / (1 + e) ** 2
+        f = ((1 - e) * ellipk(m) + (1 + e) * ellipe(m)) / math.pi
+        t = ((e - 1) * ellipk(m) + (1 + e) * ellipe(m)) / (math.pi * e)
+        assert ring_factors(1.0, e)[0] == pytest.approx(f, rel=1e-13)
+        assert ring_factors(1.0, e)[1] == pytest.approx(t, rel=1e-13)
+
+
+@pytest.mark.parametrize('e', [1 - 1e-12, 1.0, 1 + 1e-12])
+def test_ring_singularity_is_finite_and_continuous(e):
+    f, t = ring_factors(1.0, e)
+    assert np.isfinite(f) and np.isfinite(t)
+    assert f == pytest.approx(2 / math.pi, abs=1e-10)
+    assert t == pytest.approx(2 / math.pi, abs=1e-10)
+
+
+def test_ring_limits_exact():
+    f0, t0 = ring_factors(1.0, 0.0)
+    assert (f0, t0) == (1.0, 0.0)
+    finf, tinf = ring_factors(0.0, 1.0)
+    assert (finf, tinf) == (0.0, 1.0)
+    # Small-ratio asymptotics t ≈ e/2, f ≈ 1 − e²/4, and the mirror f(e) = t(1/e).
+    e = 1e-7
+    assert ring_factors(1.0, e)[1] == pytest.approx(e / 2, rel=1e-12)
+    assert ring_factors(1.0, e)[0] == pytest.approx(1 - e * e / 4, rel=1e-15)
+    assert ring_factors(e, 1.0)[0] == pytest.approx(e / 2, rel=1e-12)
+
+
+@pytest.mark.parametrize('support', [Disc(), Annulus(0.4), Ring(1.0), RadialProfile([0, 0.5, 1.0], [2.0, 1.0, 0.2])],
+                         ids=['disc', 'annulus', 'ring', 'profile'])
+def test_support_against_brute_force_quadrature(support):
+    class Obj:
+        radius = 1.0
+    Obj.support = support
+    pts = support_points(Obj, n_ring=2000, n_radial=400)
+    if isinstance(support, RadialProfile):
+        # load density p(r) r on a fine radial grid, by direct 2-D midpoint quadrature
+        edges = np.linspace(0, 1, 801)
+        rc = 0.5 * (edges[1:] + edges[:-1])
+        p = np.interp(rc, [0, 0.5, 1.0], [2.0, 1.0, 0.2])
+        phi = (np.arange(1000) + 0.5) * 2 * np.pi / 1000
+        R, P = np.meshgrid(rc, phi, indexing='ij')
+        W = (p * rc * np.diff(edges))[:, None] * np.ones_like(P)
+        pts = (R.ravel(), P.ravel(), (W / W.sum()).ravel())
+    for beta in (0.05, 0.5, math.pi / 4, 1.0, 1.5):
+        phi_q, tau_q = support.force_torque(beta)
+        fx, fy, tz = friction_by_points(Obj, math.cos(beta), math.sin(beta), pts)
+        assert abs(fy) < 1e-9  # rotational symmetry: force parallel to v
+        assert phi_q == pytest.approx(fx, abs=2e-5)
+        assert tau_q == pytest.approx(tz, abs=2e-5)
+
+
+def test_disc_quadrature_matches_adaptive_quad():
+    d = Disc()
+    for beta in (0.2, math.pi / 4, 1.1):
+        c, s = math.cos(beta), math.sin(beta)
+        pts = [c / s] if c / s < 1 else None
+        fq = integrate.quad(lambda r: 2 * r * ring_factors(c, r * s)[0], 0, 1, points=pts, epsabs=1e-14, limit=200)[0]
+        tq = integrate.quad(lambda r: 2 * r * r * ring_factors(c, r * s)[1], 0, 1, points=pts, epsabs=1e-14,
+                            limit=200)[0]
+        phi, tau = d.force_torque(beta)
+        assert phi == pytest.approx(fq, abs=1e-12)
+        assert tau == pytest.approx(tq, abs=1e-12)
+
+
+@pytest.mark.parametrize('support', [Disc(), Annulus(0.5), Ring(1.0)], ids=['disc', 'annulus', 'ring'])
+def test_force_decreasing_torque_increasing(support):
+    beta = np.linspace(0, math.pi / 2, 400)
+    phi, tau = support.force_torque(beta)
+    assert np.all(np.diff(phi) < 0) and np.all(np.diff(tau) > 0)  # §3.3 (Mason)
+    assert phi[0] == pytest.approx(1.0) and tau[0] == pytest.approx(0.0, abs=1e-15)
+    assert tau[-1] == pytest.approx(support.moment(1), rel=1e-12)  # pure spin: mean radius
+
+
+def test_profile_validation():
+    for radii, press in (([0.5, 0.2], [1, 1]), ([0, 1.2], [1, 1]), ([0, 1], [-1, 1]), ([0, 1], [0, 0]),
+                         ([0, float('nan')], [1, 1]), ([0.3], [1])):
+        with pytest.raises(ValueError, match='support profile'):
+            RadialProfile(radii, press)

@@ -1,0 +1,128 @@
+import math
+
+import numpy as np
+import pytest
+
+from impulse_ros.mechanics import (ErrorModel, InfeasibleStrike, Pose2D, Striker, error_bounds, impact,
+                                   monte_carlo, performability, plan_strike, plan_strikes, rest_pose, wrap_angle)
+
+
+def execute(obj, striker, start, plans):
+    pose = start
+    for p in plans:
+        assert p.strike.speed <= striker.max_speed * (1 + 1e-9)
+        hit = impact(obj, striker, (pose.x, pose.y), p.strike.contact, p.strike.velocity)
+        pose = rest_pose(obj, pose, hit.heading, hit.speed, hit.omega)
+    return pose
+
+
+def test_single_strike_reaches_goal(obj, striker):
+    start, goal = Pose2D(0.1, -0.2, 0.3), Pose2D(0.5, 0.1, 0.9)
+    p = plan_strike(obj, striker, start, goal)
+    end = execute(obj, striker, start, [p])
+    assert end.distance_to(goal) < 1e-9 and end.angle_error(goal) < 1e-9
+
+
+def test_branch_is_least_energy_feasible(puck, striker):
+    start, goal = Pose2D(0, 0, 0), Pose2D(0.8, 0, 3.0)
+    p = plan_strike(puck, striker, start, goal)
+    assert p.branch in (0, -1)
+    for k in range(-2, 3):
+        alpha = 3.0 + 2 * math.pi * k
+        try:
+            q = plan_strike(puck, striker, start, goal, rotation=alpha)
+        except InfeasibleStrike:
+            continue
+        assert p.energy <= q.energy + 1e-15
+    # Near ±π the other spin direction can be cheaper; both reach the goal mod 2π.
+    assert abs(wrap_angle(p.rotation - 3.0)) < 1e-12
+
+
+def test_cone_infeasible_goal_needs_and_gets_two_strikes(obj, striker):
+    start, goal = Pose2D(0, 0, 0), Pose2D(0.01, 0.0, 2.5)
+    with pytest.raises(InfeasibleStrike):
+        plan_strike(obj, striker, start, goal)
+    plans = plan_strikes(obj, striker, start, goal)
+    assert len(plans) == 2
+    end = execute(obj, striker, start, plans)
+    assert end.distance_to(goal) < 1e-9 and end.angle_error(goal) < 1e-9
+
+
+@pytest.mark.parametrize('goal', [Pose2D(0, 0, math.pi), Pose2D(0, 0, -0.3), Pose2D(0.002, 0.001, 3.1)])
+def test_pure_rotation_goals_take_two_strikes(puck, striker, goal):
+    plans = plan_strikes(puck, striker, Pose2D(0, 0, 0), goal)
+    assert len(plans) == 2
+    end = execute(puck, striker, Pose2D(0, 0, 0), plans)
+    assert end.distance_to(goal) < 1e-9 and end.angle_error(goal) < 1e-9
+
+
+def test_far_goal_is_split_under_the_speed_limit(puck):
+    slow = Striker(0.3, 0.5, max_speed=1.0)
+    start, goal = Pose2D(0, 0, 0), Pose2D(1.5, 0.0, 0.2)
+    with pytest.raises(InfeasibleStrike, match='max_speed'):
+        plan_strike(puck, slow, start, goal)
+    plans = plan_strikes(puck, slow, start, goal)
+    assert len(plans) >= 2
+    end = execute(puck, slow, start, plans)
+    assert end.distance_to(goal) < 1e-9 and end.angle_error(goal) < 1e-9
+    with pytest.raises(InfeasibleStrike, match='strikes'):
+        plan_strikes(puck, slow, start, Pose2D(100.0, 0.0, 0.0), max_strikes=3)
+
+
+def test_final_approach_strike_is_short(puck, striker):
+    start, goal = Pose2D(0, 0, 0), Pose2D(0.8, 0.3, 1.0)
+    plans = plan_strikes(puck, striker, start, goal, final_distance=0.05)
+    assert len(plans) == 2 and plans[-1].distance == pytest.approx(0.05)
+    end = execute(puck, striker, start, plans)
+    assert end.distance_to(goal) < 1e-9 and end.angle_error(goal) < 1e-9
+
+
+MODELS = [ErrorModel(0.1, 0.0, 0.0), ErrorModel(0.0, 0.05, 0.0), ErrorModel(0.0, 0.0, 0.05),
+          ErrorModel(0.08, 0.03, 0.04)]
+
+
+@pytest.mark.parametrize('model', MODELS, ids=['mu', 'speed', 'direction', 'all'])
+def test_error_bounds_contain_monte_carlo(obj, striker, model):
+    start, goal = Pose2D(0, 0, 0), Pose2D(0.4, 0.2, 1.2)
+    p = plan_strike(obj, striker, start, goal)
+    b = error_bounds(obj, striker, p, model)
+    mc = monte_carlo(obj, striker, p, model, n=400, seed=3)
+    pos = np.hypot(mc[:, 0] - goal.x, mc[:, 1] - goal.y)
+    ang = np.abs(mc[:, 2] - p.rotation)
+    assert pos.max() <= b.position * (1 + 1e-9) + 1e-12
+    assert ang.max() <= b.angle * (1 + 1e-9) + 1e-12
+    assert pos.max() >= 0.6 * b.position  # and they are not loose
+    d = np.hypot(mc[:, 0], mc[:, 1])
+    assert b.distance_range[0] - 1e-12 <= d.min() and d.max() <= b.distance_range[1] + 1e-12
+
+
+def test_friction_bound_is_exact_scaling(puck, striker):
+    p = plan_strike(puck, striker, Pose2D(0, 0, 0), Pose2D(0.5, 0, 0.5))
+    b = error_bounds(puck, striker, p, ErrorModel(friction_spread=0.2))
+    assert b.distance_range == pytest.approx((0.5 / 1.2, 0.5 / 0.8), rel=1e-9)
+    assert b.rotation_range == pytest.approx((0.5 / 1.2, 0.5 / 0.8), rel=1e-9)
+
+
+def test_errors_scale_with_energy(puck, striker):
+    model = ErrorModel(0.05, 0.02, 0.02)
+    near = error_bounds(puck, striker, plan_strike(puck, striker, Pose2D(0, 0, 0), Pose2D(0.1, 0, 0.1)), model)
+    far = error_bounds(puck, striker, plan_strike(puck, striker, Pose2D(0, 0, 0), Pose2D(1.0, 0, 1.0)), model)
+    assert far.position == pytest.approx(10 * near.position, rel=1e-6)
+
+
+def test_performability_verdicts(puck, striker):
+    start = Pose2D(0, 0, 0)
+    model = ErrorModel(0.05, 0.02, 0.01)
+    p = plan_strike(puck, striker, start, Pose2D(0.5, 0, 0.3))
+    assert performability(puck, striker, p, model, 0.5, 1.0).single == 'yes'
+    v = performability(puck, striker, p, model, 1e-3, 1e-3)
+    assert v.single == 'maybe' and v.multi == 'yes' and v.strikes_bound >= 2
+    assert performability(puck, striker, None, model, 1e-3, 1e-3, infeasible_reason='cone').single == 'no'
+    assert performability(puck, striker, p, ErrorModel(0.9, 0.5, 0.5), 1e-3, 1e-3).multi == 'maybe'
+
+
+def test_error_model_validation():
+    with pytest.raises(ValueError, match='friction_spread'):
+        ErrorModel(friction_spread=1.0)
+    with pytest.raises(ValueError, match='direction_error'):
+        ErrorModel(direction_error=float('nan'))
