@@ -1,50 +1,123 @@
-"""Offline plan for the default object and goal, printed readably (``python -m impulse_ros.demo``)."""
+"""The main job: simulated puck and planner as separate processes, driven to a few goals.
+
+``python -m impulse_ros.demo`` (or ``impulse-demo``) starts ``sim_puck_node``
+and ``planner_node`` the way ``ros2 run`` would, sends goals (one needs two
+strikes), prints progress per goal and the final errors, and exits 0 when
+every goal was reached.
+"""
 from __future__ import annotations
 
-import math
+import argparse
+import os
+import shutil
+import signal
+import subprocess
 import sys
+import time
 
-from .mechanics import (ErrorModel, InfeasibleStrike, Pose2D, SlidingObject, Striker, error_bounds,
-                        impact, performability, plan_strike, plan_strikes, rest_pose)
+DEFAULT_GOALS = [(0.6, 0.2, 1.0), (0.62, 0.2, 2.6), (0.0, 0.0, 0.0), (-0.4, 0.5, -2.0)]
 
 
-def describe_plan(obj, striker, start, goal, model, pos_tol, ang_tol, out=sys.stdout):
-    """Print the strikes that take ``obj`` from ``start`` to ``goal``; returns them."""
-    print(f'goal ({goal.x:+.3f} m, {goal.y:+.3f} m, {goal.theta:+.3f} rad) from '
-          f'({start.x:+.3f}, {start.y:+.3f}, {start.theta:+.3f})', file=out)
-    try:
-        single = plan_strike(obj, striker, start, goal)
-        reason = None
-    except InfeasibleStrike as exc:
-        single, reason = None, str(exc)
-    plans = plan_strikes(obj, striker, start, goal)
-    bounds = error_bounds(obj, striker, single, model) if single else None
-    verdict = performability(obj, striker, single, model, pos_tol, ang_tol, bounds, reason)
-    pose = start
-    for i, p in enumerate(plans, 1):
-        hit = impact(obj, striker, (pose.x, pose.y), p.strike.contact, p.strike.velocity)
-        pose = rest_pose(obj, pose, hit.heading, hit.speed, hit.omega)
-        print(f'  strike {i}/{len(plans)}: α={p.rotation:+.4f} rad (branch {p.branch:+d})  '
-              f'v0={p.v0:.4f} m/s  ω0={p.omega0:+.3f} rad/s  '
-              f'contact=({p.strike.contact[0]:+.4f}, {p.strike.contact[1]:+.4f}) m  '
-              f'striker v=({p.strike.velocity[0]:+.3f}, {p.strike.velocity[1]:+.3f}) m/s  '
-              f'→ rest ({pose.x:+.4f}, {pose.y:+.4f}, {pose.theta:+.4f}) after {p.duration:.2f} s', file=out)
-    if bounds:
-        print(f'  error bounds (single strike): ±{bounds.position * 1000:.1f} mm, ±{bounds.angle:.3f} rad', file=out)
-    print(f'  performability: one strike {verdict.single}, several strikes {verdict.multi} ({verdict.reason})',
-          file=out)
-    return plans
+def default_config():
+    here = os.path.dirname(os.path.abspath(__file__))
+    for cand in (os.path.join(here, '..', 'config', 'impulse_ros.yaml'),):
+        if os.path.exists(cand):
+            return os.path.normpath(cand)
+    from ament_index_python.packages import get_package_share_directory
+    return os.path.join(get_package_share_directory('impulse_ros'), 'config', 'impulse_ros.yaml')
+
+
+def node_command(exe, module):
+    """The console script if installed (as ros2 run would find it), else ``python -m``."""
+    path = shutil.which(exe)
+    return [path] if path else [sys.executable, '-m', module]
+
+
+def start_nodes(config, overrides=(), env=None, log_level='warn'):
+    extra = [a for o in overrides for a in ('-p', o)]
+    procs = []
+    for exe, module in (('sim_puck_node', 'impulse_ros.nodes.sim_puck_node'),
+                        ('planner_node', 'impulse_ros.nodes.planner_node')):
+        cmd = node_command(exe, module) + ['--ros-args', '--params-file', config, '--log-level', log_level] + extra
+        procs.append(subprocess.Popen(cmd, env=env, stdin=subprocess.DEVNULL))
+    return procs
+
+
+def stop_nodes(procs):
+    for p in procs:
+        if p.poll() is None:
+            p.send_signal(signal.SIGINT)
+    for p in procs:
+        try:
+            p.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            p.kill()
+
+
+def _fmt(kv):
+    s = f"[goal {kv['goal_id']}] {kv['state']:<9} {kv['reason']}"
+    if kv['state'] == 'striking' and 'v0' in kv:
+        s += (f"  (v0={float(kv['v0']):.3f} m/s, ω0={float(kv['omega0']):+.2f} rad/s, "
+              f"striker {float(kv['striker_speed']):.3f} m/s, α={float(kv['rotation_branch']):+.3f} rad, "
+              f"rest → ({float(kv['predicted_x']):+.3f}, {float(kv['predicted_y']):+.3f}, "
+              f"{float(kv['predicted_theta']):+.3f}); one strike: {kv.get('performability_single', '?')})")
+    return s
 
 
 def main(argv=None):
-    obj = SlidingObject(0.17, 0.038, support='ring', friction=0.25)
-    striker = Striker(friction=0.3, restitution=0.5, max_speed=3.0)
-    model = ErrorModel(friction_spread=0.05, speed_error=0.02, direction_error=0.01)
-    start = Pose2D(0.0, 0.0, 0.0)
-    print(f'object: hockey puck, M={obj.mass} kg, R={obj.radius} m, ring support, μ={obj.friction}')
-    for goal in (Pose2D(0.6, 0.2, 1.0), Pose2D(0.02, 0.0, math.pi / 2)):
-        describe_plan(obj, striker, start, goal, model, 0.005, 0.05)
-    return 0
+    ap = argparse.ArgumentParser(description='Closed-loop impulse_ros demo over DDS.')
+    ap.add_argument('--params-file', default=None, help='parameter YAML (default: the shipped config)')
+    ap.add_argument('--time-scale', type=float, default=4.0, help='sim.time_scale (simulated s per wall s)')
+    ap.add_argument('--timeout', type=float, default=30.0, help='seconds allowed per goal')
+    args = ap.parse_args(argv)
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+
+    from .nodes.client import GoalClient
+
+    config = args.params_file or default_config()
+    print(f'impulse_ros demo: config {config}, sim.time_scale {args.time_scale}', flush=True)
+    procs = start_nodes(config, [f'sim.time_scale:={args.time_scale}'])
+    rclpy.init()
+    client = GoalClient(on_status=lambda kv: print('  ' + _fmt(kv), flush=True))
+    ex = SingleThreadedExecutor()
+    ex.add_node(client)
+    results = []
+    try:
+        t0 = time.monotonic()
+        while not client.connected:
+            ex.spin_once(timeout_sec=0.1)
+            if time.monotonic() - t0 > 30 or any(p.poll() is not None for p in procs):
+                print('nodes did not come up', file=sys.stderr)
+                return 1
+        for goal in DEFAULT_GOALS:
+            print(f'goal ({goal[0]:+.3f} m, {goal[1]:+.3f} m, {goal[2]:+.3f} rad)', flush=True)
+            client.send(*goal)
+            t0 = time.monotonic()
+            while client.outcome() is None and time.monotonic() - t0 < args.timeout:
+                ex.spin_once(timeout_sec=0.05)
+            out = client.outcome()
+            results.append((goal, out))
+        print('\nsummary', flush=True)
+        ok = True
+        for goal, out in results:
+            if out is None:
+                ok = False
+                print(f'  ({goal[0]:+.3f}, {goal[1]:+.3f}, {goal[2]:+.3f}): timed out')
+                continue
+            ok &= out['state'] == 'succeeded'
+            print(f"  ({goal[0]:+.3f}, {goal[1]:+.3f}, {goal[2]:+.3f}): {out['state']} after {out['strike']} "
+                  f"strike(s); final error {float(out['position_error']) * 1000:.3f} mm, "
+                  f"{float(out['angle_error']):.5f} rad")
+        print('all goals reached' if ok else 'some goals were NOT reached', flush=True)
+        return 0 if ok else 1
+    finally:
+        ex.shutdown()
+        client.destroy_node()
+        rclpy.shutdown()
+        stop_nodes(procs)
 
 
 if __name__ == '__main__':
