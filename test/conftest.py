@@ -1,10 +1,27 @@
-"""Shared fixtures.  DDS isolation: every test process gets its own ROS domain."""
+"""Shared fixtures.  DDS isolation: every test process gets a ROS domain of its own."""
+import fcntl
 import os
 
-# Set before rclpy is imported anywhere: no discovery beyond this host, and a
-# domain of our own so parallel test runs on one machine cannot cross-talk.
-os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
-os.environ['ROS_DOMAIN_ID'] = str(1 + os.getpid() % 100)
+
+def _claim_domain():
+    """Lock a free domain id (1–101) for this process, so parallel runs cannot cross-talk."""
+    for i in range(101):
+        dom = 1 + (os.getpid() + i) % 101
+        fh = open(f'/tmp/impulse_ros_test_domain_{dom}.lock', 'w')
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            fh.close()
+            continue
+        return dom, fh
+    raise RuntimeError('no free ROS domain id for the tests')
+
+
+# Before rclpy is imported anywhere: discovery stays on this host, in our own domain
+# (subprocesses of the cross-process tests inherit both).
+_DOMAIN, _DOMAIN_LOCK = _claim_domain()
+os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+os.environ['ROS_DOMAIN_ID'] = str(_DOMAIN)
 
 import pytest  # noqa: E402
 

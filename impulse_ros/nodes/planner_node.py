@@ -168,8 +168,11 @@ class PlannerNode(Node):
     # -- reporting ------------------------------------------------------------------
     def _set(self, task, state, reason):
         task.state, task.reason = state, reason
-        log = self.get_logger().error if state in ('failed', 'rejected') else self.get_logger().info
-        log(f'goal {task.id}: {state}: {reason}')
+        # rclpy pins one severity per call site, hence two calls.
+        if state in ('failed', 'rejected'):
+            self.get_logger().error(f'goal {task.id}: {state}: {reason}')
+        else:
+            self.get_logger().info(f'goal {task.id}: {state}: {reason}')
         self._publish_status(task)
 
     def _report_rejected(self, goal_id, reason):

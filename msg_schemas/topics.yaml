@@ -1,0 +1,59 @@
+# Topic contract of impulse_ros (machine-readable; test/test_contract.py holds the nodes to it).
+# Names are relative (namespaces apply).  Frames: world = parameter frame_id (default odom, REP-105).
+# QoS for every topic: reliable, volatile, keep_last depth 10 (the rclpy default profile).
+qos_default: {reliability: reliable, durability: volatile, history: keep_last, depth: 10}
+topics:
+  puck/pose:
+    type: geometry_msgs/msg/Pose2D
+    publishers: [sim_puck]
+    subscribers: [impulse_planner]
+    frame: world
+    units: {x: m, y: m, theta: rad}
+    semantics: current configuration of the object's centre and yaw; published at sim.publish_rate.
+  puck/odom:
+    type: nav_msgs/msg/Odometry
+    publishers: [sim_puck]
+    subscribers: []
+    frame: world (header.frame_id), child_frame_id puck
+    units: {pose: m and quaternion, twist.linear: m/s in the puck frame, twist.angular.z: rad/s}
+    semantics: full state; the twist is expressed in the child frame as nav_msgs/Odometry defines.
+  goal_pose:
+    type: geometry_msgs/msg/Pose2D
+    publishers: []
+    subscribers: [impulse_planner]
+    frame: world
+    units: {x: m, y: m, theta: rad}
+    semantics: desired rest configuration; a new goal preempts the current one.
+  striker/strike_pose:
+    type: geometry_msgs/msg/PoseStamped
+    publishers: [impulse_planner]
+    subscribers: [sim_puck]
+    frame: world
+    units: {position: m, orientation: yaw quaternion}
+    semantics: contact point on the rim (position) and approach heading = yaw of the inward contact normal; header.stamp = planned impact time, equal to the matching cmd_vel stamp.
+  striker/cmd_vel:
+    type: geometry_msgs/msg/TwistStamped
+    publishers: [impulse_planner]
+    subscribers: [sim_puck]
+    frame: world
+    units: {twist.linear: m/s}
+    semantics: striker velocity at impact; never above striker.max_speed; same header.stamp as its strike pose.
+  sim/set_pose:
+    type: geometry_msgs/msg/Pose2D
+    publishers: []
+    subscribers: [sim_puck]
+    frame: world
+    units: {x: m, y: m, theta: rad}
+    semantics: teleport the puck and bring it to rest.
+  diagnostics:
+    type: diagnostic_msgs/msg/DiagnosticArray
+    publishers: [impulse_planner]
+    subscribers: []
+    frame: none
+    units: {values: SI strings}
+    semantics: >-
+      one DiagnosticStatus per goal and state change, name "impulse_planner: goal", message = state
+      (planning | striking | sliding | succeeded | failed | rejected | preempted); values goal_id, state,
+      strike, reason, goal_*, pose_*, position_error [m], angle_error [rad], v0 [m/s], omega0 [rad/s],
+      rotation_branch [rad], predicted_x|y|theta, striker_speed [m/s], error_bound_position [m],
+      error_bound_angle [rad], performability_single (no|maybe|yes), performability_multi (maybe|yes).
