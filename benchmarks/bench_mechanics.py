@@ -23,7 +23,8 @@ def _median_us(fn, repeat):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument('--baseline-goals', type=int, default=3, help='goals solved by the (slow) paper bisection')
+    ap.add_argument('--baseline-goals', type=int, default=1,
+                    help='goals solved by the paper bisection (~1000 forward integrations, ~90 s each)')
     args = ap.parse_args(argv)
     goals = [(0.3, 0.5), (0.6, 1.0), (1.0, 4.0), (0.2, 8.0), (1.5, 0.2)]
     SlideTable.for_shape.cache_clear()

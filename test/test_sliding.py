@@ -80,7 +80,8 @@ def test_trajectory_ends_at_rest_pose(obj):
 
 
 @SLOW
-@given(v0=st.floats(0.0, 3.0), w1=st.floats(0.0, 60.0), dv=st.floats(1e-3, 1.0), dw=st.floats(1e-2, 20.0))
+@given(v0=st.one_of(st.just(0.0), st.floats(1e-6, 3.0)), w1=st.one_of(st.just(0.0), st.floats(1e-6, 60.0)),
+       dv=st.floats(1e-3, 1.0), dw=st.floats(1e-2, 20.0))
 def test_monotonicity_eqs_14_to_17(puck, v0, w1, dv, dw):
     x0, t0 = puck.slide(v0, w1)
     xv, tv = puck.slide(v0 + dv, w1)
@@ -142,3 +143,15 @@ def test_bad_query_input(puck):
         puck.solve_inverse(float('nan'), 0.2)
     with pytest.raises(ValueError, match='v0'):
         puck.slide(-1.0, 0.0)
+
+
+def test_table_trajectory_matches_direct_integration(obj):
+    # Same σ samples on [0, 6] in both: compare states without re-interpolating.
+    for v0, w0 in ((1.6, 3.0), (0.3, 60.0), (1.0, 25.0)):
+        tr = obj.trajectory(v0, w0, n=400)
+        ref = integrate_slide(obj, v0, w0, n=400)
+        k = 300
+        scale = {'t': ref['t'][-1], 'x': ref['x'][-1], 'theta': ref['theta'][-1], 'v': v0, 'omega': w0}
+        for key in scale:
+            err = np.max(np.abs(tr[key][:k] - ref[key][:k])) / scale[key]
+            assert err < 1e-6, (key, err)

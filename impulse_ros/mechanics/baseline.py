@@ -18,8 +18,8 @@ __all__ = ['forward_by_integration', 'paper_bisection']
 
 
 def forward_by_integration(obj: SlidingObject, v0, omega0):
-    """(x_f, θ_f) by integrating eqs. 6–9 (no table)."""
-    tr = integrate_slide(obj, v0, omega0, n=4)
+    """(x_f, θ_f) by integrating eqs. 6–9 (no table), to ~1e-10 relative."""
+    tr = integrate_slide(obj, v0, omega0, n=4, rtol=1e-10, s_end=14.0)
     return float(tr['x'][-1]), float(tr['theta'][-1])
 
 

@@ -164,6 +164,60 @@ class SlideTable:
             pieces.append(self._piece(nodes, values))
         pieces.sort(key=lambda pc: pc[0][0])
         self._assemble(pieces)
+        self._build_flow(roots, signs)
+
+    def _build_flow(self, roots, signs, span=1e9):
+        """One master trajectory b(s) of dβ/dσ = −B/A per flow interval.
+
+        The flow is autonomous, so the velocity angle after σ from β0 is
+        b(S(β0) + σ) with S the inverse of b: any trajectory is a shift of these.
+        Each is integrated from the interval's middle until it is within 1e-12
+        of both fixed points (the puck's algebraic approach to β = 0 needs a
+        long σ range, which the adaptive steps cover cheaply).
+        """
+        def rhs(_, y):
+            a, b = self.coefficients(min(max(y[0], 0.0), _HALF_PI))
+            return [-float(b) / float(a)]
+
+        self._flows = []
+        for lo, hi in zip(roots[:-1], roots[1:]):
+            mid = 0.5 * (lo + hi)
+
+            def near(_, y, lo=lo, hi=hi):
+                return min(y[0] - lo, hi - y[0]) - 1e-12 * max(1.0, hi)
+            near.terminal = True
+            parts = []
+            for direction in (-1.0, 1.0):
+                sol = integrate.solve_ivp(rhs, (0.0, direction * span), [mid], method='DOP853', rtol=1e-10,
+                                          atol=1e-14, dense_output=True, events=near)
+                t = sol.t
+                fine = (t[:-1, None] + np.linspace(0.0, 1.0, 33)[None, :-1] * np.diff(t)[:, None]).ravel()
+                grid = np.append(fine, t[-1])
+                parts.append((grid, sol.sol(grid)[0]))
+            s_all = np.concatenate([parts[0][0][::-1], parts[1][0][1:]])
+            b_all = np.clip(np.concatenate([parts[0][1][::-1], parts[1][1][1:]]), lo, hi)
+            if b_all[0] > b_all[-1]:   # B > 0: β decreases along σ
+                b_inc, s_inc = b_all[::-1], s_all[::-1]
+            else:
+                b_inc, s_inc = b_all, s_all
+            keep = np.concatenate([[True], np.diff(b_inc) > 0])
+            uniq = np.concatenate([[True], np.diff(s_all) > 0])
+            a, b = self.coefficients(b_all[uniq])
+            path = interpolate.CubicHermiteSpline(s_all[uniq], b_all[uniq], -b / a, extrapolate=False)
+            self._flows.append((lo, hi, path, b_inc[keep], s_inc[keep]))
+
+    def angle_path(self, beta0, sigma):
+        """Velocity angle after log-speed drop σ (array, ≥ 0) from β0."""
+        sigma = np.asarray(sigma, dtype=float)
+        for lo, hi, path, b_inc, s_inc in self._flows:
+            if lo < beta0 < hi:
+                s0 = float(np.interp(beta0, b_inc, s_inc))
+                for _ in range(2):  # Newton on the cubic path: S(β0) to rounding
+                    slope = float(path(s0, 1))
+                    if slope != 0.0:
+                        s0 = min(max(s0 - (float(path(s0)) - beta0) / slope, path.x[0]), path.x[-1])
+                return path(np.clip(s0 + sigma, path.x[0], path.x[-1]))
+        return np.full(sigma.shape, float(beta0))   # a fixed point: the angle never changes
 
     def _first_reliable(self, point, toward):
         """Nearest offset from a fixed point where B can be trusted."""
@@ -377,14 +431,41 @@ class SlidingObject:
         return lam * math.cos(beta), math.copysign(lam * math.sin(beta) / self.radius, a)
 
     # -- trajectory ----------------------------------------------------------
-    def trajectory(self, v0, omega0, n=400):
-        """States from strike to rest, by direct integration of the coupled dynamics.
+    def trajectory(self, v0, omega0, n=400, sigma_end=30.0):
+        """States from strike to rest of the exact coupled dynamics, from the tables.
 
-        Returns a dict of arrays ``t`` [s], ``x`` [m] (along the initial
-        velocity), ``theta`` [rad], ``v`` [m/s], ``omega`` [rad/s]; the last
-        sample is the rest state given by :meth:`slide_full`.
+        A state with speed λ and angle β still has λ² X(β)/μg to slide, so the
+        path is the rest pose minus what remains, along the master flow of β
+        (:meth:`SlideTable.angle_path`); no ODE is solved per call.  Returns a
+        dict of arrays ``t`` [s], ``x`` [m] (along the initial velocity),
+        ``theta`` [rad], ``v`` [m/s], ``omega`` [rad/s], ending at rest.
         """
-        return integrate_slide(self, v0, omega0, n=n)
+        beta0, lam2 = self._velocity_angle(v0, omega0)
+        rest = self.slide_full(v0, omega0)
+        if lam2 == 0.0:
+            z = np.zeros(1)
+            return {'t': z, 'x': z, 'theta': z, 'v': z, 'omega': z}
+        sign = 1.0 if omega0 >= 0.0 else -1.0
+        sigma = np.concatenate([np.linspace(0.0, 6.0, n - n // 4), np.linspace(6.0, sigma_end, n // 4 + 1)[1:]])
+        beta = self.table.angle_path(beta0, sigma)
+        lam = math.sqrt(lam2) * np.exp(-sigma)
+        left = self.table.evaluate(beta)
+        left[0] = self.table.evaluate1(beta0)   # exactly the rest pose at σ = 0
+        mg, R = self._mu_g, self.radius
+        out = {
+            't': rest.duration - lam * left[:, 2] / mg,
+            'x': rest.distance - lam * lam * left[:, 0] / mg,
+            'theta': rest.rotation - sign * lam * lam * left[:, 1] / (mg * R),
+            'v': lam * np.cos(beta),
+            'omega': sign * lam * np.sin(beta) / R,
+        }
+        if omega0 == 0.0 or v0 == 0.0:   # eqs. 25–28: one of the motions is absent
+            out['x' if v0 == 0.0 else 'theta'][:] = 0.0
+        out['t'][0] = out['x'][0] = out['theta'][0] = 0.0
+        for key, end in (('t', rest.duration), ('x', rest.distance), ('theta', rest.rotation),
+                         ('v', 0.0), ('omega', 0.0)):
+            out[key] = np.append(out[key], end)
+        return out
 
     # -- shape facts -----------------------------------------------------------
     @property
@@ -393,7 +474,7 @@ class SlidingObject:
         return self.inertia / (2.0 * self._mu_g * self.mass * self.radius * self.table.mean_radius)
 
 
-def integrate_slide(obj: SlidingObject, v0, omega0, n=400, rtol=1e-11):
+def integrate_slide(obj: SlidingObject, v0, omega0, n=400, rtol=1e-11, s_end=40.0):
     """Independent forward integration of eqs. 6–9 in the log-speed variable σ.
 
     Used for trajectories, the paper's bisection baseline and to check the
@@ -415,10 +496,10 @@ def integrate_slide(obj: SlidingObject, v0, omega0, n=400, rtol=1e-11):
         e1, e2 = math.exp(-s), math.exp(-2.0 * s)
         return [-b / a, e1 / a, e2 * math.cos(beta) / a, e2 * math.sin(beta) / a]
 
-    s_end = 40.0
     sol = integrate.solve_ivp(rhs, (0.0, s_end), [beta0, 0.0, 0.0, 0.0], method='DOP853',
                               rtol=rtol, atol=1e-14, dense_output=True)
-    s = np.concatenate([np.linspace(0.0, 6.0, n - n // 4), np.linspace(6.0, s_end, n // 4 + 1)[1:]])
+    s_mid = min(6.0, 0.5 * s_end)
+    s = np.concatenate([np.linspace(0.0, s_mid, n - n // 4), np.linspace(s_mid, s_end, n // 4 + 1)[1:]])
     y = sol.sol(s)
     lam = lam0 * np.exp(-s)
     beta = np.clip(y[0], 0.0, _HALF_PI)

@@ -86,11 +86,14 @@ class PlannerNode(Node):
         except ValueError as exc:
             self._report_rejected(goal_id, f'malformed goal: {exc}')
             return
-        if self.task is not None and self.task.state not in TERMINAL:
-            self._set(self.task, 'preempted', f'preempted by goal {goal_id}')
+        previous = self.task
         self.task = GoalTask(goal_id, goal)
-        self._set(self.task, 'planning', 'waiting for the puck pose' if self.pose is None else 'waiting for rest')
+        # Strike first when the puck is ready, report after: keeps goal-to-command latency low.
         self._step()
+        if previous is not None and previous.state not in TERMINAL:
+            self._set(previous, 'preempted', f'preempted by goal {goal_id}')
+        if self.task.state == 'planning':
+            self._set(self.task, 'planning', 'waiting for the puck pose' if self.pose is None else 'waiting for rest')
 
     # -- the loop ------------------------------------------------------------------
     def _step(self):
