@@ -1,6 +1,5 @@
 """Independent brute-force references: 2-D quadrature and point-mass sliding."""
 import numpy as np
-from scipy import integrate
 
 
 def support_points(obj, n_ring=720, n_radial=60):

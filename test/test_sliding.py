@@ -129,7 +129,8 @@ def test_inverse_special_cases_exact(obj):
     (dict(mass=1, radius=0.1, friction=-0.2), 'friction'), (dict(mass=1, radius=0.1, inertia=0.0), 'inertia'),
     (dict(mass=1, radius=0.1, support='annulus', support_inner_radius=0.1), 'support_inner_radius'),
     (dict(mass=1, radius=0.1, support='annulus', support_inner_radius=0.2), 'support_inner_radius'),
-    (dict(mass=1, radius=0.1, support='square'), 'support'), (dict(mass=1, radius=0.1, gravity=float('inf')), 'gravity'),
+    (dict(mass=1, radius=0.1, support='square'), 'support'),
+    (dict(mass=1, radius=0.1, gravity=float('inf')), 'gravity'),
 ])
 def test_bad_input_names_the_argument(kwargs, name):
     with pytest.raises(ValueError, match=name):

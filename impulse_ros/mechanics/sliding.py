@@ -130,43 +130,33 @@ class SlideTable:
             # B > 0: β decreases along the flow, so lo attracts; integrate lo → hi.
             start, end = (lo, hi) if sign > 0 else (hi, lo)
             direction = 1.0 if end > start else -1.0
-            y = self._value_at_fixed_point(start)
             b0 = self._first_reliable(start, end)
             b1 = self._first_reliable(end, start)
             cuts = [b0] + [x for x in (breaks if direction > 0 else breaks[::-1])
                            if min(b0, b1) < x < max(b0, b1)] + [b1]
-            nodes, values = [start], [y]
-            # Slow manifold near the attractor: the solution leaves it analytically.
+            # Next to the attractor the solution is on its slow manifold (see _approach).
+            y = self._approach(start, b0, self._value_at_fixed_point(start))
+            nodes, values = [start, b0], [self._value_at_fixed_point(start), y]
             for c0, c1 in zip(cuts[:-1], cuts[1:]):
-                if c0 == cuts[0]:
-                    y = self._approach(start, c0, y)
-                    nodes.append(c0)
-                    values.append(y)
                 span = abs(c1 - c0)
                 sol = integrate.solve_ivp(self._rhs, (c0, c1), y, method='Radau', jac=self._jac,
                                           rtol=rtol, atol=rtol * 1e-2, max_step=min(max_step, span / 4))
                 if not sol.success:  # pragma: no cover - integrator failure is a bug to report
                     raise RuntimeError(f'slide table integration failed: {sol.message}')
-                pieces_nodes = list(sol.t[1:])
-                pieces_vals = list(sol.y[:, 1:].T)
-                if c1 in breaks:
-                    # Close the smooth piece at the breakpoint; start a new one.
-                    nodes += pieces_nodes
-                    values += pieces_vals
+                nodes += list(sol.t[1:])
+                values += list(sol.y[:, 1:].T)
+                if c1 in breaks:  # close the smooth piece at the breakpoint; start a new one
                     pieces.append(self._piece(nodes, values))
-                    nodes, values = [c1], [pieces_vals[-1]]
-                else:
-                    nodes += pieces_nodes
-                    values += pieces_vals
+                    nodes, values = [c1], [values[-1]]
                 y = sol.y[:, -1]
             nodes.append(end)
             values.append(self._value_at_fixed_point(end))
             pieces.append(self._piece(nodes, values))
         pieces.sort(key=lambda pc: pc[0][0])
         self._assemble(pieces)
-        self._build_flow(roots, signs)
+        self._build_flow(roots)
 
-    def _build_flow(self, roots, signs, span=1e9):
+    def _build_flow(self, roots, span=1e9):
         """One master trajectory b(s) of dβ/dσ = −B/A per flow interval.
 
         The flow is autonomous, so the velocity angle after σ from β0 is

@@ -7,7 +7,6 @@ and state change.  All mechanics live in :mod:`impulse_ros.mechanics`.
 from __future__ import annotations
 
 import itertools
-import math
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Pose2D as Pose2DMsg, PoseStamped, TwistStamped

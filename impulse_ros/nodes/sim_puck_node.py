@@ -10,7 +10,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import rclpy
 from geometry_msgs.msg import Pose2D as Pose2DMsg, PoseStamped, TwistStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
