@@ -27,6 +27,8 @@ setup(
             'planner_node = impulse_ros.nodes.planner_node:main',
             'sim_puck_node = impulse_ros.nodes.sim_puck_node:main',
             'impulse-demo = impulse_ros.demo:main',
+            'impulse-plan = impulse_ros.plan:main',
+            'impulse-plot = impulse_ros.plot:main',
         ],
     },
 )

@@ -21,6 +21,12 @@
       angle_tolerance: 0.05      # rad
     planner:
       max_strikes: 6
+      rest_speed: 0.001        # m/s, observed speed that counts as rest
+      strike_timeout: 2.0      # s, wait for a strike to move the puck
+      error:                   # the planner's belief about errors (bounds, verdicts, approach strikes)
+        friction_spread: 0.0   # relative
+        speed: 0.0             # relative
+        direction: 0.0         # rad
     sim:
       rate: 200.0              # Hz, integration/update rate
       publish_rate: 50.0       # Hz, puck/pose and puck/odom

@@ -57,3 +57,14 @@ topics:
       strike, reason, goal_*, pose_*, position_error [m], angle_error [rad], v0 [m/s], omega0 [rad/s],
       rotation_branch [rad], predicted_x|y|theta, striker_speed [m/s], error_bound_position [m],
       error_bound_angle [rad], performability_single (no|maybe|yes), performability_multi (maybe|yes).
+  markers:
+    type: visualization_msgs/msg/MarkerArray
+    publishers: [impulse_planner]
+    subscribers: []
+    frame: world
+    units: {positions: m, scale: m}
+    semantics: >-
+      RViz view at 10 Hz while subscribed, namespace impulse_ros: id 0 puck (CYLINDER at its pose),
+      id 1 goal (translucent CYLINDER), and while a strike is under way id 2 contact point (SPHERE),
+      id 3 striker velocity (ARROW ending at the contact, 0.1 s of travel), id 4 predicted path to rest
+      (LINE_STRIP); ids 2–4 are deleted otherwise.

@@ -9,6 +9,7 @@ from .baseline import forward_by_integration, paper_bisection
 from .errors import ErrorBounds, ErrorModel, Performability, error_bounds, monte_carlo, performability, pose_error
 from .friction import Annulus, Disc, RadialProfile, Ring, SupportDistribution, ring_factors
 from .impact import ImpactResult, InfeasibleStrike, Strike, Striker, cone_limit, impact, strike_for
+from .planning import GoalPlan, plan_goal
 from .sliding import SlideResult, SlideTable, SlidingObject, integrate_slide
 from .strategy import Pose2D, StrikePlan, plan_strike, plan_strikes, rest_pose, wrap_angle
 
@@ -18,5 +19,5 @@ __all__ = [
     'ImpactResult', 'InfeasibleStrike', 'Strike', 'Striker', 'cone_limit', 'impact', 'strike_for',
     'ErrorBounds', 'ErrorModel', 'Performability', 'error_bounds', 'monte_carlo', 'performability', 'pose_error',
     'Pose2D', 'StrikePlan', 'plan_strike', 'plan_strikes', 'rest_pose', 'wrap_angle',
-    'forward_by_integration', 'paper_bisection',
+    'forward_by_integration', 'paper_bisection', 'GoalPlan', 'plan_goal',
 ]

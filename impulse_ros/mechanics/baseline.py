@@ -23,8 +23,11 @@ def forward_by_integration(obj: SlidingObject, v0, omega0):
     return float(tr['x'][-1]), float(tr['theta'][-1])
 
 
-def paper_bisection(obj: SlidingObject, distance, rotation, rtol=1e-9, max_probes=100000):
-    """(v0, ω0, probes) solving the inverse sliding problem by the paper's bisection."""
+def paper_bisection(obj: SlidingObject, distance, rotation, rtol=1e-9, max_probes=100000, trace=None):
+    """(v0, ω0, probes) solving the inverse sliding problem by the paper's bisection.
+
+    ``trace``, if a list, receives every probe as (v0, ω0, x_f, θ_f).
+    """
     d, a = float(distance), abs(float(rotation))
     sign = 1.0 if rotation >= 0 else -1.0
     mu_g = obj.friction * obj.gravity
@@ -40,7 +43,10 @@ def paper_bisection(obj: SlidingObject, distance, rotation, rtol=1e-9, max_probe
         while hi - lo > rtol * v_d:
             mid = 0.5 * (lo + hi)
             probes += 1
-            if forward_by_integration(obj, mid, w)[0] > d:
+            x, th = forward_by_integration(obj, mid, w)
+            if trace is not None:
+                trace.append((mid, w, x, th))
+            if x > d:
                 hi = mid
             else:
                 lo = mid
@@ -51,7 +57,10 @@ def paper_bisection(obj: SlidingObject, distance, rotation, rtol=1e-9, max_probe
         w = 0.5 * (w_lo + w_hi)
         v = on_level_curve(w)
         probes += 1
-        if forward_by_integration(obj, v, w)[1] > a:
+        x, th = forward_by_integration(obj, v, w)
+        if trace is not None:
+            trace.append((v, w, x, th))
+        if th > a:
             w_hi = w
         else:
             w_lo = w

@@ -397,6 +397,19 @@ class SlidingObject:
         r = self.slide_full(v0, omega0)
         return r.distance, r.rotation
 
+    def slide_array(self, v0, omega0):
+        """Vectorised :meth:`slide` over arrays (v0 ≥ 0): arrays x_f [m], θ_f [rad]."""
+        v0, omega0 = np.broadcast_arrays(np.asarray(v0, dtype=float), np.asarray(omega0, dtype=float))
+        if np.any(~np.isfinite(v0)) or np.any(~np.isfinite(omega0)) or np.any(v0 < 0):
+            raise ValueError('v0 must be finite and ≥ 0, omega0 finite')
+        w = self.radius * np.abs(omega0)
+        lam2 = v0 * v0 + w * w
+        vals = self.table.evaluate(np.arctan2(w, v0))
+        x = np.where(omega0 == 0.0, lam2 / (2.0 * self._mu_g), lam2 * vals[..., 0] / self._mu_g)
+        x = np.where(v0 == 0.0, 0.0, x)
+        th = np.sign(omega0) * lam2 * vals[..., 1] / (self._mu_g * self.radius)
+        return x, th
+
     # -- inverse -----------------------------------------------------------
     def solve_inverse(self, distance, rotation):
         """(v0 [m/s], ω0 [rad/s]) that make the object stop ``distance`` away, turned by ``rotation``.

@@ -11,9 +11,10 @@ import itertools
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Pose2D as Pose2DMsg, PoseStamped, TwistStamped
 from rclpy.node import Node
+from visualization_msgs.msg import MarkerArray
 
-from ..mechanics import InfeasibleStrike, error_bounds, performability, plan_strike, plan_strikes, wrap_angle
-from . import params
+from ..mechanics import InfeasibleStrike, plan_goal, wrap_angle
+from . import markers, params
 from .msgs import pose_from_msg, run, yaw_to_quaternion
 
 TERMINAL = ('succeeded', 'failed', 'rejected', 'preempted')
@@ -48,9 +49,11 @@ class PlannerNode(Node):
         self.strike_pose_pub = self.create_publisher(PoseStamped, 'striker/strike_pose', 10)
         self.cmd_vel_pub = self.create_publisher(TwistStamped, 'striker/cmd_vel', 10)
         self.diag_pub = self.create_publisher(DiagnosticArray, 'diagnostics', 10)
+        self.marker_pub = self.create_publisher(MarkerArray, 'markers', 10)
         self.create_subscription(Pose2DMsg, 'puck/pose', self._on_pose, 10)
         self.create_subscription(Pose2DMsg, 'goal_pose', self._on_goal, 10)
         self.create_timer(0.1, self._step)   # timeouts also advance without new poses
+        self.create_timer(0.1, self._publish_markers)
 
     def _configure(self):
         v = params.values(self, self._specs)
@@ -123,36 +126,22 @@ class PlannerNode(Node):
         self._plan_and_strike(task, remaining)
 
     def _plan_and_strike(self, task, remaining):
-        obj, striker, model = self.obj, self.striker, self.model
-        tol_p, tol_a = self.v['goal.position_tolerance'], self.v['goal.angle_tolerance']
         try:
-            single = plan_strike(obj, striker, self.pose, task.goal)
-            single_reason = None
+            gp = plan_goal(self.obj, self.striker, self.pose, task.goal, self.model,
+                           self.v['goal.position_tolerance'], self.v['goal.angle_tolerance'], remaining)
         except InfeasibleStrike as exc:
-            single, single_reason = None, str(exc)
-        final_distance = None
-        bounds = error_bounds(obj, striker, single, model) if single is not None else None
-        if bounds is not None and not bounds.within(tol_p, tol_a):
-            # Errors scale with the energy transferred (§5.3): finish with a short approach strike.
-            shrink = min(tol_p / max(bounds.position, 1e-300), tol_a / max(bounds.angle, 1e-300))
-            final_distance = 0.5 * shrink * single.distance
-        try:
-            plans = plan_strikes(obj, striker, self.pose, task.goal, remaining, final_distance)
-        except InfeasibleStrike as exc:
-            state = 'rejected' if task.strikes == 0 else 'failed'
-            self._set(task, state, f'unreachable: {exc}')
+            self._set(task, 'rejected' if task.strikes == 0 else 'failed', f'unreachable: {exc}')
             return
-        plan = plans[0]
-        if plan.strike.speed > striker.max_speed:  # guaranteed by the mechanics; never exceed it
+        plan = gp.strikes[0]
+        if plan.strike.speed > self.striker.max_speed:  # guaranteed by the mechanics; never exceed it
             self._set(task, 'failed', f'internal: strike speed {plan.strike.speed:.3f} m/s above max_speed')
             return
-        task.plan, task.bounds = plan, (bounds if len(plans) == 1 else error_bounds(obj, striker, plan, model))
-        task.verdict = performability(obj, striker, single, model, tol_p, tol_a, bounds, single_reason)
+        task.plan, task.bounds, task.verdict = plan, gp.bounds, gp.verdict
         task.strikes += 1
         task.strike_pose, task.strike_time = self.pose, self.get_clock().now()
         self._still = 0
         self._publish_strike(plan)
-        self._set(task, 'striking', f'strike {task.strikes} of {task.strikes - 1 + len(plans)} planned')
+        self._set(task, 'striking', f'strike {task.strikes} of {task.strikes - 1 + len(gp.strikes)} planned')
 
     def _publish_strike(self, plan):
         stamp = self.get_clock().now().to_msg()   # planned impact time: now
@@ -168,6 +157,16 @@ class PlannerNode(Node):
         self.cmd_vel_pub.publish(tw)
 
     # -- reporting ------------------------------------------------------------------
+    def _publish_markers(self):
+        if self.marker_pub.get_subscription_count() == 0:
+            return
+        task = self.task
+        active = task is not None and task.state in ('striking', 'sliding')
+        self.marker_pub.publish(markers.build(
+            self.obj, self.v['frame_id'], self.get_clock().now().to_msg(), self.pose,
+            task.goal if task is not None and task.state not in ('rejected', 'preempted') else None,
+            task.plan if active else None))
+
     def _set(self, task, state, reason):
         task.state, task.reason = state, reason
         # rclpy pins one severity per call site, hence two calls.

@@ -1,0 +1,262 @@
+"""Figures of what the planner sees: ``impulse-plot [--out DIR]`` (needs the ``plot`` extra, matplotlib).
+
+Reproduces the paper's Fig. 2 (rest distance and angle over the (v0, ω0)
+plane for its disc: R = 0.05 m, M = 0.1 kg, μ = 0.25), Fig. 3 (level curves
+through a goal and their intersection), Fig. 4 (the baseline bisection's
+probes beside our solver's answer) and Fig. 6 (the impact cone with the
+reachable region), plus a strike trajectory and a Monte Carlo scatter of rest
+poses under the error model, with the computed bounds drawn over it.  The
+last three use the object, striker and error model of the parameter file.
+"""
+from __future__ import annotations
+
+import math
+import os
+import sys
+
+import numpy as np
+
+from . import config
+from .cli import OneLineParser
+from .mechanics import (ErrorModel, InfeasibleStrike, Pose2D, SlidingObject, cone_limit, error_bounds, impact,
+                        monte_carlo, paper_bisection, plan_goal, rest_pose)
+
+SIZE = (8.0, 6.0)   # inches; at DPI this is the stated pixel size
+DPI = 100
+PIXELS = (int(SIZE[0] * DPI), int(SIZE[1] * DPI))
+
+
+def paper_disc():
+    return SlidingObject(0.1, 0.05, support='disc', friction=0.25)
+
+
+def _plt():
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def _save(fig, out_dir, name):
+    path = os.path.join(out_dir, name)
+    fig.savefig(path, dpi=DPI)
+    _plt().close(fig)
+    return path
+
+
+def _grid(obj, v_max, w_max, n=201):
+    v = np.linspace(0.0, v_max, n)
+    w = np.linspace(0.0, w_max, n)
+    V, W = np.meshgrid(v, w)
+    X, T = obj.slide_array(V, W)
+    return V, W, X, T
+
+
+def fig2(out_dir, obj, v_max=2.0, w_max=60.0):
+    plt = _plt()
+    V, W, X, T = _grid(obj, v_max, w_max)
+    fig, axes = plt.subplots(1, 2, figsize=SIZE, constrained_layout=True)
+    for ax, Z, label in ((axes[0], X, 'x_f [m]'), (axes[1], T, 'θ_f [rad]')):
+        cs = ax.contourf(V, W, Z, levels=24, cmap='viridis')
+        fig.colorbar(cs, ax=ax, label=label)
+        ax.set_xlabel('v0 [m/s]')
+        ax.set_ylabel('ω0 [rad/s]')
+    axes[0].set_title('rest distance x_f(v0, ω0)')
+    axes[1].set_title('rest rotation θ_f(v0, ω0)')
+    fig.suptitle(f'Fig. 2: disc R={obj.radius} m, M={obj.mass} kg, μ={obj.friction}')
+    return _save(fig, out_dir, 'fig2_rest_maps.png')
+
+
+def _level_axes(ax, obj, d, alpha, margin=1.15):
+    v_d = math.sqrt(2.0 * obj.friction * obj.gravity * d)               # eq. 27
+    w_a = math.sqrt(alpha / obj.pure_spin_constant)                     # eq. 28
+    V, W, X, T = _grid(obj, margin * v_d, margin * w_a)
+    ax.contour(V, W, X, levels=[d], colors='tab:blue')
+    ax.contour(V, W, T, levels=[alpha], colors='tab:orange')
+    ax.axvline(v_d, color='tab:blue', ls=':', lw=1)
+    ax.axhline(w_a, color='tab:orange', ls=':', lw=1)
+    ax.plot([], [], color='tab:blue', label=f'x_f = {d} m  (bound v0 = {v_d:.3f} m/s, eq. 27)')
+    ax.plot([], [], color='tab:orange', label=f'θ_f = {alpha} rad  (bound ω0 = {w_a:.2f} rad/s, eq. 28)')
+    ax.set_xlabel('v0 [m/s]')
+    ax.set_ylabel('ω0 [rad/s]')
+    return v_d, w_a
+
+
+def fig3(out_dir, obj, d, alpha):
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=SIZE, constrained_layout=True)
+    _level_axes(ax, obj, d, alpha)
+    v0, w0 = obj.solve_inverse(d, alpha)
+    ax.plot(v0, w0, 'k*', ms=14, label=f'intersection: v0={v0:.4f} m/s, ω0={w0:.3f} rad/s')
+    ax.legend(loc='upper right')
+    ax.set_title(f'Fig. 3: level curves through the goal d={d} m, α={alpha} rad')
+    return _save(fig, out_dir, 'fig3_level_curves.png')
+
+
+def fig4(out_dir, obj, d, alpha, tol):
+    plt = _plt()
+    trace = []
+    vb, wb, probes = paper_bisection(obj, d, alpha, rtol=tol, trace=trace)
+    fig, ax = plt.subplots(figsize=SIZE, constrained_layout=True)
+    _level_axes(ax, obj, d, alpha)
+    tr = np.array(trace)
+    ax.scatter(tr[:, 0], tr[:, 1], c=np.arange(len(tr)), cmap='Greys', s=12, zorder=3,
+               label=f'bisection probes ({probes} forward integrations, rtol {tol:g})')
+    ax.plot(vb, wb, 'rx', ms=12, mew=2, label=f'bisection: ({vb:.4f}, {wb:.3f})')
+    v0, w0 = obj.solve_inverse(d, alpha)
+    ax.plot(v0, w0, 'k*', ms=14, label=f'our solver (one table root find): ({v0:.4f}, {w0:.3f})')
+    ax.legend(loc='upper right', fontsize=8)
+    ax.set_title("Fig. 4: the paper's bisection beside our inverse solver")
+    return _save(fig, out_dir, 'fig4_bisection.png')
+
+
+def fig6(out_dir, obj, striker):
+    plt = _plt()
+    c = cone_limit(obj, striker) / obj.radius          # |ω0| ≤ c v0
+    m, inertia, r = obj.mass, obj.inertia, obj.radius
+    # Largest v0 the striker reaches on the cone's axis, to scale the axes.
+    v_top = striker.max_speed * (1.0 + striker.restitution) * 1.1
+    w_top = 1.2 * c * v_top
+    W, V = np.meshgrid(np.linspace(-w_top, w_top, 401), np.linspace(0.0, v_top, 301))
+    pt = inertia * W / r
+    pn2 = (m * V) ** 2 - pt ** 2
+    with np.errstate(invalid='ignore'):
+        speed = np.hypot(np.sqrt(np.maximum(pn2, 0.0)) / (m * (1.0 + striker.restitution)),
+                         pt * (1.0 / m + r * r / inertia))
+    inside = (np.abs(W) <= c * V)
+    speed = np.where(inside, speed, np.nan)     # outside the cone no strike exists
+    reach = inside & (speed <= striker.max_speed)
+    fig, ax = plt.subplots(figsize=SIZE, constrained_layout=True)
+    ax.contourf(W, V, reach.astype(float), levels=[0.5, 1.5], colors=['tab:green'], alpha=0.35)
+    ax.contourf(W, V, (inside & ~reach).astype(float), levels=[0.5, 1.5], colors=['tab:gray'], alpha=0.25)
+    ww = np.array([0.0, w_top])
+    ax.plot(ww, ww / c, 'k-', lw=1.5,
+            label=f'cone edge v0 = |ω0| I/(rM)·√(1+1/μ_s²)  (eq. 38, μ_s={striker.friction})')
+    ax.plot(-ww, ww / c, 'k-', lw=1.5)
+    ax.contour(W, V, speed, levels=[striker.max_speed], colors='tab:red', linestyles='--')
+    ax.plot([], [], 'r--', label=f'striker speed = max_speed {striker.max_speed} m/s')
+    ax.fill_between([], [], color='tab:green', alpha=0.35, label='reachable by one strike')
+    ax.set_xlim(-w_top, w_top)
+    ax.set_ylim(0.0, v_top)
+    ax.set_xlabel('ω0 [rad/s]')
+    ax.set_ylabel('v0 [m/s]')
+    ax.legend(loc='lower right', fontsize=8)
+    ax.set_title(f'Fig. 6: impact constraint, M={m} kg, R={r} m, I={inertia:.3g} kg m², e={striker.restitution}')
+    return _save(fig, out_dir, 'fig6_impact_cone.png')
+
+
+def trajectory(out_dir, obj, striker, start, goal, model, tol_p, tol_a, max_strikes):
+    plt = _plt()
+    gp = plan_goal(obj, striker, start, goal, model, tol_p, tol_a, max_strikes)
+    fig, ax = plt.subplots(figsize=SIZE, constrained_layout=True)
+    pose = start
+    for i, p in enumerate(gp.strikes, 1):
+        hit = impact(obj, striker, (pose.x, pose.y), p.strike.contact, p.strike.velocity)
+        tr = obj.trajectory(hit.speed, hit.omega, n=200)
+        h = hit.heading
+        x, y = pose.x + tr['x'] * math.cos(h), pose.y + tr['x'] * math.sin(h)
+        ax.plot(x, y, '-', lw=1.5, label=f'strike {i}: v0={hit.speed:.3f} m/s, ω0={hit.omega:+.2f} rad/s')
+        marks = np.searchsorted(tr['t'], np.linspace(0.0, tr['t'][-1], 14)).clip(0, len(x) - 1)
+        for k in marks:   # orientation marks (body x axis), evenly spaced in time
+            th = pose.theta + tr['theta'][k]
+            ax.plot([x[k], x[k] + obj.radius * math.cos(th)], [y[k], y[k] + obj.radius * math.sin(th)],
+                    'k-', lw=0.8)
+        ax.add_patch(plt.Circle((pose.x, pose.y), obj.radius, fill=False, color='0.5'))
+        ax.annotate('', xy=p.strike.contact, xytext=(p.strike.contact[0] - 0.1 * p.strike.velocity[0],
+                                                      p.strike.contact[1] - 0.1 * p.strike.velocity[1]),
+                    arrowprops=dict(arrowstyle='->', color='tab:red'))
+        pose = rest_pose(obj, pose, h, hit.speed, hit.omega)
+    ax.add_patch(plt.Circle((goal.x, goal.y), obj.radius, fill=False, color='tab:green', ls='--'))
+    ax.plot([], [], 'k-', lw=0.8, label='orientation (body x axis)')
+    ax.plot([], [], color='tab:red', label='striker velocity at impact (0.1 s)')
+    ax.set_aspect('equal', adjustable='datalim')
+    ax.set_xlabel('x [m]')
+    ax.set_ylabel('y [m]')
+    ax.legend(loc='best', fontsize=8)
+    ax.set_title(f'Strike trajectory to ({goal.x}, {goal.y}, {goal.theta}) in {len(gp.strikes)} strike(s)')
+    return _save(fig, out_dir, 'trajectory.png')
+
+
+def monte_carlo_plot(out_dir, obj, striker, start, goal, model, samples=600):
+    plt = _plt()
+    from .mechanics import plan_strike
+    try:
+        plan = plan_strike(obj, striker, start, goal)
+    except InfeasibleStrike:
+        plan = plan_goal(obj, striker, start, goal, model, 1.0, 1.0, 8).strikes[0]
+    bounds = error_bounds(obj, striker, plan, model)
+    mc = monte_carlo(obj, striker, plan, model, n=samples, seed=1)
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=SIZE, constrained_layout=True,
+                                  gridspec_kw={'width_ratios': [3, 2]})
+    ax.scatter(mc[:, 0], mc[:, 1], s=4, alpha=0.5, label=f'{samples} sampled rest positions')
+    ax.plot(plan.goal.x, plan.goal.y, 'k+', ms=12, label='predicted rest')
+    ax.add_patch(plt.Circle((plan.goal.x, plan.goal.y), bounds.position, fill=False, color='tab:red',
+                            label=f'position bound {bounds.position * 1000:.1f} mm'))
+    ax.set_aspect('equal', adjustable='datalim')
+    ax.set_xlabel('x [m]')
+    ax.set_ylabel('y [m]')
+    ax.legend(loc='best', fontsize=7)
+    ax.set_title('rest positions under errors')
+    ax2.hist(mc[:, 2] - plan.start.theta, bins=40, color='tab:blue', alpha=0.7)
+    for edge in (plan.rotation - bounds.angle, plan.rotation + bounds.angle):
+        ax2.axvline(edge, color='tab:red')
+    ax2.set_xlabel('θ_f [rad]')
+    ax2.set_ylabel('samples')
+    ax2.set_title(f'rotation, bound ±{bounds.angle:.3f} rad')
+    fig.suptitle(f'Monte Carlo: μ ±{model.friction_spread:.0%}, speed ±{model.speed_error:.0%}, '
+                 f'direction ±{model.direction_error:.3g} rad')
+    return _save(fig, out_dir, 'monte_carlo.png')
+
+
+def main(argv=None):
+    from .demo import default_config
+    ap = OneLineParser(prog='impulse-plot', description=__doc__.splitlines()[0])
+    ap.add_argument('--out', default='.', help='directory for the PNG files')
+    ap.add_argument('--params-file', default=None, help='parameter YAML (default: shipped)')
+    ap.add_argument('--goal', nargs=3, type=float, default=(0.5, 0.2, 1.0), metavar=('X', 'Y', 'THETA'),
+                    help='goal of the trajectory and Monte Carlo figures [m m rad]')
+    ap.add_argument('--level-goal', nargs=2, type=float, default=(0.3, 3.0), metavar=('D', 'ALPHA'),
+                    help='goal (distance [m], rotation [rad]) of Figs. 3–4 for the paper disc')
+    ap.add_argument('--bisection-tol', type=float, default=1e-3, help='relative tolerance of the Fig. 4 bisection')
+    ap.add_argument('--errors', nargs=3, type=float, default=None, metavar=('MU', 'SPEED', 'DIR'),
+                    help='error model of the Monte Carlo figure (default: planner.error.* of the file, '
+                         'or 5%% / 2%% / 0.01 rad when those are all zero)')
+    args = ap.parse_args(argv)
+    try:
+        _plt()
+    except ImportError:
+        print("impulse-plot: error: matplotlib is missing; install the 'plot' extra (pip install matplotlib)",
+              file=sys.stderr)
+        return 2
+    try:
+        values = config.load_yaml(args.params_file or default_config())
+        obj, striker = config.make_object(values), config.make_striker(values)
+        model = config.make_error_model(values, 'planner.error.')
+        if args.errors:
+            model = ErrorModel(*args.errors)
+        elif model.is_exact:
+            model = ErrorModel(0.05, 0.02, 0.01)
+        start = Pose2D(values['sim.initial_x'], values['sim.initial_y'], values['sim.initial_theta'])
+        goal = Pose2D(*args.goal)
+        d, alpha = args.level_goal
+        if not (d > 0 and alpha > 0 and 0 < args.bisection_tol < 1):
+            raise ValueError('--level-goal needs D > 0 and ALPHA > 0; --bisection-tol in (0, 1)')
+        os.makedirs(args.out, exist_ok=True)
+        disc = paper_disc()
+        paths = [fig2(args.out, disc), fig3(args.out, disc, d, alpha), fig4(args.out, disc, d, alpha,
+                                                                               args.bisection_tol),
+                 fig6(args.out, obj, striker),
+                 trajectory(args.out, obj, striker, start, goal, config.make_error_model(values, 'planner.error.'),
+                            values['goal.position_tolerance'], values['goal.angle_tolerance'],
+                            values['planner.max_strikes']),
+                 monte_carlo_plot(args.out, obj, striker, start, goal, model)]
+    except (ValueError, InfeasibleStrike) as exc:
+        print(f'impulse-plot: error: {exc}', file=sys.stderr)
+        return 2
+    for p in paths:
+        print(f'wrote {p} ({PIXELS[0]}×{PIXELS[1]} px)')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
