@@ -156,3 +156,15 @@ def test_table_trajectory_matches_direct_integration(obj):
         for key in scale:
             err = np.max(np.abs(tr[key][:k] - ref[key][:k])) / scale[key]
             assert err < 1e-6, (key, err)
+
+
+def test_paper_bisection_baseline_agrees(puck):
+    from impulse_ros.mechanics import paper_bisection
+    trace = []
+    vb, wb, probes = paper_bisection(puck, 0.5, -1.0, rtol=1e-4, trace=trace)
+    v0, w0 = puck.solve_inverse(0.5, -1.0)
+    assert probes == len(trace) > 50                      # linear convergence: many forward integrations
+    assert vb == pytest.approx(v0, rel=1e-3) and wb == pytest.approx(w0, rel=1e-3)
+    assert wb < 0                                          # the sign of α carries over
+    x, th = puck.slide(vb, wb)
+    assert x == pytest.approx(0.5, rel=1e-3) and th == pytest.approx(-1.0, rel=1e-3)

@@ -37,16 +37,20 @@ def paper_bisection(obj: SlidingObject, distance, rotation, rtol=1e-9, max_probe
         return v_d, sign * w_a, 0
     probes = 0
 
-    def on_level_curve(w):
+    def probe(v, w):
+        """One forward integration: which side of each level curve (v, w) lies on."""
         nonlocal probes
+        probes += 1
+        x, th = forward_by_integration(obj, v, w)
+        if trace is not None:
+            trace.append((v, w, x, th))
+        return x, th
+
+    def on_level_curve(w):
         lo, hi = 0.0, v_d
         while hi - lo > rtol * v_d:
             mid = 0.5 * (lo + hi)
-            probes += 1
-            x, th = forward_by_integration(obj, mid, w)
-            if trace is not None:
-                trace.append((mid, w, x, th))
-            if x > d:
+            if probe(mid, w)[0] > d:
                 hi = mid
             else:
                 lo = mid
@@ -55,12 +59,7 @@ def paper_bisection(obj: SlidingObject, distance, rotation, rtol=1e-9, max_probe
     w_lo, w_hi = 0.0, w_a
     while w_hi - w_lo > rtol * w_a and probes < max_probes:
         w = 0.5 * (w_lo + w_hi)
-        v = on_level_curve(w)
-        probes += 1
-        x, th = forward_by_integration(obj, v, w)
-        if trace is not None:
-            trace.append((v, w, x, th))
-        if th > a:
+        if probe(on_level_curve(w), w)[1] > a:
             w_hi = w
         else:
             w_lo = w
