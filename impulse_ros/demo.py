@@ -16,6 +16,9 @@ import sys
 import time
 
 DEFAULT_GOALS = [(0.6, 0.2, 1.0), (0.62, 0.2, 2.6), (0.0, 0.0, 0.0), (-0.4, 0.5, -2.0)]
+# Then the same loop with noise switched on at run time (sim) and believed by the planner.
+NOISE = {'friction_spread': 0.05, 'speed': 0.02, 'direction': 0.01}
+NOISY_GOALS = [(0.3, -0.3, 1.5), (0.0, 0.0, 0.0)]
 
 
 def default_config():
@@ -57,11 +60,27 @@ def stop_nodes(procs):
 def _fmt(kv):
     s = f"[goal {kv['goal_id']}] {kv['state']:<9} {kv['reason']}"
     if kv['state'] == 'striking' and 'v0' in kv:
-        s += (f"  (v0={float(kv['v0']):.3f} m/s, ω0={float(kv['omega0']):+.2f} rad/s, "
+        s += (f"\n              v0={float(kv['v0']):.3f} m/s, ω0={float(kv['omega0']):+.2f} rad/s, "
               f"striker {float(kv['striker_speed']):.3f} m/s, α={float(kv['rotation_branch']):+.3f} rad, "
               f"rest → ({float(kv['predicted_x']):+.3f}, {float(kv['predicted_y']):+.3f}, "
-              f"{float(kv['predicted_theta']):+.3f}); one strike: {kv.get('performability_single', '?')})")
+              f"{float(kv['predicted_theta']):+.3f}), bound ±{float(kv['error_bound_position']) * 1000:.1f} mm; "
+              f"one strike: {kv['performability_single']}, several: {kv['performability_multi']}")
     return s
+
+
+def set_noise(node, executor, noise):
+    """Switch on sim noise and the planner's matching error model through their parameter services."""
+    from rclpy.parameter import Parameter
+    from rclpy.parameter_client import AsyncParameterClient
+    for target, prefix in (('sim_puck', 'sim.noise.'), ('impulse_planner', 'planner.error.')):
+        client = AsyncParameterClient(node, target)
+        if not client.wait_for_services(timeout_sec=10.0):
+            raise RuntimeError(f'parameter services of {target} not available')
+        future = client.set_parameters([Parameter(prefix + k, value=v) for k, v in noise.items()])
+        executor.spin_until_future_complete(future, timeout_sec=10.0)
+        results = future.result().results if future.done() else []
+        if not results or not all(r.successful for r in results):
+            raise RuntimeError(f'{target} refused the noise parameters: {[r.reason for r in results]}')
 
 
 def main(argv=None):
@@ -92,25 +111,32 @@ def main(argv=None):
             if time.monotonic() - t0 > 30 or any(p.poll() is not None for p in procs):
                 print('nodes did not come up', file=sys.stderr)
                 return 1
-        for goal in DEFAULT_GOALS:
-            print(f'goal ({goal[0]:+.3f} m, {goal[1]:+.3f} m, {goal[2]:+.3f} rad)', flush=True)
+        goals = [(g, False) for g in DEFAULT_GOALS] + [(g, True) for g in NOISY_GOALS]
+        for goal, noisy in goals:
+            if noisy and not any(n for _, n, _ in results):
+                print(f'\nswitching noise on: surface μ ±{NOISE["friction_spread"]:.0%}, striker speed '
+                      f'±{NOISE["speed"]:.0%}, direction ±{NOISE["direction"]} rad (the planner is told the same)',
+                      flush=True)
+                set_noise(client, ex, NOISE)
+            print(f'goal ({goal[0]:+.3f} m, {goal[1]:+.3f} m, {goal[2]:+.3f} rad){" with noise" if noisy else ""}',
+                  flush=True)
             client.send(*goal)
             t0 = time.monotonic()
             while client.outcome() is None and time.monotonic() - t0 < args.timeout:
                 ex.spin_once(timeout_sec=0.05)
             out = client.outcome()
-            results.append((goal, out))
+            results.append((goal, noisy, out))
         print('\nsummary', flush=True)
         ok = True
-        for goal, out in results:
+        for goal, noisy, out in results:
             if out is None:
                 ok = False
                 print(f'  ({goal[0]:+.3f}, {goal[1]:+.3f}, {goal[2]:+.3f}): timed out')
                 continue
             ok &= out['state'] == 'succeeded'
-            print(f"  ({goal[0]:+.3f}, {goal[1]:+.3f}, {goal[2]:+.3f}): {out['state']} after {out['strike']} "
-                  f"strike(s); final error {float(out['position_error']) * 1000:.3f} mm, "
-                  f"{float(out['angle_error']):.5f} rad")
+            print(f"  ({goal[0]:+.3f}, {goal[1]:+.3f}, {goal[2]:+.3f}){' noisy' if noisy else '      '}: "
+                  f"{out['state']} after {out['strike']} strike(s); final error "
+                  f"{float(out['position_error']) * 1000:.3f} mm, {float(out['angle_error']):.5f} rad")
         print('all goals reached' if ok else 'some goals were NOT reached', flush=True)
         return 0 if ok else 1
     finally:

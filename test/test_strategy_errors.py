@@ -118,6 +118,13 @@ def test_performability_verdicts(puck, striker):
     v = performability(puck, striker, p, model, 1e-3, 1e-3)
     assert v.single == 'maybe' and v.multi == 'yes' and v.strikes_bound >= 2
     assert performability(puck, striker, None, model, 1e-3, 1e-3, infeasible_reason='cone').single == 'no'
+    # No single strike, but the two-strike plan: error-free that is "yes" in exactly two (§5.4).
+    goal = Pose2D(0.01, 0, 2.5)
+    seq = plan_strikes(puck, striker, start, goal)
+    v = performability(puck, striker, None, ErrorModel(), 1e-3, 1e-3, infeasible_reason='cone', sequence=seq)
+    assert (v.single, v.multi, v.strikes_bound) == ('no', 'yes', 2)
+    v = performability(puck, striker, None, model, 1e-3, 1e-3, infeasible_reason='cone', sequence=seq)
+    assert v.single == 'no' and v.multi == 'yes' and v.strikes_bound > 2
     assert performability(puck, striker, p, ErrorModel(0.9, 0.5, 0.5), 1e-3, 1e-3).multi == 'maybe'
 
 

@@ -148,39 +148,57 @@ class Performability:
     reason: str
 
 
+def _rim_error(obj, bounds):
+    """Worst displacement of any rim point [m]: position bound plus angle bound times R."""
+    return max(bounds.position, bounds.angle * obj.radius)
+
+
+def _contraction(obj, striker, plans, model):
+    """Largest error-bound-to-size ratio r over ``plans`` and the rim error left by the last one."""
+    r, last = 0.0, 0.0
+    for p in plans:
+        last = _rim_error(obj, error_bounds(obj, striker, p, model))
+        r = max(r, last / max(p.distance, abs(p.rotation) * obj.radius, 1e-300))
+    return r, last
+
+
 def performability(obj, striker, plan, model: ErrorModel, position_tolerance, angle_tolerance,
-                   bounds: ErrorBounds = None, infeasible_reason=None):
-    """§5.4 verdicts for a goal given the plan (or ``None`` when no single strike exists).
+                   bounds: ErrorBounds = None, infeasible_reason=None, sequence=None):
+    """§5.4 verdicts for a goal: ``plan`` is its single strike (``None`` if there is none),
+    ``sequence`` the multi-strike plan when one strike does not suffice.
 
     Single strike: *no* (unreachable by one strike), *maybe* (error bound above
     the tolerance, or μ's bounds straddle the speed limit), *yes*.  Several
-    strikes: the worst-case error of a strike is at most ``r`` times its length
-    with ``r`` the plan's bound/distance ratio, so re-planning from where the
-    object stops shrinks the remaining error geometrically when ``r < 1``:
-    *yes* with ``1 + ⌈log(tol/e₁)/log r⌉`` strikes; *maybe* otherwise.
+    strikes: a strike's worst-case error is at most ``r`` times its size, so
+    re-planning from where the object stops shrinks the remaining error
+    geometrically when ``r < 1``: *yes* with a bounded number of strikes
+    (``len(sequence)`` error-free, plus ``⌈log(tol/e)/log r⌉`` corrections);
+    *maybe* otherwise.
     """
+    tol = min(position_tolerance, angle_tolerance * obj.radius)
     if plan is None:
         single, reason = 'no', infeasible_reason or 'no single strike reaches the goal'
-        return Performability(single, 'maybe', 0, reason)
-    bounds = bounds or error_bounds(obj, striker, plan, model)
-    # μ larger than planned needs a faster strike for the same pose: straddle of the speed limit.
-    mu_hi_speed = plan.strike.speed * math.sqrt(1.0 + model.friction_spread) / (1.0 - model.speed_error)
-    if bounds.within(position_tolerance, angle_tolerance):
-        single, reason = 'yes', 'error bound within tolerance'
-    elif mu_hi_speed > striker.max_speed:
-        single, reason = 'maybe', 'needed strike speed straddles the striker speed limit'
+        plans = list(sequence or [])
+        base = len(plans)
     else:
-        single, reason = 'maybe', (f'error bound ({bounds.position:.3g} m, {bounds.angle:.3g} rad) exceeds '
-                                   f'tolerance ({position_tolerance:.3g} m, {angle_tolerance:.3g} rad)')
-    if single == 'yes':
-        return Performability(single, 'yes', 1, reason)
-    scale = max(plan.distance, abs(plan.rotation) * obj.radius, 1e-300)
-    r = max(bounds.position, bounds.angle * obj.radius) / scale
-    tol = min(position_tolerance, angle_tolerance * obj.radius)
+        bounds = bounds or error_bounds(obj, striker, plan, model)
+        # μ larger than planned needs a faster strike for the same pose: straddle of the speed limit.
+        mu_hi_speed = plan.strike.speed * math.sqrt(1.0 + model.friction_spread) / (1.0 - model.speed_error)
+        if bounds.within(position_tolerance, angle_tolerance):
+            return Performability('yes', 'yes', 1, 'error bound within tolerance')
+        if mu_hi_speed > striker.max_speed:
+            single, reason = 'maybe', 'needed strike speed straddles the striker speed limit'
+        else:
+            single, reason = 'maybe', (f'error bound ({bounds.position:.3g} m, {bounds.angle:.3g} rad) exceeds '
+                                       f'tolerance ({position_tolerance:.3g} m, {angle_tolerance:.3g} rad)')
+        plans, base = [plan], 1
+    if not plans:
+        return Performability(single, 'maybe', 0, reason + '; no multi-strike plan either')
+    r, left = _contraction(obj, striker, plans, model)
+    if left <= tol:
+        return Performability(single, 'yes', base, reason)
     if r < 1.0 and tol > 0.0:
-        first = max(bounds.position, bounds.angle * obj.radius)
-        n = 1 + max(0, math.ceil(math.log(tol / first) / math.log(r))) if first > tol else 1
-        return Performability(single, 'yes', n, reason)
+        return Performability(single, 'yes', base + math.ceil(math.log(tol / left) / math.log(r)), reason)
     return Performability(single, 'maybe', 0, reason + '; errors do not contract')
 
 

@@ -44,5 +44,6 @@ def plan_goal(obj, striker: Striker, start: Pose2D, goal: Pose2D, model: ErrorMo
     if len(strikes) > 1 or bounds is None:
         bounds = error_bounds(obj, striker, strikes[0], model)
     verdict = performability(obj, striker, single, model, position_tolerance, angle_tolerance,
-                             bounds if single is not None and len(strikes) == 1 else None, reason or None)
+                             bounds if single is not None and len(strikes) == 1 else None, reason or None,
+                             sequence=strikes)
     return GoalPlan(strikes, single, reason, bounds, verdict)
