@@ -98,6 +98,8 @@ def test_bad_goals_are_reported_and_the_node_survives(loop):
     assert out['state'] == 'rejected'
     out = loop.goal(50.0, 0.0, 0.0)      # beyond 3 strikes at 0.8 m/s
     assert out['state'] == 'rejected' and 'unreachable' in out['reason']
+    out = loop.goal(1.7e308, -1.7e308, 0.0)   # distance overflows
+    assert out['state'] == 'rejected'
     _check(loop.goal(0.05, 0.02, 0.3))   # and it still works
     assert 0.0 < loop.max_command_speed() <= 0.8
 
@@ -141,6 +143,7 @@ def test_sim_rejects_bad_strikes_and_teleports(loop):
     r = loop.sim.obj.radius
     strike(-0.5 * r, 0.0, 1.0, 0.0, 1)       # contact inside the object
     strike(-r, 0.0, -1.0, 0.0, 2)            # moving away from it
+    strike(-r, 0.0, 1e200, 0.0, 4)           # absurdly fast: nothing finite to simulate
     assert loop.sim.strikes == 0 and loop.sim.slide is None
     set_pub.publish(Pose2DMsg(x=1.0, y=2.0, theta=math.pi / 2))
     loop.spin_for(0.3)

@@ -258,7 +258,6 @@ class SlideTable:
         self._xl = self.x.tolist()
         self._cl = [self.c[:, i, :].T.tolist() for i in range(self.c.shape[1])]  # per interval: 3 × 4
         vals = self.evaluate(self.x)
-        self.node_values = vals
         x_n, th_n = vals[:, 0], vals[:, 1]
         with np.errstate(divide='ignore'):
             q = np.where(x_n > 0, th_n / np.where(x_n > 0, x_n, 1.0), np.inf)
@@ -266,7 +265,6 @@ class SlideTable:
         q[-1] = np.inf
         if not np.all(np.diff(q[:-1]) > 0):
             raise RuntimeError('θ_f/x_f is not monotone in the velocity angle for this object')
-        self._ratio = q
         self._ratiol = q.tolist()
 
     # -- evaluation --------------------------------------------------------

@@ -85,6 +85,8 @@ def plan_strike(obj, striker: Striker, start: Pose2D, goal: Pose2D, max_turns=2,
     the friction cone and the speed limit.
     """
     d = start.distance_to(goal)
+    if not math.isfinite(d):
+        raise InfeasibleStrike(f'the goal is too far away to plan for (distance {d} m)')
     heading = math.atan2(goal.y - start.y, goal.x - start.x)
     options = [(0, float(rotation))] if rotation is not None else _candidates(goal.theta - start.theta, max_turns)
     best, reasons = None, []

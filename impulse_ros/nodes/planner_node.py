@@ -132,6 +132,9 @@ class PlannerNode(Node):
         except InfeasibleStrike as exc:
             self._set(task, 'rejected' if task.strikes == 0 else 'failed', f'unreachable: {exc}')
             return
+        except (ValueError, ArithmeticError) as exc:   # report, never crash the node
+            self._set(task, 'rejected' if task.strikes == 0 else 'failed', f'cannot plan: {exc}')
+            return
         plan = gp.strikes[0]
         if plan.strike.speed > self.striker.max_speed:  # guaranteed by the mechanics; never exceed it
             self._set(task, 'failed', f'internal: strike speed {plan.strike.speed:.3f} m/s above max_speed')

@@ -116,6 +116,10 @@ class SimPuckNode(Node):
         except ValueError as exc:
             self.get_logger().warning(f'strike ignored: {exc}')
             return
+        rest = self.obj.with_friction(mu).slide_full(hit.speed, hit.omega)
+        if not all(math.isfinite(v) for v in (rest.distance, rest.rotation, rest.duration)):
+            self.get_logger().warning(f'strike ignored: striker speed {math.hypot(*vel):.3g} m/s overflows the slide')
+            return
         self.strikes += 1
         self._advance()
         self.slide = Slide(self.obj.with_friction(mu), self.pose, hit.heading, hit.speed, hit.omega, self.sim_time)
