@@ -133,3 +133,14 @@ def test_error_model_validation():
         ErrorModel(friction_spread=1.0)
     with pytest.raises(ValueError, match='direction_error'):
         ErrorModel(direction_error=float('nan'))
+
+
+def test_direction_error_past_the_normal_is_a_miss(puck, striker):
+    # The striker velocity is 0.14 rad off the normal here: turned by up to 1.49 rad it can stop
+    # approaching, and the bound must cover the miss (the object stays 0.5 m short).
+    p = plan_strike(puck, striker, Pose2D(0, 0, 0), Pose2D(0.5, 0.0, 0.8))
+    model = ErrorModel(direction_error=1.49)
+    b = error_bounds(puck, striker, p, model)
+    assert b.position >= 0.5 - 1e-12
+    mc = monte_carlo(puck, striker, p, model, n=200, seed=0)
+    assert np.hypot(mc[:, 0] - 0.5, mc[:, 1]).max() <= b.position * (1 + 1e-9)

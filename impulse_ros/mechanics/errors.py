@@ -68,12 +68,22 @@ class ErrorBounds:
 
 def _outcome(obj, striker, plan: StrikePlan, delta):
     """Displacement vector and rotation of one strike with its velocity turned by δ (k = 1)."""
-    s = plan.strike
-    hit = impact(obj, striker, (plan.start.x, plan.start.y), s.contact, rotate(s.velocity, delta),
-                 rim_tolerance=1e-6 * obj.radius + 1e-9)
+    hit = _perturbed_impact(obj, striker, plan, delta, 1.0)
+    if hit is None:
+        return 0.0, 0.0, 0.0, None
     d, th = obj.slide(hit.speed, hit.omega)
     h = hit.heading
     return d * math.cos(h), d * math.sin(h), th, hit.sticking
+
+
+def _perturbed_impact(obj, striker, plan, delta, scale):
+    """Impact of the plan's strike turned by δ and scaled; None when it no longer approaches (a miss)."""
+    vx, vy = rotate(plan.strike.velocity, delta)
+    try:
+        return impact(obj, striker, (plan.start.x, plan.start.y), plan.strike.contact, (scale * vx, scale * vy),
+                      rim_tolerance=1e-6 * obj.radius + 1e-9)
+    except ValueError:
+        return None
 
 
 def _pose_errors(obj, striker, plan, delta, ks):
@@ -129,9 +139,10 @@ def monte_carlo(obj, striker, plan: StrikePlan, model: ErrorModel, n=1000, seed=
         mu = obj.friction * (1.0 + rng.uniform(-model.friction_spread, model.friction_spread))
         scale = 1.0 + rng.uniform(-model.speed_error, model.speed_error)
         delta = rng.uniform(-model.direction_error, model.direction_error)
-        vel = rotate(plan.strike.velocity, delta)
-        hit = impact(obj, striker, (plan.start.x, plan.start.y), plan.strike.contact,
-                     (scale * vel[0], scale * vel[1]), rim_tolerance=1e-6 * obj.radius + 1e-9)
+        hit = _perturbed_impact(obj, striker, plan, delta, scale)
+        if hit is None:   # the striker misses: the object stays where it was
+            out[i] = (plan.start.x, plan.start.y, plan.start.theta)
+            continue
         d, th = obj.with_friction(mu).slide(hit.speed, hit.omega)
         out[i] = (plan.start.x + d * math.cos(hit.heading), plan.start.y + d * math.sin(hit.heading),
                   plan.start.theta + th)

@@ -169,16 +169,17 @@ def plan_strikes(obj, striker: Striker, start: Pose2D, goal: Pose2D, max_strikes
         return [plan_strike(obj, striker, start, goal)]
     except InfeasibleStrike as single_failure:
         first_reason = str(single_failure)
-    legs = _legs(obj, striker, start, goal, margin)
-    if start.distance_to(goal) > 0.0 and abs(wrap_angle(goal.theta - start.theta)) * obj.radius <= \
-            _ratio_limit(obj, striker) * start.distance_to(goal) / margin:
-        legs = [(start, goal, wrap_angle(goal.theta - start.theta))]  # only the speed limit binds
+    d, alpha = start.distance_to(goal), wrap_angle(goal.theta - start.theta)
+    if d > 0.0 and abs(alpha) * obj.radius <= _ratio_limit(obj, striker) * d / margin:
+        legs = [(start, goal, alpha)]   # inside the cone: only the speed limit binds
+    else:
+        legs = _legs(obj, striker, start, goal, margin)
     for parts in range(1, max_strikes + 1):
         pieces = _subdivide(legs, parts)
         if len(pieces) > max_strikes:
             break
         try:
-            plans = [plan_strike(obj, striker, a, b, rotation=alpha) for a, b, alpha in pieces]
+            plans = [plan_strike(obj, striker, p0, p1, rotation=turn) for p0, p1, turn in pieces]
         except InfeasibleStrike:
             continue
         # Report the goal pose exactly as asked (θ as given, not unwrapped).
