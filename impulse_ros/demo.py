@@ -31,8 +31,9 @@ def default_config():
 
 
 def node_command(exe, module):
-    """The console script if installed (as ros2 run would find it), else ``python -m``."""
-    path = shutil.which(exe)
+    """The installed executable (this Python's scripts first, then PATH), else ``python -m``."""
+    search = os.pathsep.join([os.path.dirname(sys.executable), os.environ.get('PATH', '')])
+    path = shutil.which(exe, path=search)
     return [path] if path else [sys.executable, '-m', module]
 
 
