@@ -101,7 +101,7 @@ def test_inverse_forward_round_trip(obj, d, a):
     assert th == pytest.approx(a, rel=1e-9, abs=1e-15)
 
 
-@settings(max_examples=6, deadline=None)
+@settings(max_examples=20, deadline=None)
 @given(mass=st.floats(0.01, 5.0), radius=st.floats(0.005, 0.5), inertia_factor=st.floats(0.2, 1.5),
        support=st.sampled_from(['disc', 'ring', 'annulus']), inner=st.floats(0.05, 0.9),
        d=st.floats(1e-3, 3.0), a=st.floats(-10.0, 10.0))

@@ -23,8 +23,10 @@ spin) always are; a stable interior zero β* means spin and slide die with the
 fixed ratio tan β* (the uniform disc: v/Rω → 0.653).  Where B > 0 throughout
 (a hockey puck: solid-cylinder inertia on a ring) every motion ends as pure
 slide, the spin dying first in ratio; where B < 0 throughout it ends as pure
-spin.  Integrating each equation away from the attractor is stable, so the
-tables are exact to the integrator's tolerance; they are checked by halving.
+spin.  Integrating each equation away from the attractor is stable; Radau IIA
+collocation (L-stable, for the stiffness next to the fixed points) on a grid
+graded towards fixed points and support breakpoints makes the tables exact to
+~1e-11, and the spline through them is checked by halving.
 """
 from __future__ import annotations
 
@@ -41,6 +43,12 @@ from .friction import SupportDistribution, make_support
 __all__ = ['SlidingObject', 'SlideTable', 'SlideResult', 'integrate_slide']
 
 _HALF_PI = 0.5 * math.pi
+# Radau IIA, three stages (order 5, L-stable): nodes and coefficient matrix.
+_S6 = math.sqrt(6.0)
+_RADAU_C = np.array([(4.0 - _S6) / 10.0, (4.0 + _S6) / 10.0, 1.0])
+_RADAU_A = np.array([[(88.0 - 7.0 * _S6) / 360.0, (296.0 - 169.0 * _S6) / 1800.0, (-2.0 + 3.0 * _S6) / 225.0],
+                     [(296.0 + 169.0 * _S6) / 1800.0, (88.0 + 7.0 * _S6) / 360.0, (-2.0 - 3.0 * _S6) / 225.0],
+                     [(16.0 - _S6) / 36.0, (16.0 + _S6) / 36.0, 1.0 / 9.0]])
 
 
 def _check_positive(name, value):
@@ -61,17 +69,17 @@ class SlideResult:
 class SlideTable:
     """Dimensionless X(β), Θ(β), T(β) for one support and κ = M R²/I.
 
-    Built once (``SlideTable.for_shape`` caches it); evaluation is a binary
-    search and a cubic.  ``error_estimate`` is the largest difference between
+    Built once (``SlideTable.for_shape`` caches it; 0.02–0.5 s, depending on the
+    support's quadrature); evaluation is a binary search and a cubic.  ``error_estimate`` is the largest difference between
     the table and the same table built on every other node (an upper bound of
     the interpolation error, which shrinks ~16× per halving).
     """
 
-    def __init__(self, support: SupportDistribution, kappa: float, rtol=1e-12, max_step=2.5e-3):
+    def __init__(self, support: SupportDistribution, kappa: float, max_step=2.5e-3):
         self.support = support
         self.kappa = float(kappa)
         self.mean_radius = support.moment(1)
-        self._build(rtol, max_step)
+        self._build(max_step)
 
     # -- flow -------------------------------------------------------------
     def coefficients(self, beta):
@@ -107,20 +115,54 @@ class SlideTable:
     # -- construction ------------------------------------------------------
     _K = np.array([2.0, 2.0, 1.0])
 
-    def _rhs(self, beta, y):
-        a, b = self.coefficients(beta)
-        h = np.array([math.cos(beta), math.sin(beta), 1.0])
-        return (h - self._K * float(a) * y) / float(b)
+    @staticmethod
+    def _graded(c0, c1, g0, g1, h_max, ratio=1.03):
+        """Nodes from c0 to c1 whose steps grow with the distance to the nearest singular point.
 
-    def _jac(self, beta, y):
+        The singular points lie ``g0`` before c0 and ``g1`` beyond c1 (a fixed
+        point next to a reliable start, or 0 at a breakpoint); steps are capped
+        at ``h_max``.
+        """
+        length = abs(c1 - c0)
+
+        def side(g):
+            out, x = [0.0], 0.0
+            while x < 0.5 * length:
+                x += min(h_max, max((g + x) * (ratio - 1.0), 1e-13))
+                out.append(x)
+            out = np.array(out)
+            return out[out < 0.5 * length]
+        t = np.unique(np.concatenate([side(g0), length - side(g1)[::-1], [length]]))
+        return c0 + math.copysign(1.0, c1 - c0) * t
+
+    def _collocate(self, nodes, y0):
+        """y at ``nodes`` for B y' + K A y = h, by Radau IIA steps between them.
+
+        The equation is linear, so each step is an affine map y → g y + s whose
+        stage systems are solved for all steps at once, with A and B evaluated
+        at every stage point in one vectorised call.
+        """
+        step = np.diff(nodes)
+        beta = nodes[:-1, None] + _RADAU_C[None, :] * step[:, None]
         a, b = self.coefficients(beta)
-        return np.diag(-self._K * float(a) / float(b))
+        h = np.stack([np.cos(beta), np.sin(beta), np.ones_like(beta)])     # (component, step, stage)
+        q = self._K[:, None, None] * a[None] / b[None]
+        p = h / b[None]
+        lhs = np.eye(3)[None, None] + step[None, :, None, None] * _RADAU_A[None, None] * q[:, :, None, :]
+        rhs = np.stack([np.ones_like(p), step[None, :, None] * np.einsum('ik,cnk->cni', _RADAU_A, p)], axis=-1)
+        stage = np.linalg.solve(lhs, rhs)
+        gain, shift = stage[:, :, 2, 0].T.tolist(), stage[:, :, 2, 1].T.tolist()
+        ys = [list(map(float, y0))]
+        for g, s in zip(gain, shift):
+            y = ys[-1]
+            ys.append([g[0] * y[0] + s[0], g[1] * y[1] + s[1], g[2] * y[2] + s[2]])
+        return ys
 
     def _value_at_fixed_point(self, p):
         a, _ = self.coefficients(p)
         return np.array([math.cos(p), math.sin(p), 1.0]) / (self._K * float(a))
 
-    def _build(self, rtol, max_step):
+    def _build(self, max_step):
         roots, signs = self.fixed_points()
         self.stable_points = [r for i, r in enumerate(roots)
                               if (i > 0 and signs[i - 1] < 0) or (i < len(signs) and signs[i] > 0)]
@@ -136,25 +178,30 @@ class SlideTable:
                            if min(b0, b1) < x < max(b0, b1)] + [b1]
             # Next to the attractor the solution is on its slow manifold (see _approach).
             y = self._approach(start, b0, self._value_at_fixed_point(start))
-            nodes, values = [start, b0], [self._value_at_fixed_point(start), y]
-            for c0, c1 in zip(cuts[:-1], cuts[1:]):
-                span = abs(c1 - c0)
-                sol = integrate.solve_ivp(self._rhs, (c0, c1), y, method='Radau', jac=self._jac,
-                                          rtol=rtol, atol=rtol * 1e-2, max_step=min(max_step, span / 4))
-                if not sol.success:  # pragma: no cover - integrator failure is a bug to report
-                    raise RuntimeError(f'slide table integration failed: {sol.message}')
-                nodes += list(sol.t[1:])
-                values += list(sol.y[:, 1:].T)
+            nodes, values = [start], [self._value_at_fixed_point(start)]
+            for i, (c0, c1) in enumerate(zip(cuts[:-1], cuts[1:])):
+                grid = self._graded(c0, c1, abs(b0 - start) if i == 0 else 0.0,
+                                    abs(end - b1) if i == len(cuts) - 2 else 0.0, max_step)
+                ys = self._collocate(grid, y)
+                nodes += list(grid if i == 0 else grid[1:])
+                values += ys if i == 0 else ys[1:]
                 if c1 in breaks:  # close the smooth piece at the breakpoint; start a new one
                     pieces.append(self._piece(nodes, values))
                     nodes, values = [c1], [values[-1]]
-                y = sol.y[:, -1]
+                y = ys[-1]
             nodes.append(end)
             values.append(self._value_at_fixed_point(end))
             pieces.append(self._piece(nodes, values))
         pieces.sort(key=lambda pc: pc[0][0])
         self._assemble(pieces)
-        self._build_flow(roots)
+        self._roots, self._flows = roots, None   # master trajectories: built when first needed
+
+    @property
+    def flows(self):
+        """Master trajectories of the β-flow (see :meth:`_build_flow`), built on first use."""
+        if self._flows is None:
+            self._flows = self._build_flow(self._roots)
+        return self._flows
 
     def _build_flow(self, roots, span=1e9):
         """One master trajectory b(s) of dβ/dσ = −B/A per flow interval.
@@ -169,7 +216,7 @@ class SlideTable:
             a, b = self.coefficients(min(max(y[0], 0.0), _HALF_PI))
             return [-float(b) / float(a)]
 
-        self._flows = []
+        flows = []
         for lo, hi in zip(roots[:-1], roots[1:]):
             mid = 0.5 * (lo + hi)
 
@@ -194,12 +241,13 @@ class SlideTable:
             uniq = np.concatenate([[True], np.diff(s_all) > 0])
             a, b = self.coefficients(b_all[uniq])
             path = interpolate.CubicHermiteSpline(s_all[uniq], b_all[uniq], -b / a, extrapolate=False)
-            self._flows.append((lo, hi, path, b_inc[keep], s_inc[keep]))
+            flows.append((lo, hi, path, b_inc[keep], s_inc[keep]))
+        return flows
 
     def angle_path(self, beta0, sigma):
         """Velocity angle after log-speed drop σ (array, ≥ 0) from β0."""
         sigma = np.asarray(sigma, dtype=float)
-        for lo, hi, path, b_inc, s_inc in self._flows:
+        for lo, hi, path, b_inc, s_inc in self.flows:
             if lo < beta0 < hi:
                 s0 = float(np.interp(beta0, b_inc, s_inc))
                 for _ in range(2):  # Newton on the cubic path: S(β0) to rounding
