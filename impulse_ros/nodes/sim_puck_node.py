@@ -72,6 +72,7 @@ class SimPuckNode(Node):
     def _configure(self):
         v = params.values(self, self._specs)
         self.obj = params.make_object(v)
+        self.obj.table.flows   # every strike needs a trajectory: build the master flow now, not mid-strike
         self.striker = params.make_striker(v)
         self.noise = params.make_error_model(v, 'sim.noise.')
         self.frame_id = v['frame_id']
