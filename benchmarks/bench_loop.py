@@ -18,10 +18,15 @@ os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
 
 import rclpy  # noqa: E402
 from geometry_msgs.msg import Pose2D as Pose2DMsg, TwistStamped  # noqa: E402
+from nav_msgs.msg import Odometry  # noqa: E402
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 
 from impulse_ros.demo import default_config, start_nodes, stop_nodes  # noqa: E402
 from impulse_ros.nodes.client import GoalClient  # noqa: E402
+
+
+def _sec(stamp):
+    return stamp.sec + 1e-9 * stamp.nanosec
 
 
 def _spin_until(ex, pred, timeout):
@@ -35,9 +40,15 @@ def run(time_scale, goals, rate=200.0):
     procs = start_nodes(default_config(), [f'sim.time_scale:={time_scale}', f'sim.publish_rate:={rate}',
                                            f'sim.rate:={rate}'])
     client = GoalClient('bench_client')
-    arrivals, poses = [], []
-    client.create_subscription(TwistStamped, 'striker/cmd_vel', lambda m: arrivals.append(time.perf_counter()), 10)
-    client.create_subscription(Pose2DMsg, 'puck/pose', lambda m: poses.append((time.perf_counter(), m.x, m.y)), 100)
+    arrivals, stamps, odoms = [], [], []
+
+    def on_cmd(m):
+        arrivals.append(time.perf_counter())
+        stamps.append(_sec(m.header.stamp))
+    client.create_subscription(TwistStamped, 'striker/cmd_vel', on_cmd, 10)
+    # Stamped by the sim when published: slide timing free of this process's queueing.
+    client.create_subscription(Odometry, 'puck/odom', lambda m: odoms.append(
+        (_sec(m.header.stamp), m.pose.pose.position.x, m.pose.pose.position.y)), 1000)
     set_pose = client.create_publisher(Pose2DMsg, 'sim/set_pose', 10)
     ex = SingleThreadedExecutor()
     ex.add_node(client)
@@ -55,10 +66,12 @@ def run(time_scale, goals, rate=200.0):
             _spin_until(ex, lambda: len(arrivals) > n0, 10)
             latencies.append(arrivals[n0] - t0)
             _spin_until(ex, lambda: client.outcome() is not None, 60)
+            _spin_until(ex, lambda: False, 0.2)   # drain the pose queue
             rest = (client.pose.x, client.pose.y, client.pose.theta)
-            # Slide wall time: from the command to the first published pose equal to the rest pose.
-            t_rest = min(t for t, x, y in poses if t > arrivals[n0] and (x, y) == rest[:2])
-            walls.append(t_rest - arrivals[n0])
+            rest_xy = odoms[-1][1:]
+            # Slide wall time: from the command's stamp to the first odometry stamped at the rest pose.
+            t_rest = min(t for t, x, y in odoms if t > stamps[n0] and (x, y) == rest_xy)
+            walls.append(t_rest - stamps[n0])
             rests.append(rest)
     finally:
         ex.shutdown()
@@ -77,14 +90,17 @@ def main(argv=None):
         lat, _, _ = run(1.0, goals)
         print(f'goal → strike command latency across processes: median {statistics.median(lat) * 1e3:.2f} ms, '
               f'max {max(lat) * 1e3:.2f} ms over {len(lat)} goals (target median ≤ 5 ms)')
-        one = goals[:3]
-        _, wall_rt, rest_rt = run(1.0, one, rate=1000.0)
-        _, wall_fast, rest_fast = run(500.0, one, rate=1000.0)
-        for (w1, r1), (w2, r2) in zip(zip(wall_rt, rest_rt), zip(wall_fast, rest_fast)):
-            dp = math.hypot(r1[0] - r2[0], r1[1] - r2[1])
-            print(f'slide wall time: time_scale 1: {w1 * 1e3:.1f} ms, time_scale 500: {w2 * 1e3:.2f} ms '
-                  f'(ratio {w1 / w2:.0f}x, target ≥ 100x); rest poses differ by {dp:.1e} m, '
-                  f'{abs(r1[2] - r2[2]):.1e} rad')
+        some = goals[:8]
+        _, wall_rt, rest_rt = run(1.0, some, rate=1000.0)
+        _, wall_fast, rest_fast = run(500.0, some, rate=1000.0)
+        ratios = [w1 / w2 for w1, w2 in zip(wall_rt, wall_fast)]
+        dp = max(math.hypot(r1[0] - r2[0], r1[1] - r2[1]) for r1, r2 in zip(rest_rt, rest_fast))
+        da = max(abs(r1[2] - r2[2]) for r1, r2 in zip(rest_rt, rest_fast))
+        print(f'slide wall time over {len(some)} slides: time_scale 1 median '
+              f'{statistics.median(wall_rt) * 1e3:.1f} ms, time_scale 500 median {statistics.median(wall_fast) * 1e3:.2f} ms; ratio median '
+              f'{statistics.median(ratios):.0f}x (min {min(ratios):.0f}x), target ≥ 100x; '
+              f'rest poses differ by at most {dp:.1e} m, {da:.1e} rad')
+        print('(at 500x the slide itself takes ~1 ms; the rest is the sim tick and executor latency)')
     finally:
         rclpy.shutdown()
     return 0
