@@ -97,7 +97,8 @@ def main(argv=None):
         dp = max(math.hypot(r1[0] - r2[0], r1[1] - r2[1]) for r1, r2 in zip(rest_rt, rest_fast))
         da = max(abs(r1[2] - r2[2]) for r1, r2 in zip(rest_rt, rest_fast))
         print(f'slide wall time over {len(some)} slides: time_scale 1 median '
-              f'{statistics.median(wall_rt) * 1e3:.1f} ms, time_scale 500 median {statistics.median(wall_fast) * 1e3:.2f} ms; ratio median '
+              f'{statistics.median(wall_rt) * 1e3:.1f} ms, time_scale 500 median '
+              f'{statistics.median(wall_fast) * 1e3:.2f} ms; ratio median '
               f'{statistics.median(ratios):.0f}x (min {min(ratios):.0f}x), target ≥ 100x; '
               f'rest poses differ by at most {dp:.1e} m, {da:.1e} rad')
         print('(at 500x the slide itself takes ~1 ms; the rest is the sim tick and executor latency)')
