@@ -70,9 +70,10 @@ class SlideTable:
     """Dimensionless X(β), Θ(β), T(β) for one support and κ = M R²/I.
 
     Built once (``SlideTable.for_shape`` caches it; 0.02–0.5 s, depending on the
-    support's quadrature); evaluation is a binary search and a cubic.  ``error_estimate`` is the largest difference between
-    the table and the same table built on every other node (an upper bound of
-    the interpolation error, which shrinks ~16× per halving).
+    support's quadrature); evaluation is a binary search and a cubic.
+    ``error_estimate`` is the largest difference between the table and the same
+    table built on every other node (an upper bound of the interpolation error,
+    which shrinks ~16× per halving).
     """
 
     def __init__(self, support: SupportDistribution, kappa: float, max_step=2.5e-3):
