@@ -95,12 +95,12 @@ def cross_check(values):
     return None
 
 
-
 def load_yaml(path, specs=None):
     """Flattened ``ros__parameters`` of a node YAML file, validated against ``specs``.
 
-    Raises ``ValueError`` with one clear line for a missing file, bad YAML, an
-    unknown or invalid parameter.  Unset parameters take their defaults.
+    Raises ``ValueError`` with one clear line for a missing file, bad YAML or an
+    invalid parameter.  Keys not in ``specs`` (other nodes' parameters) are
+    ignored; unset parameters take their defaults.
     """
     specs = specs or (OBJECT + PLANNER + SIM)
     try:

@@ -12,7 +12,7 @@ import sys
 
 from . import config
 from .cli import OneLineParser
-from .mechanics import InfeasibleStrike, Pose2D, impact, plan_goal, rest_pose
+from .mechanics import InfeasibleStrike, Pose2D, execute_strikes, plan_goal
 
 
 def _pose(p):
@@ -28,9 +28,7 @@ def build_plan(values, start, goal):
            'tolerance': {'position': tol_p, 'angle': tol_a}}
     gp = plan_goal(obj, striker, start, goal, model, tol_p, tol_a, values['planner.max_strikes'])
     pose, strikes = start, []
-    for p in gp.strikes:
-        hit = impact(obj, striker, (pose.x, pose.y), p.strike.contact, p.strike.velocity)
-        pose = rest_pose(obj, pose, hit.heading, hit.speed, hit.omega)
+    for p, (_, pose) in zip(gp.strikes, execute_strikes(obj, striker, start, gp.strikes)):
         strikes.append({
             'rotation': p.rotation, 'branch': p.branch, 'v0': p.v0, 'omega0': p.omega0, 'heading': p.heading,
             'contact': {'x': p.strike.contact[0], 'y': p.strike.contact[1]},

@@ -18,8 +18,8 @@ import numpy as np
 
 from . import config
 from .cli import OneLineParser
-from .mechanics import (ErrorModel, InfeasibleStrike, Pose2D, SlidingObject, cone_limit, error_bounds, impact,
-                        monte_carlo, paper_bisection, plan_goal, rest_pose)
+from .mechanics import (ErrorModel, InfeasibleStrike, Pose2D, SlidingObject, cone_limit, error_bounds,
+                        execute_strikes, monte_carlo, paper_bisection, plan_goal)
 
 SIZE = (8.0, 6.0)   # inches; at DPI this is the stated pixel size
 DPI = 100
@@ -150,8 +150,7 @@ def trajectory(out_dir, obj, striker, start, goal, model, tol_p, tol_a, max_stri
     gp = plan_goal(obj, striker, start, goal, model, tol_p, tol_a, max_strikes)
     fig, ax = plt.subplots(figsize=SIZE, constrained_layout=True)
     pose = start
-    for i, p in enumerate(gp.strikes, 1):
-        hit = impact(obj, striker, (pose.x, pose.y), p.strike.contact, p.strike.velocity)
+    for i, (p, (hit, rest)) in enumerate(zip(gp.strikes, execute_strikes(obj, striker, start, gp.strikes)), 1):
         tr = obj.trajectory(hit.speed, hit.omega, n=200)
         h = hit.heading
         x, y = pose.x + tr['x'] * math.cos(h), pose.y + tr['x'] * math.sin(h)
@@ -165,7 +164,7 @@ def trajectory(out_dir, obj, striker, start, goal, model, tol_p, tol_a, max_stri
         ax.annotate('', xy=p.strike.contact, xytext=(p.strike.contact[0] - 0.1 * p.strike.velocity[0],
                                                       p.strike.contact[1] - 0.1 * p.strike.velocity[1]),
                     arrowprops=dict(arrowstyle='->', color='tab:red'))
-        pose = rest_pose(obj, pose, h, hit.speed, hit.omega)
+        pose = rest
     ax.add_patch(plt.Circle((goal.x, goal.y), obj.radius, fill=False, color='tab:green', ls='--'))
     ax.plot([], [], 'k-', lw=0.8, label='orientation (body x axis)')
     ax.plot([], [], color='tab:red', label='striker velocity at impact (0.1 s)')

@@ -3,17 +3,13 @@ import math
 import numpy as np
 import pytest
 
-from impulse_ros.mechanics import (ErrorModel, InfeasibleStrike, Pose2D, Striker, error_bounds, impact,
-                                   monte_carlo, performability, plan_strike, plan_strikes, rest_pose, wrap_angle)
+from impulse_ros.mechanics import (ErrorModel, InfeasibleStrike, Pose2D, Striker, error_bounds, execute_strikes,
+                                   monte_carlo, performability, plan_strike, plan_strikes, wrap_angle)
 
 
 def execute(obj, striker, start, plans):
-    pose = start
-    for p in plans:
-        assert p.strike.speed <= striker.max_speed * (1 + 1e-9)
-        hit = impact(obj, striker, (pose.x, pose.y), p.strike.contact, p.strike.velocity)
-        pose = rest_pose(obj, pose, hit.heading, hit.speed, hit.omega)
-    return pose
+    assert all(p.strike.speed <= striker.max_speed * (1 + 1e-9) for p in plans)
+    return execute_strikes(obj, striker, start, plans)[-1][1]
 
 
 def test_single_strike_reaches_goal(obj, striker):

@@ -11,13 +11,13 @@ from .friction import Annulus, Disc, RadialProfile, Ring, SupportDistribution, r
 from .impact import ImpactResult, InfeasibleStrike, Strike, Striker, cone_limit, impact, strike_for
 from .planning import GoalPlan, plan_goal
 from .sliding import SlideResult, SlideTable, SlidingObject, integrate_slide
-from .strategy import Pose2D, StrikePlan, plan_strike, plan_strikes, rest_pose, wrap_angle
+from .strategy import Pose2D, StrikePlan, execute_strikes, plan_strike, plan_strikes, rest_pose, wrap_angle
 
 __all__ = [
     'Annulus', 'Disc', 'RadialProfile', 'Ring', 'SupportDistribution', 'ring_factors',
     'SlideResult', 'SlideTable', 'SlidingObject', 'integrate_slide',
     'ImpactResult', 'InfeasibleStrike', 'Strike', 'Striker', 'cone_limit', 'impact', 'strike_for',
     'ErrorBounds', 'ErrorModel', 'Performability', 'error_bounds', 'monte_carlo', 'performability', 'pose_error',
-    'Pose2D', 'StrikePlan', 'plan_strike', 'plan_strikes', 'rest_pose', 'wrap_angle',
+    'Pose2D', 'StrikePlan', 'execute_strikes', 'plan_strike', 'plan_strikes', 'rest_pose', 'wrap_angle',
     'forward_by_integration', 'paper_bisection', 'GoalPlan', 'plan_goal',
 ]

@@ -11,9 +11,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
-from .impact import InfeasibleStrike, Strike, Striker, cone_limit, strike_for
+from .impact import InfeasibleStrike, Strike, Striker, cone_limit, impact, strike_for
 
-__all__ = ['Pose2D', 'StrikePlan', 'wrap_angle', 'plan_strike', 'plan_strikes', 'rest_pose']
+__all__ = ['Pose2D', 'StrikePlan', 'wrap_angle', 'plan_strike', 'plan_strikes', 'rest_pose', 'execute_strikes']
 
 _TWO_PI = 2.0 * math.pi
 
@@ -68,6 +68,16 @@ def rest_pose(obj, start: Pose2D, heading, v0, omega0):
     """Rest pose after leaving ``start`` with speed v0 along ``heading`` and spin ω0."""
     d, th = obj.slide(v0, omega0)
     return Pose2D(start.x + d * math.cos(heading), start.y + d * math.sin(heading), start.theta + th)
+
+
+def execute_strikes(obj, striker, start: Pose2D, plans):
+    """Play ``plans`` through the forward impact and sliding models: [(impact result, rest pose)]."""
+    out, pose = [], start
+    for p in plans:
+        hit = impact(obj, striker, (pose.x, pose.y), p.strike.contact, p.strike.velocity)
+        pose = rest_pose(obj, pose, hit.heading, hit.speed, hit.omega)
+        out.append((hit, pose))
+    return out
 
 
 def _candidates(delta, max_turns):

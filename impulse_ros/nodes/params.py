@@ -25,8 +25,11 @@ def descriptor(spec):
     return d
 
 
-def declare(node, specs):
-    """Declare ``specs`` on ``node`` with validation; raises on an invalid value (declare time)."""
+def declare(node, specs, on_change=None):
+    """Declare ``specs`` on ``node`` with validation; raises on an invalid value (declare time).
+
+    ``on_change()`` runs once after the declaration and after every accepted set.
+    """
     table = {s.name: s for s in specs}
 
     def on_set(params):
@@ -44,6 +47,9 @@ def declare(node, specs):
 
     node.add_on_set_parameters_callback(on_set)
     node.declare_parameters('', [(s.name, s.default, descriptor(s)) for s in specs])
+    if on_change is not None:
+        node.add_post_set_parameters_callback(lambda _: on_change())
+        on_change()
     return table
 
 

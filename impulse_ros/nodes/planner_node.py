@@ -38,9 +38,7 @@ class PlannerNode(Node):
     def __init__(self, **kwargs):
         super().__init__('impulse_planner', **kwargs)
         self._specs = params.OBJECT + params.PLANNER
-        params.declare(self, self._specs)
-        self.add_post_set_parameters_callback(lambda _: self._configure())
-        self._configure()
+        params.declare(self, self._specs, on_change=self._configure)
         self._ids = itertools.count(1)
         self.task = None
         self.pose = None

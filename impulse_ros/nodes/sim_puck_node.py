@@ -47,9 +47,7 @@ class SimPuckNode(Node):
     def __init__(self, **kwargs):
         super().__init__('sim_puck', **kwargs)
         self._specs = params.OBJECT + params.SIM
-        params.declare(self, self._specs)
-        self.add_post_set_parameters_callback(lambda _: self._configure())
-        self._configure()
+        params.declare(self, self._specs, on_change=self._configure)
         v = params.values(self, self._specs)
         self.pose = Pose2D(v['sim.initial_x'], v['sim.initial_y'], v['sim.initial_theta'])
         self.velocity, self.omega = (0.0, 0.0), 0.0
@@ -117,13 +115,14 @@ class SimPuckNode(Node):
         except ValueError as exc:
             self.get_logger().warning(f'strike ignored: {exc}')
             return
-        rest = self.obj.with_friction(mu).slide_full(hit.speed, hit.omega)
+        surface = self.obj.with_friction(mu)
+        rest = surface.slide_full(hit.speed, hit.omega)
         if not all(math.isfinite(v) for v in (rest.distance, rest.rotation, rest.duration)):
             self.get_logger().warning(f'strike ignored: striker speed {math.hypot(*vel):.3g} m/s overflows the slide')
             return
         self.strikes += 1
         self._advance()
-        self.slide = Slide(self.obj.with_friction(mu), self.pose, hit.heading, hit.speed, hit.omega, self.sim_time)
+        self.slide = Slide(surface, self.pose, hit.heading, hit.speed, hit.omega, self.sim_time)
         self.get_logger().info(
             f'strike {self.strikes}: v0={hit.speed:.4f} m/s ω0={hit.omega:+.3f} rad/s '
             f'({"sticking" if hit.sticking else "slipping"}), slide of {self.slide.duration:.3f} s')
