@@ -1,4 +1,5 @@
 """ament_python build of impulse_ros (also installable with pip into a venv)."""
+
 from glob import glob
 
 from setuptools import find_packages, setup

@@ -1,11 +1,13 @@
-"""Benchmark: goal-to-strike-command latency across processes, and faster-than-real-time sliding.
+"""
+Benchmark: goal-to-strike-command latency across processes, and faster-than-real-time sliding.
 
 Starts ``sim_puck_node`` and ``planner_node`` as separate processes on loopback
 DDS and, from this process, publishes goals and times the arrival of the
 planner's ``striker/cmd_vel``.  Then runs the same slide at ``sim.time_scale``
-1 and 200 and compares wall time and rest pose.
+1 and 500 and compares wall time and rest pose.
     python benchmarks/bench_loop.py [--goals N]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -16,13 +18,14 @@ import time
 
 os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
 
-import rclpy  # noqa: E402
-from geometry_msgs.msg import Pose2D as Pose2DMsg, TwistStamped  # noqa: E402
-from nav_msgs.msg import Odometry  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
-
-from impulse_ros.demo import default_config, start_nodes, stop_nodes  # noqa: E402
+from geometry_msgs.msg import Pose2D as Pose2DMsg  # noqa: E402
+from geometry_msgs.msg import TwistStamped  # noqa: E402
+from impulse_ros.config import default_config  # noqa: E402
+from impulse_ros.demo import start_nodes, stop_nodes  # noqa: E402
 from impulse_ros.nodes.client import GoalClient  # noqa: E402
+from nav_msgs.msg import Odometry  # noqa: E402
+import rclpy  # noqa: E402
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 
 
 def _sec(stamp):
@@ -37,28 +40,39 @@ def _spin_until(ex, pred, timeout):
 
 
 def run(time_scale, goals, rate=200.0):
-    procs = start_nodes(default_config(), [f'sim.time_scale:={time_scale}', f'sim.publish_rate:={rate}',
-                                           f'sim.rate:={rate}'])
+    procs = start_nodes(
+        default_config(),
+        [f'sim.time_scale:={time_scale}', f'sim.publish_rate:={rate}', f'sim.rate:={rate}'],
+    )
     client = GoalClient('bench_client')
     arrivals, stamps, odoms = [], [], []
 
     def on_cmd(m):
         arrivals.append(time.perf_counter())
         stamps.append(_sec(m.header.stamp))
+
     client.create_subscription(TwistStamped, 'striker/cmd_vel', on_cmd, 10)
     # Stamped by the sim when published: slide timing free of this process's queueing.
-    client.create_subscription(Odometry, 'puck/odom', lambda m: odoms.append(
-        (_sec(m.header.stamp), m.pose.pose.position.x, m.pose.pose.position.y)), 1000)
+    client.create_subscription(
+        Odometry,
+        'puck/odom',
+        lambda m: odoms.append(
+            (_sec(m.header.stamp), m.pose.pose.position.x, m.pose.pose.position.y)
+        ),
+        1000,
+    )
     set_pose = client.create_publisher(Pose2DMsg, 'sim/set_pose', 10)
     ex = SingleThreadedExecutor()
     ex.add_node(client)
     latencies, walls, rests = [], [], []
     try:
-        assert _spin_until(ex, lambda: client.connected and set_pose.get_subscription_count() > 0, 30)
+        assert _spin_until(
+            ex, lambda: client.connected and set_pose.get_subscription_count() > 0, 30
+        )
         for i, goal in enumerate(goals):
             set_pose.publish(Pose2DMsg(x=0.0, y=0.0, theta=0.0))
             _spin_until(ex, lambda: client.pose is not None and abs(client.pose.x) < 1e-12, 5)
-            time.sleep(0.1)     # let the planner see the puck at rest
+            time.sleep(0.1)  # let the planner see the puck at rest
             _spin_until(ex, lambda: False, 0.05)
             n0 = len(arrivals)
             t0 = time.perf_counter()
@@ -66,10 +80,10 @@ def run(time_scale, goals, rate=200.0):
             _spin_until(ex, lambda: len(arrivals) > n0, 10)
             latencies.append(arrivals[n0] - t0)
             _spin_until(ex, lambda: client.outcome() is not None, 60)
-            _spin_until(ex, lambda: False, 0.2)   # drain the pose queue
+            _spin_until(ex, lambda: False, 0.2)  # drain the pose queue
             rest = (client.pose.x, client.pose.y, client.pose.theta)
             rest_xy = odoms[-1][1:]
-            # Slide wall time: from the command's stamp to the first odometry stamped at the rest pose.
+            # Slide wall time: from the command's stamp to the first odometry stamped at rest.
             t_rest = min(t for t, x, y in odoms if t > stamps[n0] and (x, y) == rest_xy)
             walls.append(t_rest - stamps[n0])
             rests.append(rest)
@@ -84,24 +98,33 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--goals', type=int, default=20)
     args = ap.parse_args(argv)
-    goals = [(0.3 + 0.02 * (i % 10), 0.1 * math.sin(i), 0.5 * math.cos(i)) for i in range(args.goals)]
+    goals = [
+        (0.3 + 0.02 * (i % 10), 0.1 * math.sin(i), 0.5 * math.cos(i)) for i in range(args.goals)
+    ]
     rclpy.init()
     try:
         lat, _, _ = run(1.0, goals)
-        print(f'goal → strike command latency across processes: median {statistics.median(lat) * 1e3:.2f} ms, '
-              f'max {max(lat) * 1e3:.2f} ms over {len(lat)} goals (target median ≤ 5 ms)')
+        print(
+            'goal → strike command latency across processes: median '
+            f'{statistics.median(lat) * 1e3:.2f} ms, '
+            f'max {max(lat) * 1e3:.2f} ms over {len(lat)} goals (target median ≤ 5 ms)'
+        )
         some = goals[:8]
         _, wall_rt, rest_rt = run(1.0, some, rate=1000.0)
         _, wall_fast, rest_fast = run(500.0, some, rate=1000.0)
         ratios = [w1 / w2 for w1, w2 in zip(wall_rt, wall_fast)]
         dp = max(math.hypot(r1[0] - r2[0], r1[1] - r2[1]) for r1, r2 in zip(rest_rt, rest_fast))
         da = max(abs(r1[2] - r2[2]) for r1, r2 in zip(rest_rt, rest_fast))
-        print(f'slide wall time over {len(some)} slides: time_scale 1 median '
-              f'{statistics.median(wall_rt) * 1e3:.1f} ms, time_scale 500 median '
-              f'{statistics.median(wall_fast) * 1e3:.2f} ms; ratio median '
-              f'{statistics.median(ratios):.0f}x (min {min(ratios):.0f}x), target ≥ 100x; '
-              f'rest poses differ by at most {dp:.1e} m, {da:.1e} rad')
-        print('(at 500x the slide itself takes ~1 ms; the rest is the sim tick and executor latency)')
+        print(
+            f'slide wall time over {len(some)} slides: time_scale 1 median '
+            f'{statistics.median(wall_rt) * 1e3:.1f} ms, time_scale 500 median '
+            f'{statistics.median(wall_fast) * 1e3:.2f} ms; ratio median '
+            f'{statistics.median(ratios):.0f}x (min {min(ratios):.0f}x), target ≥ 100x; '
+            f'rest poses differ by at most {dp:.1e} m, {da:.1e} rad'
+        )
+        print(
+            '(at 500x the slide itself takes ~1 ms; the rest is the sim tick and executor latency)'
+        )
     finally:
         rclpy.shutdown()
     return 0

@@ -1,4 +1,5 @@
 """Shared bits of the command-line tools."""
+
 from __future__ import annotations
 
 import argparse

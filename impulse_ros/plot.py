@@ -1,4 +1,5 @@
-"""Figures of what the planner sees: ``impulse-plot [--out DIR]`` (needs the ``plot`` extra, matplotlib).
+"""
+Figures of what the planner sees: ``impulse-plot [--out DIR]`` (the ``plot`` extra).
 
 Reproduces the paper's Fig. 2 (rest distance and angle over the (v0, ω0)
 plane for its disc: R = 0.05 m, M = 0.1 kg, μ = 0.25), Fig. 3 (level curves
@@ -8,6 +9,7 @@ reachable region), plus a strike trajectory and a Monte Carlo scatter of rest
 poses under the error model, with the computed bounds drawn over it.  The
 last three use the object, striker and error model of the parameter file.
 """
+
 from __future__ import annotations
 
 import math
@@ -18,10 +20,23 @@ import numpy as np
 
 from . import config
 from .cli import OneLineParser
-from .mechanics import (ErrorModel, InfeasibleStrike, Pose2D, SlidingObject, cone_limit, error_bounds,
-                        execute_strikes, monte_carlo, paper_bisection, plan_goal)
+from .mechanics import (
+    cone_limit,
+    error_bounds,
+    ErrorModel,
+    execute_strikes,
+    InfeasibleStrike,
+    monte_carlo,
+    paper_bisection,
+    plan_goal,
+    plan_strike,
+    Pose2D,
+    slide_path,
+    SlidingObject,
+)
+from .mechanics.impact import striker_components
 
-SIZE = (8.0, 6.0)   # inches; at DPI this is the stated pixel size
+SIZE = (8.0, 6.0)  # inches; at DPI this is the stated pixel size
 DPI = 100
 PIXELS = (int(SIZE[0] * DPI), int(SIZE[1] * DPI))
 
@@ -32,8 +47,10 @@ def paper_disc():
 
 def _plt():
     import matplotlib
+
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
+
     return plt
 
 
@@ -47,17 +64,17 @@ def _save(fig, out_dir, name):
 def _grid(obj, v_max, w_max, n=201):
     v = np.linspace(0.0, v_max, n)
     w = np.linspace(0.0, w_max, n)
-    V, W = np.meshgrid(v, w)
-    X, T = obj.slide_array(V, W)
-    return V, W, X, T
+    v_grid, w_grid = np.meshgrid(v, w)
+    dist, rot = obj.slide_array(v_grid, w_grid)
+    return v_grid, w_grid, dist, rot
 
 
 def fig2(out_dir, obj, v_max=2.0, w_max=60.0):
     plt = _plt()
-    V, W, X, T = _grid(obj, v_max, w_max)
+    v_grid, w_grid, dist, rot = _grid(obj, v_max, w_max)
     fig, axes = plt.subplots(1, 2, figsize=SIZE, constrained_layout=True)
-    for ax, Z, label in ((axes[0], X, 'x_f [m]'), (axes[1], T, 'θ_f [rad]')):
-        cs = ax.contourf(V, W, Z, levels=24, cmap='viridis')
+    for ax, field, label in ((axes[0], dist, 'x_f [m]'), (axes[1], rot, 'θ_f [rad]')):
+        cs = ax.contourf(v_grid, w_grid, field, levels=24, cmap='viridis')
         fig.colorbar(cs, ax=ax, label=label)
         ax.set_xlabel('v0 [m/s]')
         ax.set_ylabel('ω0 [rad/s]')
@@ -68,15 +85,20 @@ def fig2(out_dir, obj, v_max=2.0, w_max=60.0):
 
 
 def _level_axes(ax, obj, d, alpha, margin=1.15):
-    v_d = math.sqrt(2.0 * obj.friction * obj.gravity * d)               # eq. 27
-    w_a = math.sqrt(alpha / obj.pure_spin_constant)                     # eq. 28
-    V, W, X, T = _grid(obj, margin * v_d, margin * w_a)
-    ax.contour(V, W, X, levels=[d], colors='tab:blue')
-    ax.contour(V, W, T, levels=[alpha], colors='tab:orange')
+    v_d = obj.solve_inverse(d, 0.0)[0]  # pure slide, eq. 27
+    w_a = obj.solve_inverse(0.0, alpha)[1]  # pure spin, eq. 28
+    v_grid, w_grid, dist, rot = _grid(obj, margin * v_d, margin * w_a)
+    ax.contour(v_grid, w_grid, dist, levels=[d], colors='tab:blue')
+    ax.contour(v_grid, w_grid, rot, levels=[alpha], colors='tab:orange')
     ax.axvline(v_d, color='tab:blue', ls=':', lw=1)
     ax.axhline(w_a, color='tab:orange', ls=':', lw=1)
     ax.plot([], [], color='tab:blue', label=f'x_f = {d} m  (bound v0 = {v_d:.3f} m/s, eq. 27)')
-    ax.plot([], [], color='tab:orange', label=f'θ_f = {alpha} rad  (bound ω0 = {w_a:.2f} rad/s, eq. 28)')
+    ax.plot(
+        [],
+        [],
+        color='tab:orange',
+        label=f'θ_f = {alpha} rad  (bound ω0 = {w_a:.2f} rad/s, eq. 28)',
+    )
     ax.set_xlabel('v0 [m/s]')
     ax.set_ylabel('ω0 [rad/s]')
     return v_d, w_a
@@ -100,8 +122,15 @@ def fig4(out_dir, obj, d, alpha, tol):
     fig, ax = plt.subplots(figsize=SIZE, constrained_layout=True)
     _level_axes(ax, obj, d, alpha)
     tr = np.array(trace)
-    ax.scatter(tr[:, 0], tr[:, 1], c=np.arange(len(tr)), cmap='Greys', s=12, zorder=3,
-               label=f'bisection probes ({probes} forward integrations, rtol {tol:g})')
+    ax.scatter(
+        tr[:, 0],
+        tr[:, 1],
+        c=np.arange(len(tr)),
+        cmap='Greys',
+        s=12,
+        zorder=3,
+        label=f'bisection probes ({probes} forward integrations, rtol {tol:g})',
+    )
     ax.plot(vb, wb, 'rx', ms=12, mew=2, label=f'bisection: ({vb:.4f}, {wb:.3f})')
     v0, w0 = obj.solve_inverse(d, alpha)
     ax.plot(v0, w0, 'k*', ms=14, label=f'our solver (one table root find): ({v0:.4f}, {w0:.3f})')
@@ -112,28 +141,40 @@ def fig4(out_dir, obj, d, alpha, tol):
 
 def fig6(out_dir, obj, striker):
     plt = _plt()
-    c = cone_limit(obj, striker) / obj.radius          # |ω0| ≤ c v0
+    c = cone_limit(obj, striker) / obj.radius  # |ω0| ≤ c v0
     m, inertia, r = obj.mass, obj.inertia, obj.radius
     # Largest v0 the striker reaches on the cone's axis, to scale the axes.
     v_top = striker.max_speed * (1.0 + striker.restitution) * 1.1
     w_top = 1.2 * c * v_top
-    W, V = np.meshgrid(np.linspace(-w_top, w_top, 401), np.linspace(0.0, v_top, 301))
-    pt = inertia * W / r
-    pn2 = (m * V) ** 2 - pt ** 2
-    with np.errstate(invalid='ignore'):
-        speed = np.hypot(np.sqrt(np.maximum(pn2, 0.0)) / (m * (1.0 + striker.restitution)),
-                         pt * (1.0 / m + r * r / inertia))
-    inside = (np.abs(W) <= c * V)
-    speed = np.where(inside, speed, np.nan)     # outside the cone no strike exists
+    w_grid, v_grid = np.meshgrid(np.linspace(-w_top, w_top, 401), np.linspace(0.0, v_top, 301))
+    vn, vt, _, _ = striker_components(obj, striker, v_grid, w_grid)
+    speed = np.hypot(vn, vt)  # NaN outside the cone: no strike exists there
+    inside = np.isfinite(speed)
     reach = inside & (speed <= striker.max_speed)
     fig, ax = plt.subplots(figsize=SIZE, constrained_layout=True)
-    ax.contourf(W, V, reach.astype(float), levels=[0.5, 1.5], colors=['tab:green'], alpha=0.35)
-    ax.contourf(W, V, (inside & ~reach).astype(float), levels=[0.5, 1.5], colors=['tab:gray'], alpha=0.25)
+    ax.contourf(
+        w_grid, v_grid, reach.astype(float), levels=[0.5, 1.5], colors=['tab:green'], alpha=0.35
+    )
+    ax.contourf(
+        w_grid,
+        v_grid,
+        (inside & ~reach).astype(float),
+        levels=[0.5, 1.5],
+        colors=['tab:gray'],
+        alpha=0.25,
+    )
     ww = np.array([0.0, w_top])
-    ax.plot(ww, ww / c, 'k-', lw=1.5,
-            label=f'cone edge v0 = |ω0| I/(rM)·√(1+1/μ_s²)  (eq. 38, μ_s={striker.friction})')
+    ax.plot(
+        ww,
+        ww / c,
+        'k-',
+        lw=1.5,
+        label=f'cone edge v0 = |ω0| I/(rM)·√(1+1/μ_s²)  (eq. 38, μ_s={striker.friction})',
+    )
     ax.plot(-ww, ww / c, 'k-', lw=1.5)
-    ax.contour(W, V, speed, levels=[striker.max_speed], colors='tab:red', linestyles='--')
+    ax.contour(
+        w_grid, v_grid, speed, levels=[striker.max_speed], colors='tab:red', linestyles='--'
+    )
     ax.plot([], [], 'r--', label=f'striker speed = max_speed {striker.max_speed} m/s')
     ax.fill_between([], [], color='tab:green', alpha=0.35, label='reachable by one strike')
     ax.set_xlim(-w_top, w_top)
@@ -141,29 +182,58 @@ def fig6(out_dir, obj, striker):
     ax.set_xlabel('ω0 [rad/s]')
     ax.set_ylabel('v0 [m/s]')
     ax.legend(loc='lower right', fontsize=8)
-    ax.set_title(f'Fig. 6: impact constraint, M={m} kg, R={r} m, I={inertia:.3g} kg m², e={striker.restitution}')
+    ax.set_title(
+        f'Fig. 6: impact constraint, M={m} kg, R={r} m, I={inertia:.3g} kg m², '
+        f'e={striker.restitution}'
+    )
     return _save(fig, out_dir, 'fig6_impact_cone.png')
 
 
 def trajectory(out_dir, obj, striker, start, goal, model, tol_p, tol_a, max_strikes):
     plt = _plt()
-    gp = plan_goal(obj, striker, start, goal, model, tol_p, tol_a, max_strikes)
+    goal_plan = plan_goal(
+        obj,
+        striker,
+        start,
+        goal,
+        model,
+        position_tolerance=tol_p,
+        angle_tolerance=tol_a,
+        max_strikes=max_strikes,
+    )
+    strikes = goal_plan.strikes
     fig, ax = plt.subplots(figsize=SIZE, constrained_layout=True)
     pose = start
-    for i, (p, (hit, rest)) in enumerate(zip(gp.strikes, execute_strikes(obj, striker, start, gp.strikes)), 1):
-        tr = obj.trajectory(hit.speed, hit.omega, n=200)
-        h = hit.heading
-        x, y = pose.x + tr['x'] * math.cos(h), pose.y + tr['x'] * math.sin(h)
-        ax.plot(x, y, '-', lw=1.5, label=f'strike {i}: v0={hit.speed:.3f} m/s, ω0={hit.omega:+.2f} rad/s')
-        marks = np.searchsorted(tr['t'], np.linspace(0.0, tr['t'][-1], 14)).clip(0, len(x) - 1)
-        for k in marks:   # orientation marks (body x axis), evenly spaced in time
-            th = pose.theta + tr['theta'][k]
-            ax.plot([x[k], x[k] + obj.radius * math.cos(th)], [y[k], y[k] + obj.radius * math.sin(th)],
-                    'k-', lw=0.8)
+    for i, (p, (hit, rest)) in enumerate(
+        zip(strikes, execute_strikes(obj, striker, start, strikes)), 1
+    ):
+        path = obj.trajectory(hit.speed, hit.omega, n=200)
+        x, y, theta = slide_path(pose, hit.heading, path.x, path.theta)
+        ax.plot(
+            x,
+            y,
+            '-',
+            lw=1.5,
+            label=f'strike {i}: v0={hit.speed:.3f} m/s, ω0={hit.omega:+.2f} rad/s',
+        )
+        marks = np.searchsorted(path.t, np.linspace(0.0, path.t[-1], 14)).clip(0, len(x) - 1)
+        for k in marks:  # orientation marks (body x axis), evenly spaced in time
+            ax.plot(
+                [x[k], x[k] + obj.radius * math.cos(theta[k])],
+                [y[k], y[k] + obj.radius * math.sin(theta[k])],
+                'k-',
+                lw=0.8,
+            )
         ax.add_patch(plt.Circle((pose.x, pose.y), obj.radius, fill=False, color='0.5'))
-        ax.annotate('', xy=p.strike.contact, xytext=(p.strike.contact[0] - 0.1 * p.strike.velocity[0],
-                                                      p.strike.contact[1] - 0.1 * p.strike.velocity[1]),
-                    arrowprops=dict(arrowstyle='->', color='tab:red'))
+        ax.annotate(
+            '',
+            xy=p.strike.contact,
+            xytext=(
+                p.strike.contact[0] - 0.1 * p.strike.velocity[0],
+                p.strike.contact[1] - 0.1 * p.strike.velocity[1],
+            ),
+            arrowprops={'arrowstyle': '->', 'color': 'tab:red'},
+        )
         pose = rest
     ax.add_patch(plt.Circle((goal.x, goal.y), obj.radius, fill=False, color='tab:green', ls='--'))
     ax.plot([], [], 'k-', lw=0.8, label='orientation (body x axis)')
@@ -172,25 +242,43 @@ def trajectory(out_dir, obj, striker, start, goal, model, tol_p, tol_a, max_stri
     ax.set_xlabel('x [m]')
     ax.set_ylabel('y [m]')
     ax.legend(loc='best', fontsize=8)
-    ax.set_title(f'Strike trajectory to ({goal.x}, {goal.y}, {goal.theta}) in {len(gp.strikes)} strike(s)')
+    ax.set_title(
+        f'Strike trajectory to ({goal.x}, {goal.y}, {goal.theta}) in {len(strikes)} strike(s)'
+    )
     return _save(fig, out_dir, 'trajectory.png')
 
 
 def monte_carlo_plot(out_dir, obj, striker, start, goal, model, samples=600):
     plt = _plt()
-    from .mechanics import plan_strike
     try:
         plan = plan_strike(obj, striker, start, goal)
     except InfeasibleStrike:
-        plan = plan_goal(obj, striker, start, goal, model, 1.0, 1.0, 8).strikes[0]
+        plan = plan_goal(
+            obj,
+            striker,
+            start,
+            goal,
+            model,
+            position_tolerance=1.0,
+            angle_tolerance=1.0,
+            max_strikes=8,
+        ).strikes[0]
     bounds = error_bounds(obj, striker, plan, model)
     mc = monte_carlo(obj, striker, plan, model, n=samples, seed=1)
-    fig, (ax, ax2) = plt.subplots(1, 2, figsize=SIZE, constrained_layout=True,
-                                  gridspec_kw={'width_ratios': [3, 2]})
+    fig, (ax, ax2) = plt.subplots(
+        1, 2, figsize=SIZE, constrained_layout=True, gridspec_kw={'width_ratios': [3, 2]}
+    )
     ax.scatter(mc[:, 0], mc[:, 1], s=4, alpha=0.5, label=f'{samples} sampled rest positions')
     ax.plot(plan.goal.x, plan.goal.y, 'k+', ms=12, label='predicted rest')
-    ax.add_patch(plt.Circle((plan.goal.x, plan.goal.y), bounds.position, fill=False, color='tab:red',
-                            label=f'position bound {bounds.position * 1000:.1f} mm'))
+    ax.add_patch(
+        plt.Circle(
+            (plan.goal.x, plan.goal.y),
+            bounds.position,
+            fill=False,
+            color='tab:red',
+            label=f'position bound {bounds.position * 1000:.1f} mm',
+        )
+    )
     ax.set_aspect('equal', adjustable='datalim')
     ax.set_xlabel('x [m]')
     ax.set_ylabel('y [m]')
@@ -202,53 +290,102 @@ def monte_carlo_plot(out_dir, obj, striker, start, goal, model, samples=600):
     ax2.set_xlabel('θ_f [rad]')
     ax2.set_ylabel('samples')
     ax2.set_title(f'rotation, bound ±{bounds.angle:.3f} rad')
-    fig.suptitle(f'Monte Carlo: μ ±{model.friction_spread:.0%}, speed ±{model.speed_error:.0%}, '
-                 f'direction ±{model.direction_error:.3g} rad')
+    fig.suptitle(
+        f'Monte Carlo: μ ±{model.friction_spread:.0%}, speed ±{model.speed_error:.0%}, '
+        f'direction ±{model.direction_error:.3g} rad'
+    )
     return _save(fig, out_dir, 'monte_carlo.png')
 
 
-def main(argv=None):
-    from .demo import default_config
+def _parser():
     ap = OneLineParser(prog='impulse-plot', description=__doc__.splitlines()[0])
     ap.add_argument('--out', default='.', help='directory for the PNG files')
     ap.add_argument('--params-file', default=None, help='parameter YAML (default: shipped)')
-    ap.add_argument('--goal', nargs=3, type=float, default=(0.5, 0.2, 1.0), metavar=('X', 'Y', 'THETA'),
-                    help='goal of the trajectory and Monte Carlo figures [m m rad]')
-    ap.add_argument('--level-goal', nargs=2, type=float, default=(0.3, 3.0), metavar=('D', 'ALPHA'),
-                    help='goal (distance [m], rotation [rad]) of Figs. 3–4 for the paper disc')
-    ap.add_argument('--bisection-tol', type=float, default=1e-3, help='relative tolerance of the Fig. 4 bisection')
-    ap.add_argument('--errors', nargs=3, type=float, default=None, metavar=('MU', 'SPEED', 'DIR'),
-                    help='error model of the Monte Carlo figure (default: planner.error.* of the file, '
-                         'or 5%% / 2%% / 0.01 rad when those are all zero)')
-    args = ap.parse_args(argv)
+    ap.add_argument(
+        '--goal',
+        nargs=3,
+        type=float,
+        default=(0.5, 0.2, 1.0),
+        metavar=('X', 'Y', 'THETA'),
+        help='goal of the trajectory and Monte Carlo figures [m m rad]',
+    )
+    ap.add_argument(
+        '--level-goal',
+        nargs=2,
+        type=float,
+        default=(0.3, 3.0),
+        metavar=('D', 'ALPHA'),
+        help='goal (distance [m], rotation [rad]) of Figs. 3–4 for the paper disc',
+    )
+    ap.add_argument(
+        '--bisection-tol',
+        type=float,
+        default=1e-3,
+        help='relative tolerance of the Fig. 4 bisection',
+    )
+    ap.add_argument(
+        '--errors',
+        nargs=3,
+        type=float,
+        default=None,
+        metavar=('MU', 'SPEED', 'DIR'),
+        help='error model of the Monte Carlo figure (default: planner.error.* of the '
+        'file, or 5%% / 2%% / 0.01 rad when those are all zero)',
+    )
+    return ap
+
+
+def draw_all(args):
+    """Write every figure for parsed ``args`` and return the paths; ValueError on bad input."""
+    values = config.load_yaml(args.params_file or config.default_config())
+    obj, striker = config.make_object(values), config.make_striker(values)
+    planner_model = config.make_error_model(values, 'planner.error.')
+    if args.errors:
+        model = ErrorModel(*args.errors)
+    elif planner_model.is_exact:
+        model = ErrorModel(0.05, 0.02, 0.01)
+    else:
+        model = planner_model
+    start = Pose2D(values['sim.initial_x'], values['sim.initial_y'], values['sim.initial_theta'])
+    goal = Pose2D(*args.goal)
+    d, alpha = args.level_goal
+    if not (d > 0 and alpha > 0 and 0 < args.bisection_tol < 1):
+        raise ValueError('--level-goal needs D > 0 and ALPHA > 0; --bisection-tol in (0, 1)')
+    os.makedirs(args.out, exist_ok=True)
+    disc = paper_disc()
+    return [
+        fig2(args.out, disc),
+        fig3(args.out, disc, d, alpha),
+        fig4(args.out, disc, d, alpha, args.bisection_tol),
+        fig6(args.out, obj, striker),
+        trajectory(
+            args.out,
+            obj,
+            striker,
+            start,
+            goal,
+            planner_model,
+            values['goal.position_tolerance'],
+            values['goal.angle_tolerance'],
+            values['planner.max_strikes'],
+        ),
+        monte_carlo_plot(args.out, obj, striker, start, goal, model),
+    ]
+
+
+def main(argv=None):
+    args = _parser().parse_args(argv)
     try:
         _plt()
     except ImportError:
-        print("impulse-plot: error: matplotlib is missing; install the 'plot' extra (pip install matplotlib)",
-              file=sys.stderr)
+        print(
+            "impulse-plot: error: matplotlib is missing; install the 'plot' extra "
+            '(pip install matplotlib)',
+            file=sys.stderr,
+        )
         return 2
     try:
-        values = config.load_yaml(args.params_file or default_config())
-        obj, striker = config.make_object(values), config.make_striker(values)
-        model = config.make_error_model(values, 'planner.error.')
-        if args.errors:
-            model = ErrorModel(*args.errors)
-        elif model.is_exact:
-            model = ErrorModel(0.05, 0.02, 0.01)
-        start = Pose2D(values['sim.initial_x'], values['sim.initial_y'], values['sim.initial_theta'])
-        goal = Pose2D(*args.goal)
-        d, alpha = args.level_goal
-        if not (d > 0 and alpha > 0 and 0 < args.bisection_tol < 1):
-            raise ValueError('--level-goal needs D > 0 and ALPHA > 0; --bisection-tol in (0, 1)')
-        os.makedirs(args.out, exist_ok=True)
-        disc = paper_disc()
-        paths = [fig2(args.out, disc), fig3(args.out, disc, d, alpha), fig4(args.out, disc, d, alpha,
-                                                                               args.bisection_tol),
-                 fig6(args.out, obj, striker),
-                 trajectory(args.out, obj, striker, start, goal, config.make_error_model(values, 'planner.error.'),
-                            values['goal.position_tolerance'], values['goal.angle_tolerance'],
-                            values['planner.max_strikes']),
-                 monte_carlo_plot(args.out, obj, striker, start, goal, model)]
+        paths = draw_all(args)
     except (ValueError, InfeasibleStrike) as exc:
         print(f'impulse-plot: error: {exc}', file=sys.stderr)
         return 2

@@ -1,4 +1,5 @@
 """Independent brute-force references: 2-D quadrature and point-mass sliding."""
+
 import numpy as np
 
 
@@ -12,10 +13,10 @@ def support_points(obj, n_ring=720, n_radial=60):
     lo, hi = obj.support.nodes[0] * obj.radius, obj.support.nodes[-1] * obj.radius
     edges = np.linspace(lo, hi, n_radial + 1)
     rc = 0.5 * (edges[1:] + edges[:-1])
-    area = np.diff(edges ** 2)
-    R, P = np.meshgrid(rc, phi, indexing='ij')
-    W = np.repeat(area[:, None], n_ring, axis=1)
-    return R.ravel(), P.ravel(), (W / W.sum()).ravel()
+    area = np.diff(edges**2)
+    rr, pp = np.meshgrid(rc, phi, indexing='ij')
+    ww = np.repeat(area[:, None], n_ring, axis=1)
+    return rr.ravel(), pp.ravel(), (ww / ww.sum()).ravel()
 
 
 def friction_by_points(obj, v, omega, pts):
@@ -32,7 +33,8 @@ def friction_by_points(obj, v, omega, pts):
 
 
 def slide_by_points(obj, v0, omega0, pts, steps=3000):
-    """Full planar state (x, y, θ, vx, vy, ω) integrated with point-mass friction.
+    """
+    Full planar state (x, y, θ, vx, vy, ω) integrated with point-mass friction.
 
     Fixed-step RK4 (robust where a contact point's slip velocity passes through
     zero), stopped when the speed has fallen to 1 % of its initial value; the

@@ -1,4 +1,5 @@
 """Shared fixtures.  DDS isolation: every test process gets a ROS domain of its own."""
+
 import fcntl
 import os
 
@@ -23,15 +24,14 @@ _DOMAIN, _DOMAIN_LOCK = _claim_domain()
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ['ROS_DOMAIN_ID'] = str(_DOMAIN)
 
+from impulse_ros.mechanics import SlidingObject, Striker  # noqa: E402
 import pytest  # noqa: E402
 
-from impulse_ros.mechanics import SlidingObject, Striker  # noqa: E402
-
 SHAPES = {
-    'disc': dict(mass=0.1, radius=0.05, support='disc'),
-    'ring': dict(mass=0.1, radius=0.05, support='ring', inertia=0.1 * 0.05 ** 2),
-    'puck': dict(mass=0.17, radius=0.038, support='ring'),
-    'annulus': dict(mass=0.2, radius=0.04, support='annulus', support_inner_radius=0.025),
+    'disc': {'mass': 0.1, 'radius': 0.05, 'support': 'disc'},
+    'ring': {'mass': 0.1, 'radius': 0.05, 'support': 'ring', 'inertia': 0.1 * 0.05**2},
+    'puck': {'mass': 0.17, 'radius': 0.038, 'support': 'ring'},
+    'annulus': {'mass': 0.2, 'radius': 0.04, 'support': 'annulus', 'support_inner_radius': 0.025},
 }
 
 

@@ -1,14 +1,14 @@
 """Both nodes plus a goal client on one SingleThreadedExecutor (launch-free)."""
+
 import math
 import time
 
 from geometry_msgs.msg import TwistStamped
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.parameter import Parameter
-
 from impulse_ros.nodes.client import GoalClient
 from impulse_ros.nodes.planner_node import PlannerNode
 from impulse_ros.nodes.sim_puck_node import SimPuckNode
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
 
 FAST = {'sim.time_scale': 25.0, 'sim.rate': 200.0, 'sim.publish_rate': 100.0}
 
@@ -54,12 +54,15 @@ class Loop:
 
     def goal(self, x, y, theta, timeout=30.0):
         self.client.send(x, y, theta)
-        assert self.spin_until(lambda: self.client.outcome() is not None, timeout), \
+        assert self.spin_until(lambda: self.client.outcome() is not None, timeout), (
             f'no outcome for goal {(x, y, theta)}: {self.client.history()[-1:]}'
+        )
         return self.client.outcome()
 
     def max_command_speed(self):
-        return max((math.hypot(c.twist.linear.x, c.twist.linear.y) for c in self.commands), default=0.0)
+        return max(
+            (math.hypot(c.twist.linear.x, c.twist.linear.y) for c in self.commands), default=0.0
+        )
 
     def close(self):
         self.executor.shutdown()

@@ -1,11 +1,11 @@
-"""Both running nodes hold to msg_schemas/topics.yaml: their actual publishers and subscriptions."""
+"""Both running nodes hold to msg_schemas/topics.yaml: their real publishers and subscriptions."""
+
 import os
 
 import pytest
 import rclpy
-import yaml
-
 from ros_harness import Loop
+import yaml
 
 SCHEMA = os.path.join(os.path.dirname(__file__), '..', 'msg_schemas', 'topics.yaml')
 INFRA = {'/rosout', '/parameter_events'}
@@ -32,19 +32,42 @@ def test_nodes_match_contract(contract):
         loop.wait_connected()
         probe = loop.client
         for node in ('sim_puck', 'impulse_planner'):
-            want_pub = {('/' + n, t['type']) for n, t in contract['topics'].items() if node in t['publishers']}
-            want_sub = {('/' + n, t['type']) for n, t in contract['topics'].items() if node in t['subscribers']}
+            want_pub = {
+                ('/' + n, t['type'])
+                for n, t in contract['topics'].items()
+                if node in t['publishers']
+            }
+            want_sub = {
+                ('/' + n, t['type'])
+                for n, t in contract['topics'].items()
+                if node in t['subscribers']
+            }
 
             def graph():
-                pubs = {(n, ty) for n, types in probe.get_publisher_names_and_types_by_node(node, '/')
-                        for ty in types if n not in INFRA}
-                subs = {(n, ty) for n, types in probe.get_subscriber_names_and_types_by_node(node, '/')
-                        for ty in types if n not in INFRA}
+                pubs = {
+                    (n, ty)
+                    for n, types in probe.get_publisher_names_and_types_by_node(node, '/')
+                    for ty in types
+                    if n not in INFRA
+                }
+                subs = {
+                    (n, ty)
+                    for n, types in probe.get_subscriber_names_and_types_by_node(node, '/')
+                    for ty in types
+                    if n not in INFRA
+                }
                 return pubs, subs
-            assert loop.spin_until(lambda: graph() == (want_pub, want_sub), 5.0), (node, graph(), want_pub, want_sub)
+
+            assert loop.spin_until(lambda: graph() == (want_pub, want_sub), 5.0), (
+                node,
+                graph(),
+                want_pub,
+                want_sub,
+            )
         # QoS of the data topics as declared.
-        for info in probe.get_publishers_info_by_topic('/puck/pose') + probe.get_subscriptions_info_by_topic(
-                '/goal_pose'):
+        for info in probe.get_publishers_info_by_topic(
+            '/puck/pose'
+        ) + probe.get_subscriptions_info_by_topic('/goal_pose'):
             qos = info.qos_profile
             assert qos.reliability.name.lower() == contract['qos_default']['reliability']
             assert qos.durability.name.lower() == contract['qos_default']['durability']

@@ -1,12 +1,10 @@
 import math
 
+from brute_force import friction_by_points, support_points
+from impulse_ros.mechanics import Annulus, Disc, RadialProfile, Ring, ring_factors
 import numpy as np
 import pytest
 from scipy import integrate
-
-from impulse_ros.mechanics import Annulus, Disc, RadialProfile, Ring, ring_factors
-
-from brute_force import friction_by_points, support_points
 
 
 def ring_direct(e, n=400000):
@@ -26,6 +24,7 @@ def test_ring_factors_match_direct_average(e):
 
 def test_ring_factors_notes_closed_form_away_from_singularity():
     from scipy.special import ellipe, ellipk
+
     for e in (0.3, 0.8, 1.6):
         m = 4 * e / (1 + e) ** 2
         f = ((1 - e) * ellipk(m) + (1 + e) * ellipe(m)) / math.pi
@@ -54,11 +53,15 @@ def test_ring_limits_exact():
     assert ring_factors(e, 1.0)[0] == pytest.approx(e / 2, rel=1e-12)
 
 
-@pytest.mark.parametrize('support', [Disc(), Annulus(0.4), Ring(1.0), RadialProfile([0, 0.5, 1.0], [2.0, 1.0, 0.2])],
-                         ids=['disc', 'annulus', 'ring', 'profile'])
+@pytest.mark.parametrize(
+    'support',
+    [Disc(), Annulus(0.4), Ring(1.0), RadialProfile([0, 0.5, 1.0], [2.0, 1.0, 0.2])],
+    ids=['disc', 'annulus', 'ring', 'profile'],
+)
 def test_support_against_brute_force_quadrature(support):
     class Obj:
         radius = 1.0
+
     Obj.support = support
     pts = support_points(Obj, n_ring=2000, n_radial=400)
     if isinstance(support, RadialProfile):
@@ -67,9 +70,9 @@ def test_support_against_brute_force_quadrature(support):
         rc = 0.5 * (edges[1:] + edges[:-1])
         p = np.interp(rc, [0, 0.5, 1.0], [2.0, 1.0, 0.2])
         phi = (np.arange(1000) + 0.5) * 2 * np.pi / 1000
-        R, P = np.meshgrid(rc, phi, indexing='ij')
-        W = (p * rc * np.diff(edges))[:, None] * np.ones_like(P)
-        pts = (R.ravel(), P.ravel(), (W / W.sum()).ravel())
+        rr, pp = np.meshgrid(rc, phi, indexing='ij')
+        ww = (p * rc * np.diff(edges))[:, None] * np.ones_like(pp)
+        pts = (rr.ravel(), pp.ravel(), (ww / ww.sum()).ravel())
     for beta in (0.05, 0.5, math.pi / 4, 1.0, 1.5):
         phi_q, tau_q = support.force_torque(beta)
         fx, fy, tz = friction_by_points(Obj, math.cos(beta), math.sin(beta), pts)
@@ -83,15 +86,25 @@ def test_disc_quadrature_matches_adaptive_quad():
     for beta in (0.2, math.pi / 4, 1.1):
         c, s = math.cos(beta), math.sin(beta)
         pts = [c / s] if c / s < 1 else None
-        fq = integrate.quad(lambda r: 2 * r * ring_factors(c, r * s)[0], 0, 1, points=pts, epsabs=1e-14, limit=200)[0]
-        tq = integrate.quad(lambda r: 2 * r * r * ring_factors(c, r * s)[1], 0, 1, points=pts, epsabs=1e-14,
-                            limit=200)[0]
+        fq = integrate.quad(
+            lambda r: 2 * r * ring_factors(c, r * s)[0], 0, 1, points=pts, epsabs=1e-14, limit=200
+        )[0]
+        tq = integrate.quad(
+            lambda r: 2 * r * r * ring_factors(c, r * s)[1],
+            0,
+            1,
+            points=pts,
+            epsabs=1e-14,
+            limit=200,
+        )[0]
         phi, tau = d.force_torque(beta)
         assert phi == pytest.approx(fq, abs=1e-12)
         assert tau == pytest.approx(tq, abs=1e-12)
 
 
-@pytest.mark.parametrize('support', [Disc(), Annulus(0.5), Ring(1.0)], ids=['disc', 'annulus', 'ring'])
+@pytest.mark.parametrize(
+    'support', [Disc(), Annulus(0.5), Ring(1.0)], ids=['disc', 'annulus', 'ring']
+)
 def test_force_decreasing_torque_increasing(support):
     beta = np.linspace(0, math.pi / 2, 400)
     phi, tau = support.force_torque(beta)
@@ -101,7 +114,13 @@ def test_force_decreasing_torque_increasing(support):
 
 
 def test_profile_validation():
-    for radii, press in (([0.5, 0.2], [1, 1]), ([0, 1.2], [1, 1]), ([0, 1], [-1, 1]), ([0, 1], [0, 0]),
-                         ([0, float('nan')], [1, 1]), ([0.3], [1])):
+    for radii, press in (
+        ([0.5, 0.2], [1, 1]),
+        ([0, 1.2], [1, 1]),
+        ([0, 1], [-1, 1]),
+        ([0, 1], [0, 0]),
+        ([0, float('nan')], [1, 1]),
+        ([0.3], [1]),
+    ):
         with pytest.raises(ValueError, match='support profile'):
             RadialProfile(radii, press)

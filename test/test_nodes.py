@@ -3,16 +3,15 @@ import os
 import subprocess
 import sys
 
-import pytest
-import rclpy
-from geometry_msgs.msg import Pose2D as Pose2DMsg, PoseStamped, TwistStamped
-from nav_msgs.msg import Odometry
-from rclpy.exceptions import InvalidParameterValueException
-from rclpy.parameter import Parameter
-
+from geometry_msgs.msg import Pose2D as Pose2DMsg
+from geometry_msgs.msg import PoseStamped, TwistStamped
 from impulse_ros.nodes.planner_node import PlannerNode
 from impulse_ros.nodes.sim_puck_node import SimPuckNode
-
+from nav_msgs.msg import Odometry
+import pytest
+import rclpy
+from rclpy.exceptions import InvalidParameterValueException
+from rclpy.parameter import Parameter
 from ros_harness import Loop
 
 
@@ -33,8 +32,13 @@ def loop(request):
 OBJECTS = {
     'ring': {'object.support': 'ring'},
     'disc': {'object.support': 'disc', 'object.mass': 0.1, 'object.radius': 0.05},
-    'annulus': {'object.support': 'annulus', 'object.support_inner_radius': 0.025, 'object.radius': 0.04,
-                'object.inertia': 0.2 * 0.04 ** 2 * 0.6, 'object.mass': 0.2},
+    'annulus': {
+        'object.support': 'annulus',
+        'object.support_inner_radius': 0.025,
+        'object.radius': 0.04,
+        'object.inertia': 0.2 * 0.04**2 * 0.6,
+        'object.mass': 0.2,
+    },
 }
 
 
@@ -47,29 +51,43 @@ def _check(out, tol_p=0.005, tol_a=0.05):
 def test_goals_reached_for_each_support(loop):
     loop.wait_connected()
     _check(loop.goal(0.4, 0.1, 0.8))
-    two = loop.goal(0.41, 0.1, 2.8)     # turning 2 rad over 1 cm: outside the friction cone
+    two = loop.goal(0.41, 0.1, 2.8)  # turning 2 rad over 1 cm: outside the friction cone
     _check(two)
     assert int(two['strike']) == 2
     _check(loop.goal(-0.2, -0.3, -1.0))
     assert loop.max_command_speed() <= 3.0
 
 
-@pytest.mark.parametrize('loop', [{'sim.noise.friction_spread': 0.1, 'sim.noise.speed': 0.05,
-                                   'sim.noise.direction': 0.03, 'sim.noise.seed': 7,
-                                   'planner.error.friction_spread': 0.1, 'planner.error.speed': 0.05,
-                                   'planner.error.direction': 0.03, 'planner.max_strikes': 10}],
-                         indirect=True)
+@pytest.mark.parametrize(
+    'loop',
+    [
+        {
+            'sim.noise.friction_spread': 0.1,
+            'sim.noise.speed': 0.05,
+            'sim.noise.direction': 0.03,
+            'sim.noise.seed': 7,
+            'planner.error.friction_spread': 0.1,
+            'planner.error.speed': 0.05,
+            'planner.error.direction': 0.03,
+            'planner.max_strikes': 10,
+        }
+    ],
+    indirect=True,
+)
 def test_noisy_closed_loop_converges(loop):
     loop.wait_connected()
     for goal in ((0.6, 0.2, 1.0), (0.1, -0.2, -2.0)):
         out = loop.goal(*goal, timeout=60)
         _check(out)
-        assert int(out['strike']) >= 2     # the first strike cannot be trusted to land within 5 mm
+        assert int(out['strike']) >= 2  # the first strike cannot be trusted to land within 5 mm
     statuses = [s for s in loop.client.statuses if s['state'] == 'striking']
     assert all(float(s['error_bound_position']) > 0 for s in statuses)
     assert {'no', 'maybe', 'yes'} >= {s['performability_single'] for s in statuses}
     # The first, long strike cannot promise 5 mm under these errors: the paper's "maybe".
-    assert statuses[0]['performability_single'] == 'maybe' and statuses[0]['performability_multi'] == 'yes'
+    assert (
+        statuses[0]['performability_single'] == 'maybe'
+        and statuses[0]['performability_multi'] == 'yes'
+    )
 
 
 def test_goal_within_tolerance_needs_no_strike(loop):
@@ -89,25 +107,27 @@ def test_new_goal_preempts(loop):
     assert any(s['goal_id'] == first and s['state'] == 'preempted' for s in loop.client.statuses)
 
 
-@pytest.mark.parametrize('loop', [{'striker.max_speed': 0.8, 'planner.max_strikes': 3}], indirect=True)
+@pytest.mark.parametrize(
+    'loop', [{'striker.max_speed': 0.8, 'planner.max_strikes': 3}], indirect=True
+)
 def test_bad_goals_are_reported_and_the_node_survives(loop):
     loop.wait_connected()
     out = loop.goal(float('nan'), 0.0, 0.0)
     assert out['state'] == 'rejected' and 'malformed' in out['reason']
     out = loop.goal(0.0, float('inf'), 0.0)
     assert out['state'] == 'rejected'
-    out = loop.goal(50.0, 0.0, 0.0)      # beyond 3 strikes at 0.8 m/s
+    out = loop.goal(50.0, 0.0, 0.0)  # beyond 3 strikes at 0.8 m/s
     assert out['state'] == 'rejected' and 'unreachable' in out['reason']
-    out = loop.goal(1.7e308, -1.7e308, 0.0)   # distance overflows
+    out = loop.goal(1.7e308, -1.7e308, 0.0)  # distance overflows
     assert out['state'] == 'rejected'
-    _check(loop.goal(0.05, 0.02, 0.3))   # and it still works
+    _check(loop.goal(0.05, 0.02, 0.3))  # and it still works
     assert 0.0 < loop.max_command_speed() <= 0.8
 
 
 @pytest.mark.parametrize('loop', [{'planner.max_strikes': 1}], indirect=True)
 def test_fails_with_reason_when_strikes_run_out(loop):
     loop.wait_connected()
-    out = loop.goal(0.03, 0.0, 2.0)       # needs two strikes, only one allowed
+    out = loop.goal(0.03, 0.0, 2.0)  # needs two strikes, only one allowed
     assert out['state'] in ('rejected', 'failed') and out['reason']
 
 
@@ -141,9 +161,9 @@ def test_sim_rejects_bad_strikes_and_teleports(loop):
         loop.spin_for(0.3)
 
     r = loop.sim.obj.radius
-    strike(-0.5 * r, 0.0, 1.0, 0.0, 1)       # contact inside the object
-    strike(-r, 0.0, -1.0, 0.0, 2)            # moving away from it
-    strike(-r, 0.0, 1e200, 0.0, 4)           # absurdly fast: nothing finite to simulate
+    strike(-0.5 * r, 0.0, 1.0, 0.0, 1)  # contact inside the object
+    strike(-r, 0.0, -1.0, 0.0, 2)  # moving away from it
+    strike(-r, 0.0, 1e200, 0.0, 4)  # absurdly fast: nothing finite to simulate
     assert loop.sim.strikes == 0 and loop.sim.slide is None
     set_pub.publish(Pose2DMsg(x=1.0, y=2.0, theta=math.pi / 2))
     loop.spin_for(0.3)
@@ -154,15 +174,22 @@ def test_sim_rejects_bad_strikes_and_teleports(loop):
     strike(1.0 - r, 2.0, 0.3, 0.0, 3)
     assert loop.sim.strikes == 1
     moving = [o for o in odoms if abs(o.twist.twist.linear.y) > 1e-6]
-    assert moving and all(o.twist.twist.linear.y < 0 and abs(o.twist.twist.linear.x) < 1e-9 for o in moving)
+    assert moving and all(
+        o.twist.twist.linear.y < 0 and abs(o.twist.twist.linear.x) < 1e-9 for o in moving
+    )
     assert all(o.child_frame_id == 'puck' and o.header.frame_id == 'odom' for o in odoms)
 
 
 @pytest.mark.parametrize('node_cls', [PlannerNode, SimPuckNode])
-@pytest.mark.parametrize('name, value, text', [
-    ('object.mass', -1.0, 'object.mass'), ('surface.friction', 0.0, '(0, 10]'),
-    ('object.support', 'square', 'ring | disc | annulus'), ('striker.restitution', 1.5, 'striker.restitution'),
-])
+@pytest.mark.parametrize(
+    'name, value, text',
+    [
+        ('object.mass', -1.0, 'object.mass'),
+        ('surface.friction', 0.0, '(0, 10]'),
+        ('object.support', 'square', 'ring | disc | annulus'),
+        ('striker.restitution', 1.5, 'striker.restitution'),
+    ],
+)
 def test_invalid_parameters_rejected_at_declare_time(node_cls, name, value, text):
     with pytest.raises(InvalidParameterValueException) as exc:
         node_cls(parameter_overrides=[Parameter(name, value=value)])
@@ -172,18 +199,26 @@ def test_invalid_parameters_rejected_at_declare_time(node_cls, name, value, text
 def test_invalid_parameters_rejected_at_set_time():
     node = SimPuckNode()
     try:
-        bad = [Parameter('surface.friction', value=-0.5), Parameter('sim.time_scale', value=0.0),
-               Parameter('object.support', value='cube'), Parameter('surface.gravity', value=float('nan'))]
+        bad = [
+            Parameter('surface.friction', value=-0.5),
+            Parameter('sim.time_scale', value=0.0),
+            Parameter('object.support', value='cube'),
+            Parameter('surface.gravity', value=float('nan')),
+        ]
         for p in bad:
             res = node.set_parameters([p])[0]
             assert not res.successful and p.name in res.reason
-        res = node.set_parameters([Parameter('object.support', value='annulus'),
-                                   Parameter('object.support_inner_radius', value=0.05)])
+        res = node.set_parameters(
+            [
+                Parameter('object.support', value='annulus'),
+                Parameter('object.support_inner_radius', value=0.05),
+            ]
+        )
         assert not all(r.successful for r in res)
         assert 'support_inner_radius' in ' '.join(r.reason for r in res)
-        assert node.get_parameter('surface.friction').value == 0.25   # nothing changed
+        assert node.get_parameter('surface.friction').value == 0.25  # nothing changed
         ok = node.set_parameters([Parameter('surface.friction', value=0.4)])[0]
-        assert ok.successful and node.obj.friction == 0.4                # and the model follows
+        assert ok.successful and node.obj.friction == 0.4  # and the model follows
     finally:
         node.destroy_node()
 
@@ -192,7 +227,12 @@ def test_executable_exits_nonzero_on_invalid_file(tmp_path):
     bad = tmp_path / 'bad.yaml'
     bad.write_text('/**:\n  ros__parameters:\n    object:\n      mass: -2.0\n')
     for module in ('impulse_ros.nodes.planner_node', 'impulse_ros.nodes.sim_puck_node'):
-        proc = subprocess.run([sys.executable, '-m', module, '--ros-args', '--params-file', str(bad)],
-                              capture_output=True, text=True, timeout=60, env=dict(os.environ))
+        proc = subprocess.run(
+            [sys.executable, '-m', module, '--ros-args', '--params-file', str(bad)],
+            capture_output=True,
+            text=True,
+            timeout=60,
+            env=dict(os.environ),
+        )
         assert proc.returncode != 0
         assert 'object.mass' in proc.stderr

@@ -1,19 +1,22 @@
 """Package-level guarantees: a ROS-free core, a consistent shipped config, a valid package.xml."""
+
 import os
 import subprocess
 import sys
 
-import yaml
-
 from impulse_ros import config
+import yaml
 
 ROOT = os.path.join(os.path.dirname(__file__), '..')
 
 
 def test_mechanics_core_does_not_import_ros():
-    code = ('import sys, impulse_ros.mechanics, impulse_ros.config; '
-            'bad = sorted(m for m in sys.modules if m.split(".")[0] in ("rclpy", "rcl_interfaces", "geometry_msgs")); '
-            'print(",".join(bad)); sys.exit(1 if bad else 0)')
+    code = (
+        'import sys, impulse_ros.mechanics, impulse_ros.config; '
+        'bad = sorted(m for m in sys.modules if m.split(".")[0] in ("rclpy", '
+        '"rcl_interfaces", "geometry_msgs")); '
+        'print(",".join(bad)); sys.exit(1 if bad else 0)'
+    )
     proc = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0, f'ROS modules imported by the core: {proc.stdout}'
 
@@ -32,9 +35,17 @@ def test_shipped_yaml_has_only_declared_parameters():
 
 def test_package_xml_parses_with_catkin_pkg():
     from catkin_pkg.package import parse_package
+
     pkg = parse_package(os.path.join(ROOT, 'package.xml'))
     assert pkg.name == 'impulse_ros' and pkg.package_format == 3
     assert pkg.get_build_type() == 'ament_python'
     deps = {d.name for d in pkg.exec_depends}
-    assert {'rclpy', 'geometry_msgs', 'nav_msgs', 'diagnostic_msgs', 'visualization_msgs', 'std_srvs',
-            'python3-numpy', 'python3-scipy'} <= deps
+    assert {
+        'rclpy',
+        'geometry_msgs',
+        'nav_msgs',
+        'diagnostic_msgs',
+        'visualization_msgs',
+        'python3-numpy',
+        'python3-scipy',
+    } <= deps

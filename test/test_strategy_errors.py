@@ -1,10 +1,20 @@
 import math
 
+from impulse_ros.mechanics import (
+    error_bounds,
+    ErrorModel,
+    execute_strikes,
+    InfeasibleStrike,
+    monte_carlo,
+    performability,
+    plan_strike,
+    plan_strikes,
+    Pose2D,
+    Striker,
+    wrap_angle,
+)
 import numpy as np
 import pytest
-
-from impulse_ros.mechanics import (ErrorModel, InfeasibleStrike, Pose2D, Striker, error_bounds, execute_strikes,
-                                   monte_carlo, performability, plan_strike, plan_strikes, wrap_angle)
 
 
 def execute(obj, striker, start, plans):
@@ -44,7 +54,9 @@ def test_cone_infeasible_goal_needs_and_gets_two_strikes(obj, striker):
     assert end.distance_to(goal) < 1e-9 and end.angle_error(goal) < 1e-9
 
 
-@pytest.mark.parametrize('goal', [Pose2D(0, 0, math.pi), Pose2D(0, 0, -0.3), Pose2D(0.002, 0.001, 3.1)])
+@pytest.mark.parametrize(
+    'goal', [Pose2D(0, 0, math.pi), Pose2D(0, 0, -0.3), Pose2D(0.002, 0.001, 3.1)]
+)
 def test_pure_rotation_goals_take_two_strikes(puck, striker, goal):
     plans = plan_strikes(puck, striker, Pose2D(0, 0, 0), goal)
     assert len(plans) == 2
@@ -73,8 +85,12 @@ def test_final_approach_strike_is_short(puck, striker):
     assert end.distance_to(goal) < 1e-9 and end.angle_error(goal) < 1e-9
 
 
-MODELS = [ErrorModel(0.1, 0.0, 0.0), ErrorModel(0.0, 0.05, 0.0), ErrorModel(0.0, 0.0, 0.05),
-          ErrorModel(0.08, 0.03, 0.04)]
+MODELS = [
+    ErrorModel(0.1, 0.0, 0.0),
+    ErrorModel(0.0, 0.05, 0.0),
+    ErrorModel(0.0, 0.0, 0.05),
+    ErrorModel(0.08, 0.03, 0.04),
+]
 
 
 @pytest.mark.parametrize('model', MODELS, ids=['mu', 'speed', 'direction', 'all'])
@@ -101,8 +117,12 @@ def test_friction_bound_is_exact_scaling(puck, striker):
 
 def test_errors_scale_with_energy(puck, striker):
     model = ErrorModel(0.05, 0.02, 0.02)
-    near = error_bounds(puck, striker, plan_strike(puck, striker, Pose2D(0, 0, 0), Pose2D(0.1, 0, 0.1)), model)
-    far = error_bounds(puck, striker, plan_strike(puck, striker, Pose2D(0, 0, 0), Pose2D(1.0, 0, 1.0)), model)
+    near = error_bounds(
+        puck, striker, plan_strike(puck, striker, Pose2D(0, 0, 0), Pose2D(0.1, 0, 0.1)), model
+    )
+    far = error_bounds(
+        puck, striker, plan_strike(puck, striker, Pose2D(0, 0, 0), Pose2D(1.0, 0, 1.0)), model
+    )
     assert far.position == pytest.approx(10 * near.position, rel=1e-6)
 
 
@@ -110,18 +130,60 @@ def test_performability_verdicts(puck, striker):
     start = Pose2D(0, 0, 0)
     model = ErrorModel(0.05, 0.02, 0.01)
     p = plan_strike(puck, striker, start, Pose2D(0.5, 0, 0.3))
-    assert performability(puck, striker, p, model, 0.5, 1.0).single == 'yes'
-    v = performability(puck, striker, p, model, 1e-3, 1e-3)
+    assert (
+        performability(puck, striker, p, model, position_tolerance=0.5, angle_tolerance=1.0).single
+        == 'yes'
+    )
+    v = performability(puck, striker, p, model, position_tolerance=1e-3, angle_tolerance=1e-3)
     assert v.single == 'maybe' and v.multi == 'yes' and v.strikes_bound >= 2
-    assert performability(puck, striker, None, model, 1e-3, 1e-3, infeasible_reason='cone').single == 'no'
+    assert (
+        performability(
+            puck,
+            striker,
+            None,
+            model,
+            position_tolerance=1e-3,
+            angle_tolerance=1e-3,
+            infeasible_reason='cone',
+        ).single
+        == 'no'
+    )
     # No single strike, but the two-strike plan: error-free that is "yes" in exactly two (§5.4).
     goal = Pose2D(0.01, 0, 2.5)
     seq = plan_strikes(puck, striker, start, goal)
-    v = performability(puck, striker, None, ErrorModel(), 1e-3, 1e-3, infeasible_reason='cone', sequence=seq)
+    v = performability(
+        puck,
+        striker,
+        None,
+        ErrorModel(),
+        position_tolerance=1e-3,
+        angle_tolerance=1e-3,
+        infeasible_reason='cone',
+        sequence=seq,
+    )
     assert (v.single, v.multi, v.strikes_bound) == ('no', 'yes', 2)
-    v = performability(puck, striker, None, model, 1e-3, 1e-3, infeasible_reason='cone', sequence=seq)
+    v = performability(
+        puck,
+        striker,
+        None,
+        model,
+        position_tolerance=1e-3,
+        angle_tolerance=1e-3,
+        infeasible_reason='cone',
+        sequence=seq,
+    )
     assert v.single == 'no' and v.multi == 'yes' and v.strikes_bound > 2
-    assert performability(puck, striker, p, ErrorModel(0.9, 0.5, 0.5), 1e-3, 1e-3).multi == 'maybe'
+    assert (
+        performability(
+            puck,
+            striker,
+            p,
+            ErrorModel(0.9, 0.5, 0.5),
+            position_tolerance=1e-3,
+            angle_tolerance=1e-3,
+        ).multi
+        == 'maybe'
+    )
 
 
 def test_error_model_validation():

@@ -1,36 +1,47 @@
 """impulse-plan and impulse-plot on the shipped config; markers on the planner."""
+
 import json
 import math
 import os
 import subprocess
 import sys
 
+from impulse_ros import config
+from impulse_ros.config import default_config
+from impulse_ros.mechanics import impact, Pose2D, rest_pose
 import pytest
 import rclpy
-from visualization_msgs.msg import Marker, MarkerArray
-
-from impulse_ros import config
-from impulse_ros.demo import default_config
-from impulse_ros.mechanics import Pose2D, impact, rest_pose
-
 from ros_harness import Loop
+from visualization_msgs.msg import Marker, MarkerArray
 
 
 def run(module, *args):
-    return subprocess.run([sys.executable, '-m', module, *args], capture_output=True, text=True, timeout=300)
+    return subprocess.run(
+        [sys.executable, '-m', module, *args], capture_output=True, text=True, timeout=300
+    )
 
 
 def test_plan_cli_text():
     p = run('impulse_ros.plan', '--goal', '0.5', '0.2', '1.0')
     assert p.returncode == 0, p.stderr
-    for text in ('branch', 'v0 =', 'contact (', 'striker velocity', 'strikes needed: 1', 'rest at',
-                 'error bounds', 'performability'):
+    for text in (
+        'branch',
+        'v0 =',
+        'contact (',
+        'striker velocity',
+        'strikes needed: 1',
+        'rest at',
+        'error bounds',
+        'performability',
+    ):
         assert text in p.stdout
 
 
 @pytest.mark.parametrize('goal', [(0.5, 0.2, 1.0), (0.02, 0.0, 2.0), (-0.3, 0.4, -3.0)])
 def test_plan_cli_json_resimulates_to_goal(goal):
-    p = run('impulse_ros.plan', '--json', '--start', '0.1', '0.0', '0.2', '--goal', *map(str, goal))
+    p = run(
+        'impulse_ros.plan', '--json', '--start', '0.1', '0.0', '0.2', '--goal', *map(str, goal)
+    )
     assert p.returncode == 0, p.stderr
     plan = json.loads(p.stdout)
     values = config.load_yaml(default_config())
@@ -38,8 +49,13 @@ def test_plan_cli_json_resimulates_to_goal(goal):
     pose = Pose2D(0.1, 0.0, 0.2)
     for s in plan['strikes']:
         assert s['striker_speed'] <= values['striker.max_speed'] + 1e-12
-        hit = impact(obj, striker, (pose.x, pose.y), (s['contact']['x'], s['contact']['y']),
-                     (s['striker_velocity']['x'], s['striker_velocity']['y']))
+        hit = impact(
+            obj,
+            striker,
+            (pose.x, pose.y),
+            (s['contact']['x'], s['contact']['y']),
+            (s['striker_velocity']['x'], s['striker_velocity']['y']),
+        )
         pose = rest_pose(obj, pose, hit.heading, hit.speed, hit.omega)
     g = Pose2D(*goal)
     assert pose.distance_to(g) < 1e-9 and pose.angle_error(g) < 1e-9
@@ -47,12 +63,15 @@ def test_plan_cli_json_resimulates_to_goal(goal):
     assert plan['performability']['single'] in ('no', 'maybe', 'yes')
 
 
-@pytest.mark.parametrize('args, text', [
-    (('--goal', '1', 'nan', '0'), 'finite'),
-    (('--goal', '1', '2'), 'expected 3'),
-    (('--params-file', '/nonexistent.yaml', '--goal', '1', '1', '1'), 'cannot read'),
-    (('--goal', '900', '0', '0'), 'not reachable'),
-])
+@pytest.mark.parametrize(
+    'args, text',
+    [
+        (('--goal', '1', 'nan', '0'), 'finite'),
+        (('--goal', '1', '2'), 'expected 3'),
+        (('--params-file', '/nonexistent.yaml', '--goal', '1', '1', '1'), 'cannot read'),
+        (('--goal', '900', '0', '0'), 'not reachable'),
+    ],
+)
 def test_plan_cli_bad_input_one_line(args, text):
     p = run('impulse_ros.plan', *args)
     assert p.returncode != 0
@@ -69,16 +88,23 @@ def test_plan_cli_rejects_invalid_yaml(tmp_path):
 
 def test_plot_cli_writes_decodable_pngs(tmp_path):
     from matplotlib import image
+
     p = run('impulse_ros.plot', '--out', str(tmp_path), '--bisection-tol', '0.03')
     assert p.returncode == 0, p.stderr
-    names = ['fig2_rest_maps.png', 'fig3_level_curves.png', 'fig4_bisection.png', 'fig6_impact_cone.png',
-             'trajectory.png', 'monte_carlo.png']
+    names = [
+        'fig2_rest_maps.png',
+        'fig3_level_curves.png',
+        'fig4_bisection.png',
+        'fig6_impact_cone.png',
+        'trajectory.png',
+        'monte_carlo.png',
+    ]
     for name in names:
         path = tmp_path / name
         assert path.stat().st_size > 10000
         img = image.imread(str(path))
-        assert img.shape[:2] == (600, 800)      # as stated: 800×600 px
-        assert img[..., :3].std() > 0.01        # not a blank canvas
+        assert img.shape[:2] == (600, 800)  # as stated: 800×600 px
+        assert img[..., :3].std() > 0.01  # not a blank canvas
         assert f'{name} (800×600 px)' in p.stdout
 
 
@@ -95,17 +121,34 @@ def test_planner_publishes_markers():
     try:
         loop.wait_connected()
         loop.client.send(0.4, 0.1, 0.5)
-        assert loop.spin_until(lambda: any(len(m.markers) == 5 and all(k.action == Marker.ADD for k in m.markers)
-                                           for m in seen), 10)
-        full = next(m for m in seen if len(m.markers) == 5 and all(k.action == Marker.ADD for k in m.markers))
+        assert loop.spin_until(
+            lambda: any(
+                len(m.markers) == 5 and all(k.action == Marker.ADD for k in m.markers)
+                for m in seen
+            ),
+            10,
+        )
+        full = next(
+            m
+            for m in seen
+            if len(m.markers) == 5 and all(k.action == Marker.ADD for k in m.markers)
+        )
         kinds = {k.id: k for k in full.markers}
-        assert kinds[0].type == Marker.CYLINDER and kinds[1].type == Marker.CYLINDER and kinds[1].color.a < 1
-        assert kinds[2].type == Marker.SPHERE and kinds[3].type == Marker.ARROW and kinds[4].type == Marker.LINE_STRIP
+        assert (
+            kinds[0].type == Marker.CYLINDER
+            and kinds[1].type == Marker.CYLINDER
+            and kinds[1].color.a < 1
+        )
+        assert (
+            kinds[2].type == Marker.SPHERE
+            and kinds[3].type == Marker.ARROW
+            and kinds[4].type == Marker.LINE_STRIP
+        )
         assert all(k.header.frame_id == 'odom' for k in full.markers)
         r = loop.planner.obj.radius
         assert math.isclose(kinds[0].scale.x, 2 * r)
         end = kinds[4].points[-1]
-        assert math.hypot(end.x - 0.4, end.y - 0.1) < 1e-6        # predicted path ends at the goal
+        assert math.hypot(end.x - 0.4, end.y - 0.1) < 1e-6  # predicted path ends at the goal
         assert loop.spin_until(lambda: loop.client.outcome() is not None, 20)
     finally:
         loop.close()

@@ -1,4 +1,5 @@
-"""Coulomb friction of rotationally symmetric support distributions (paper §3.2–3.3).
+"""
+Coulomb friction of rotationally symmetric support distributions (paper §3.2–3.3).
 
 Conventions
 -----------
@@ -28,6 +29,7 @@ both ends and never evaluate K at a parameter that rounds to 1: the
 complementary parameter ``1 − e²`` is formed as ``(a − b)(a + b)/a²`` from
 the two velocity components.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -36,8 +38,13 @@ import numpy as np
 from scipy import special
 
 __all__ = [
-    'ring_factors', 'SupportDistribution', 'Ring', 'Annulus', 'Disc',
-    'RadialProfile', 'make_support',
+    'ring_factors',
+    'SupportDistribution',
+    'Ring',
+    'Annulus',
+    'Disc',
+    'RadialProfile',
+    'make_support',
 ]
 
 _TWO_OVER_PI = 2.0 / np.pi
@@ -65,7 +72,8 @@ def _g_of_parameter(n, p):
 
 
 def ring_factors(a, b):
-    """Force and torque factors of a thin ring.
+    """
+    Force and torque factors of a thin ring.
 
     Parameters
     ----------
@@ -79,6 +87,7 @@ def ring_factors(a, b):
         ``F = μ N f`` along ``-v`` and ``T = μ N r t`` against ``ω`` for a
         ring carrying normal load ``N``.  ``f(0) = 1``, ``t(0) = 0``,
         ``f = t = 2/π`` at ``a = b`` and ``f → 0``, ``t → 1`` as ``a/b → 0``.
+
     """
     a, b = np.broadcast_arrays(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
     slow = b <= a  # e = b/a ≤ 1
@@ -97,7 +106,8 @@ def ring_factors(a, b):
 
 @dataclass(frozen=True)
 class SupportDistribution:
-    """A rotationally symmetric distribution of the normal load.
+    """
+    A rotationally symmetric distribution of the normal load.
 
     Subclasses describe the weight density ``w(ρ)`` over the radius
     ``ρ = r / R`` in ``[0, 1]``; the load fractions sum to one.  All methods
@@ -139,7 +149,7 @@ class Ring(SupportDistribution):
         return (float(np.arctan2(1.0, self.radius)),)
 
     def moment(self, k):
-        return self.radius ** k
+        return self.radius**k
 
     @property
     def key(self):
@@ -225,13 +235,16 @@ class Annulus(_Segments):
         return self.nodes[0]
 
 
-def Disc():  # noqa: N802 - reads as the class it returns
+class Disc(Annulus):
     """Uniform pressure over the whole base (an annulus with no hole)."""
-    return Annulus(0.0)
+
+    def __init__(self):
+        super().__init__(0.0)
 
 
 class RadialProfile(_Segments):
-    """Tabulated pressure p(r) (any unit), linear between samples.
+    """
+    Tabulated pressure p(r) (any unit), linear between samples.
 
     ``radii`` are in units of the object radius R (0 ≤ r ≤ 1, increasing);
     ``pressures`` are non-negative and not all zero.  The load density is
@@ -242,11 +255,15 @@ class RadialProfile(_Segments):
         r = np.asarray(radii, dtype=float)
         p = np.asarray(pressures, dtype=float)
         if r.ndim != 1 or r.shape != p.shape or r.size < 2:
-            raise ValueError('support profile: radii and pressures must be 1-D of equal length ≥ 2')
+            raise ValueError(
+                'support profile: radii and pressures must be 1-D of equal length ≥ 2'
+            )
         if not (np.all(np.isfinite(r)) and np.all(np.isfinite(p))):
             raise ValueError('support profile: radii and pressures must be finite')
         if r[0] < 0.0 or r[-1] > 1.0 or np.any(np.diff(r) <= 0.0):
-            raise ValueError('support profile: radii must increase strictly within [0, 1] (units of radius)')
+            raise ValueError(
+                'support profile: radii must increase strictly within [0, 1] (units of radius)'
+            )
         if np.any(p < 0.0) or not np.any(p > 0.0):
             raise ValueError('support profile: pressures must be ≥ 0 and not all zero')
         super().__init__(nodes=tuple(r.tolist()), pressures=tuple(p.tolist()))
@@ -263,7 +280,8 @@ def make_support(kind, inner_ratio=0.0, profile=None):
     if kind == 'annulus':
         if not (0.0 <= inner_ratio < 1.0):
             raise ValueError(
-                f'support_inner_radius must be in [0, radius); got ratio {inner_ratio!r}')
+                f'support_inner_radius must be in [0, radius); got ratio {inner_ratio!r}'
+            )
         return Annulus(inner_ratio)
     if kind == 'profile':
         if profile is None:

@@ -1,4 +1,5 @@
-"""The impact problem (paper §4): an infinite-mass striker hitting the rim.
+"""
+The impact problem (paper §4): an infinite-mass striker hitting the rim.
 
 World frame: REP-103 planar axes (x forward, y left, yaw counter-clockwise).
 The contact point of a round object lies on its rim; the inward contact
@@ -15,12 +16,24 @@ gives (Poisson, Newton and energetic restitution coincide here)::
 and the object leaves with ``v0 = P/M`` and ``ω0 = −R P_t / I``.  The reachable
 set is the friction cone of eq. 38, ``v0 ≥ |ω0| (I/(M R)) √(1 + 1/μ_s²)``.
 """
+
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
-__all__ = ['Striker', 'Strike', 'ImpactResult', 'impact', 'strike_for', 'cone_limit', 'InfeasibleStrike', 'rotate']
+import numpy as np
+
+__all__ = [
+    'Striker',
+    'Strike',
+    'ImpactResult',
+    'impact',
+    'strike_for',
+    'cone_limit',
+    'InfeasibleStrike',
+    'striker_components',
+]
 
 
 class InfeasibleStrike(ValueError):
@@ -31,7 +44,9 @@ def _check_range(name, value, low, high, low_open=False):
     """Reject non-finite values and values outside [low, high] (or (low, high])."""
     v = float(value)
     if not math.isfinite(v) or v < low or (low_open and v == low) or v > high:
-        raise ValueError(f"{name} must be in {'(' if low_open else '['}{low}, {high}]; got {value!r}")
+        raise ValueError(
+            f"{name} must be in {'(' if low_open else '['}{low}, {high}]; got {value!r}"
+        )
     return v
 
 
@@ -53,10 +68,10 @@ class Striker:
 class ImpactResult:
     """Object velocities just after impact (world frame)."""
 
-    velocity: tuple      #: (vx, vy) [m/s]
-    omega: float         #: [rad/s], counter-clockwise positive
-    impulse: tuple       #: (P_n, P_t) [N s] in contact coordinates
-    sticking: bool       #: whether the contact stuck (inside the friction cone)
+    velocity: tuple  #: (vx, vy) [m/s]
+    omega: float  #: [rad/s], counter-clockwise positive
+    impulse: tuple  #: (P_n, P_t) [N s] in contact coordinates
+    sticking: bool  #: whether the contact stuck (inside the friction cone)
 
     @property
     def speed(self):
@@ -71,9 +86,9 @@ class ImpactResult:
 class Strike:
     """Where and how to strike: contact point, approach heading and striker velocity (world)."""
 
-    contact: tuple       #: (x, y) [m], on the rim
-    heading: float       #: yaw of the inward contact normal [rad] (the striker's approach)
-    velocity: tuple      #: striker velocity (vx, vy) [m/s] at impact
+    contact: tuple  #: (x, y) [m], on the rim
+    heading: float  #: yaw of the inward contact normal [rad] (the striker's approach)
+    velocity: tuple  #: striker velocity (vx, vy) [m/s] at impact
 
     @property
     def speed(self):
@@ -84,14 +99,18 @@ def _rim_frame(center, contact, radius, tol):
     dx, dy = contact[0] - center[0], contact[1] - center[1]
     dist = math.hypot(dx, dy)
     if not (math.isfinite(dist) and abs(dist - radius) <= tol):
-        raise ValueError(f'contact point is {dist:.6g} m from the centre, not on the rim (radius {radius} m ± {tol} m)')
+        raise ValueError(
+            f'contact point is {dist:.6g} m from the centre, not on the rim (radius '
+            f'{radius} m ± {tol} m)'
+        )
     n = (-dx / dist, -dy / dist)
     t = (-n[1], n[0])  # ẑ × n
     return n, t
 
 
 def impact(obj, striker: Striker, center, contact, velocity, rim_tolerance=None):
-    """Object velocities after a strike at ``contact`` with striker velocity ``velocity``.
+    """
+    Object velocities after a strike at ``contact`` with striker velocity ``velocity``.
 
     ``obj`` needs ``mass``, ``inertia`` and ``radius``.  Raises ``ValueError``
     when the contact is off the rim or the striker does not approach (V·n ≤ 0).
@@ -119,45 +138,57 @@ def cone_limit(obj, striker: Striker):
     mu = striker.friction
     if mu == 0.0:
         return 0.0
-    return obj.mass * obj.radius ** 2 / obj.inertia / math.sqrt(1.0 + 1.0 / (mu * mu))
+    return obj.mass * obj.radius**2 / obj.inertia / math.sqrt(1.0 + 1.0 / (mu * mu))
+
+
+def striker_components(obj, striker: Striker, v0, omega0):
+    """
+    Striker velocity (normal, tangential) [m/s] in contact coordinates that gives (v0, ω0).
+
+    Vectorised inverse of eqs. 30–31: ``P_t = −I ω0 / R``, ``P_n = √(M² v0² − P_t²)``,
+    ``V·n = P_n / (M (1 + e))``, ``V·t = P_t (1/M + R²/I)``.  Outside the
+    friction cone (eq. 38) the components are NaN.  Returns (vn, vt, pn, pt).
+    """
+    m, inertia, r = obj.mass, obj.inertia, obj.radius
+    v0, omega0 = np.asarray(v0, dtype=float), np.asarray(omega0, dtype=float)
+    pt = -inertia * omega0 / r
+    with np.errstate(invalid='ignore'):
+        pn = np.sqrt((m * v0) ** 2 - pt * pt)
+    inside = (v0 > 0.0) & (np.abs(pt) <= striker.friction * pn * (1.0 + 1e-12))
+    pn = np.where(inside, pn, np.nan)
+    return pn / (m * (1.0 + striker.restitution)), pt * (1.0 / m + r * r / inertia), pn, pt
 
 
 def strike_for(obj, striker: Striker, center, heading, v0, omega0, check_speed=True):
-    """The strike that sends the object off at speed ``v0`` along ``heading`` spinning at ``omega0``.
+    """
+    Give the strike that sends the object off at ``v0`` along ``heading`` spinning at ``omega0``.
 
-    Inverse of :func:`impact`: the impulse ``P = M v0 (cos, sin)(heading)`` is
-    split into ``P_t = −I ω0 / R`` and ``P_n = √(|P|² − P_t²)``, which fixes the
-    contact normal; the striker velocity follows from eqs. 30–31.  Raises
+    Inverse of :func:`impact` (:func:`striker_components`), which fixes the
+    contact normal from the split of the impulse.  Raises
     :class:`InfeasibleStrike` outside the friction cone (eq. 38) or above the
     striker's speed limit (when ``check_speed``).
     """
-    m, inertia, r = obj.mass, obj.inertia, obj.radius
-    p_mag = m * float(v0)
-    pt = -inertia * float(omega0) / r
-    if p_mag <= 0.0:
-        raise InfeasibleStrike('a strike cannot give spin without translation (v0 = 0 lies outside the friction cone)')
-    pn2 = p_mag * p_mag - pt * pt
-    if pn2 <= 0.0 or abs(pt) > striker.friction * math.sqrt(pn2) * (1.0 + 1e-12):
+    r = obj.radius
+    if obj.mass * float(v0) <= 0.0:
+        raise InfeasibleStrike(
+            'a strike cannot give spin without translation (v0 = 0 lies outside the friction cone)'
+        )
+    vn, vt, pn, pt = (float(c) for c in striker_components(obj, striker, v0, omega0))
+    if not math.isfinite(vn):
         raise InfeasibleStrike(
             f'(v0={v0:.4g} m/s, ω0={omega0:.4g} rad/s) is outside the friction cone: '
-            f'R|ω0|/v0 = {r * abs(omega0) / v0:.4g} > {cone_limit(obj, striker):.4g}')
-    pn = math.sqrt(pn2)
-    delta = math.atan2(pt, pn)           # P is n rotated by +δ
+            f'R|ω0|/v0 = {r * abs(omega0) / v0:.4g} > {cone_limit(obj, striker):.4g}'
+        )
+    delta = math.atan2(pt, pn)  # P is n rotated by +δ
     normal_yaw = float(heading) - delta
     n = (math.cos(normal_yaw), math.sin(normal_yaw))
     t = (-n[1], n[0])
     contact = (center[0] - r * n[0], center[1] - r * n[1])
-    vn = pn / (m * (1.0 + striker.restitution))
-    vt = pt * (1.0 / m + r * r / inertia)
     vel = (vn * n[0] + vt * t[0], vn * n[1] + vt * t[1])
     s = Strike(contact, normal_yaw, vel)
     if check_speed and s.speed > striker.max_speed * (1.0 + 1e-12):
-        raise InfeasibleStrike(f'the strike needs {s.speed:.4g} m/s, above striker.max_speed = {striker.max_speed} m/s')
+        raise InfeasibleStrike(
+            f'the strike needs {s.speed:.4g} m/s, '
+            f'above striker.max_speed = {striker.max_speed} m/s'
+        )
     return s
-
-
-def rotate(vec, angle):
-    """Rotate a planar vector by ``angle`` [rad]."""
-    c, s = math.cos(angle), math.sin(angle)
-    return (c * vec[0] - s * vec[1], s * vec[0] + c * vec[1])
-

@@ -1,370 +1,67 @@
-"""Forward and inverse sliding of rotationally symmetric objects (paper §3).
-
-Scaling (why one table per shape suffices)
-------------------------------------------
-With ``u = v`` and ``w = R ω`` and the dimensionless time ``t' = μ g t`` the
-equations of motion (6)–(9) read::
-
-    du/dt' = −φ(β),        dw/dt' = −κ τ(β),        κ = M R² / I,
-
-where ``β = atan2(w, u)``.  Writing ``u + i w = λ e^{iβ}`` and ``σ = −ln λ``::
-
-    dβ/dσ = −B(β)/A(β),    A = φ cos β + κ τ sin β,   B = κ τ cos β − φ sin β.
-
-The rest distance and rotation are homogeneous of degree two in (v0, R ω0)::
-
-    x_f = λ0² X(β0) / (μ g),     θ_f = λ0² Θ(β0) / (μ g R),     t_f = λ0 T(β0) / (μ g)
-
-and, shifting the autonomous flow along itself, X, Θ and T satisfy the *linear*
-first-order equations ``B X' + 2 A X = cos β``, ``B Θ' + 2 A Θ = sin β`` and
-``B T' + A T = 1``.  Their singular points are the zeros of B: the fixed
-points of the flow of β.  β = 0 (spin has died, pure slide) and β = π/2 (pure
-spin) always are; a stable interior zero β* means spin and slide die with the
-fixed ratio tan β* (the uniform disc: v/Rω → 0.653).  Where B > 0 throughout
-(a hockey puck: solid-cylinder inertia on a ring) every motion ends as pure
-slide, the spin dying first in ratio; where B < 0 throughout it ends as pure
-spin.  Integrating each equation away from the attractor is stable; Radau IIA
-collocation (L-stable, for the stiffness next to the fixed points) on a grid
-graded towards fixed points and support breakpoints makes the tables exact to
-~1e-11, and the spline through them is checked by halving.
 """
+The sliding-object API: forward, inverse and trajectories (paper §3).
+
+The physics and its scaling are explained in :mod:`.slide_table`; this module
+turns the dimensionless tables into metres, radians and seconds.
+"""
+
 from __future__ import annotations
 
-import bisect
-import functools
-import math
 from dataclasses import dataclass
+import math
 
 import numpy as np
-from scipy import integrate, interpolate, optimize
+from scipy import integrate
 
-from .friction import SupportDistribution, make_support
+from .friction import make_support
+from .slide_table import HALF_PI, SlideTable
 
-__all__ = ['SlidingObject', 'SlideTable', 'SlideResult', 'integrate_slide']
-
-_HALF_PI = 0.5 * math.pi
-# Radau IIA, three stages (order 5, L-stable): nodes and coefficient matrix.
-_S6 = math.sqrt(6.0)
-_RADAU_C = np.array([(4.0 - _S6) / 10.0, (4.0 + _S6) / 10.0, 1.0])
-_RADAU_A = np.array([[(88.0 - 7.0 * _S6) / 360.0, (296.0 - 169.0 * _S6) / 1800.0, (-2.0 + 3.0 * _S6) / 225.0],
-                     [(296.0 + 169.0 * _S6) / 1800.0, (88.0 + 7.0 * _S6) / 360.0, (-2.0 - 3.0 * _S6) / 225.0],
-                     [(16.0 - _S6) / 36.0, (16.0 + _S6) / 36.0, 1.0 / 9.0]])
+__all__ = ['SlidingObject', 'SlideResult', 'Trajectory', 'integrate_slide']
 
 
 def _check_positive(name, value):
-    if not (isinstance(value, (int, float, np.floating, np.integer)) and math.isfinite(value) and value > 0):
+    if not (
+        isinstance(value, (int, float, np.floating, np.integer))
+        and math.isfinite(value)
+        and value > 0
+    ):
         raise ValueError(f'{name} must be a finite number > 0; got {value!r}')
     return float(value)
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """
+    States of one slide from strike to rest, in the object's initial frame.
+
+    Arrays of equal length; the last sample is the rest state.
+    """
+
+    t: np.ndarray  #: time since the strike [s]
+    x: np.ndarray  #: distance along the initial velocity [m]
+    theta: np.ndarray  #: rotation since the strike [rad], signed like ω0
+    v: np.ndarray  #: speed [m/s]
+    omega: np.ndarray  #: angular velocity [rad/s]
+
+    @classmethod
+    def at_rest(cls):
+        """Return the trajectory of an object that does not move."""
+        z = np.zeros(1)
+        return cls(z, z, z, z, z)
 
 
 @dataclass(frozen=True)
 class SlideResult:
     """Outcome of one slide in the object's initial frame (paper Fig. 1)."""
 
-    distance: float   #: x_f [m], along the initial velocity
-    rotation: float   #: θ_f [rad], signed like ω0
-    duration: float   #: t_f [s]
-
-
-class SlideTable:
-    """Dimensionless X(β), Θ(β), T(β) for one support and κ = M R²/I.
-
-    Built once (``SlideTable.for_shape`` caches it; 0.02–0.5 s, depending on the
-    support's quadrature); evaluation is a binary search and a cubic.
-    ``error_estimate`` is the largest difference between the table and the same
-    table built on every other node (an upper bound of the interpolation error,
-    which shrinks ~16× per halving).
-    """
-
-    def __init__(self, support: SupportDistribution, kappa: float, max_step=2.5e-3):
-        self.support = support
-        self.kappa = float(kappa)
-        self.mean_radius = support.moment(1)
-        self._build(max_step)
-
-    # -- flow -------------------------------------------------------------
-    def coefficients(self, beta):
-        """A(β), B(β) of the module docstring (vectorised)."""
-        beta = np.asarray(beta, dtype=float)
-        phi, tau = self.support.force_torque(beta)
-        c, s = np.cos(beta), np.sin(beta)
-        return phi * c + self.kappa * tau * s, self.kappa * tau * c - phi * s
-
-    def _reliable(self, beta):
-        """|B| well above its rounding error (so 1/B has the right sign)."""
-        phi, tau = self.support.force_torque(np.atleast_1d(beta))
-        c, s = np.cos(beta), np.sin(beta)
-        b = self.kappa * tau * c - phi * s
-        scale = np.abs(self.kappa * tau * c) + np.abs(phi * s)
-        return np.abs(b) > 1e-9 * np.maximum(scale, 1e-300)
-
-    def fixed_points(self):
-        """Zeros of B in [0, π/2] with the flow direction between them."""
-        grid = np.linspace(0.0, _HALF_PI, 2049)[1:-1]
-        _, b = self.coefficients(grid)
-        roots = [0.0]
-        for i in np.nonzero(np.sign(b[:-1]) * np.sign(b[1:]) < 0)[0]:
-            roots.append(optimize.brentq(lambda x: float(self.coefficients(x)[1]), grid[i], grid[i + 1],
-                                         xtol=1e-15, rtol=1e-15))
-        roots.append(_HALF_PI)
-        signs = []
-        for lo, hi in zip(roots[:-1], roots[1:]):
-            mid = grid[(grid > lo) & (grid < hi)]
-            signs.append(float(np.sign(np.median(self.coefficients(mid)[1]))))
-        return roots, signs
-
-    # -- construction ------------------------------------------------------
-    _K = np.array([2.0, 2.0, 1.0])
-
-    @staticmethod
-    def _graded(c0, c1, g0, g1, h_max, ratio=1.03):
-        """Nodes from c0 to c1 whose steps grow with the distance to the nearest singular point.
-
-        The singular points lie ``g0`` before c0 and ``g1`` beyond c1 (a fixed
-        point next to a reliable start, or 0 at a breakpoint); steps are capped
-        at ``h_max``.
-        """
-        length = abs(c1 - c0)
-
-        def side(g):
-            out, x = [0.0], 0.0
-            while x < 0.5 * length:
-                x += min(h_max, max((g + x) * (ratio - 1.0), 1e-13))
-                out.append(x)
-            out = np.array(out)
-            return out[out < 0.5 * length]
-        t = np.unique(np.concatenate([side(g0), length - side(g1)[::-1], [length]]))
-        return c0 + math.copysign(1.0, c1 - c0) * t
-
-    def _collocate(self, nodes, y0):
-        """y at ``nodes`` for B y' + K A y = h, by Radau IIA steps between them.
-
-        The equation is linear, so each step is an affine map y → g y + s whose
-        stage systems are solved for all steps at once, with A and B evaluated
-        at every stage point in one vectorised call.
-        """
-        step = np.diff(nodes)
-        beta = nodes[:-1, None] + _RADAU_C[None, :] * step[:, None]
-        a, b = self.coefficients(beta)
-        h = np.stack([np.cos(beta), np.sin(beta), np.ones_like(beta)])     # (component, step, stage)
-        q = self._K[:, None, None] * a[None] / b[None]
-        p = h / b[None]
-        lhs = np.eye(3)[None, None] + step[None, :, None, None] * _RADAU_A[None, None] * q[:, :, None, :]
-        rhs = np.stack([np.ones_like(p), step[None, :, None] * np.einsum('ik,cnk->cni', _RADAU_A, p)], axis=-1)
-        stage = np.linalg.solve(lhs, rhs)
-        gain, shift = stage[:, :, 2, 0].T.tolist(), stage[:, :, 2, 1].T.tolist()
-        ys = [list(map(float, y0))]
-        for g, s in zip(gain, shift):
-            y = ys[-1]
-            ys.append([g[0] * y[0] + s[0], g[1] * y[1] + s[1], g[2] * y[2] + s[2]])
-        return ys
-
-    def _value_at_fixed_point(self, p):
-        a, _ = self.coefficients(p)
-        return np.array([math.cos(p), math.sin(p), 1.0]) / (self._K * float(a))
-
-    def _build(self, max_step):
-        roots, signs = self.fixed_points()
-        self.stable_points = [r for i, r in enumerate(roots)
-                              if (i > 0 and signs[i - 1] < 0) or (i < len(signs) and signs[i] > 0)]
-        breaks = sorted(set(b for b in self.support.breakpoints if 0.0 < b < _HALF_PI))
-        pieces = []  # (beta nodes increasing, values (n, 3))
-        for (lo, hi), sign in zip(zip(roots[:-1], roots[1:]), signs):
-            # B > 0: β decreases along the flow, so lo attracts; integrate lo → hi.
-            start, end = (lo, hi) if sign > 0 else (hi, lo)
-            direction = 1.0 if end > start else -1.0
-            b0 = self._first_reliable(start, end)
-            b1 = self._first_reliable(end, start)
-            cuts = [b0] + [x for x in (breaks if direction > 0 else breaks[::-1])
-                           if min(b0, b1) < x < max(b0, b1)] + [b1]
-            # Next to the attractor the solution is on its slow manifold (see _approach).
-            y = self._approach(start, b0, self._value_at_fixed_point(start))
-            nodes, values = [start], [self._value_at_fixed_point(start)]
-            for i, (c0, c1) in enumerate(zip(cuts[:-1], cuts[1:])):
-                grid = self._graded(c0, c1, abs(b0 - start) if i == 0 else 0.0,
-                                    abs(end - b1) if i == len(cuts) - 2 else 0.0, max_step)
-                ys = self._collocate(grid, y)
-                nodes += list(grid if i == 0 else grid[1:])
-                values += ys if i == 0 else ys[1:]
-                if c1 in breaks:  # close the smooth piece at the breakpoint; start a new one
-                    pieces.append(self._piece(nodes, values))
-                    nodes, values = [c1], [values[-1]]
-                y = ys[-1]
-            nodes.append(end)
-            values.append(self._value_at_fixed_point(end))
-            pieces.append(self._piece(nodes, values))
-        pieces.sort(key=lambda pc: pc[0][0])
-        self._assemble(pieces)
-        self._roots, self._flows = roots, None   # master trajectories: built when first needed
-
-    @property
-    def flows(self):
-        """Master trajectories of the β-flow (see :meth:`_build_flow`), built on first use."""
-        if self._flows is None:
-            self._flows = self._build_flow(self._roots)
-        return self._flows
-
-    def _build_flow(self, roots, span=1e9):
-        """One master trajectory b(s) of dβ/dσ = −B/A per flow interval.
-
-        The flow is autonomous, so the velocity angle after σ from β0 is
-        b(S(β0) + σ) with S the inverse of b: any trajectory is a shift of these.
-        Each is integrated from the interval's middle until it is within 1e-12
-        of both fixed points (the puck's algebraic approach to β = 0 needs a
-        long σ range, which the adaptive steps cover cheaply).
-        """
-        def rhs(_, y):
-            a, b = self.coefficients(min(max(y[0], 0.0), _HALF_PI))
-            return [-float(b) / float(a)]
-
-        flows = []
-        for lo, hi in zip(roots[:-1], roots[1:]):
-            mid = 0.5 * (lo + hi)
-
-            def near(_, y, lo=lo, hi=hi):
-                return min(y[0] - lo, hi - y[0]) - 1e-12 * max(1.0, hi)
-            near.terminal = True
-            parts = []
-            for direction in (-1.0, 1.0):
-                sol = integrate.solve_ivp(rhs, (0.0, direction * span), [mid], method='DOP853', rtol=1e-10,
-                                          atol=1e-14, dense_output=True, events=near)
-                t = sol.t
-                fine = (t[:-1, None] + np.linspace(0.0, 1.0, 33)[None, :-1] * np.diff(t)[:, None]).ravel()
-                grid = np.append(fine, t[-1])
-                parts.append((grid, sol.sol(grid)[0]))
-            s_all = np.concatenate([parts[0][0][::-1], parts[1][0][1:]])
-            b_all = np.clip(np.concatenate([parts[0][1][::-1], parts[1][1][1:]]), lo, hi)
-            if b_all[0] > b_all[-1]:   # B > 0: β decreases along σ
-                b_inc, s_inc = b_all[::-1], s_all[::-1]
-            else:
-                b_inc, s_inc = b_all, s_all
-            keep = np.concatenate([[True], np.diff(b_inc) > 0])
-            uniq = np.concatenate([[True], np.diff(s_all) > 0])
-            a, b = self.coefficients(b_all[uniq])
-            path = interpolate.CubicHermiteSpline(s_all[uniq], b_all[uniq], -b / a, extrapolate=False)
-            flows.append((lo, hi, path, b_inc[keep], s_inc[keep]))
-        return flows
-
-    def angle_path(self, beta0, sigma):
-        """Velocity angle after log-speed drop σ (array, ≥ 0) from β0."""
-        sigma = np.asarray(sigma, dtype=float)
-        for lo, hi, path, b_inc, s_inc in self.flows:
-            if lo < beta0 < hi:
-                s0 = float(np.interp(beta0, b_inc, s_inc))
-                for _ in range(2):  # Newton on the cubic path: S(β0) to rounding
-                    slope = float(path(s0, 1))
-                    if slope != 0.0:
-                        s0 = min(max(s0 - (float(path(s0)) - beta0) / slope, path.x[0]), path.x[-1])
-                return path(np.clip(s0 + sigma, path.x[0], path.x[-1]))
-        return np.full(sigma.shape, float(beta0))   # a fixed point: the angle never changes
-
-    def _first_reliable(self, point, toward):
-        """Nearest offset from a fixed point where B can be trusted."""
-        sign = 1.0 if toward > point else -1.0
-        for off in np.geomspace(1e-10, 1e-1, 91):
-            x = point + sign * off
-            if abs(off) >= abs(toward - point) / 2:
-                return point + sign * abs(toward - point) / 2
-            if self._reliable(x)[0]:
-                return x
-        return point + sign * 0.1
-
-    def _approach(self, p, x, y_p):
-        """Solution at x next to the attractor p, by one implicit-Euler step from p.
-
-        Exact for the slow manifold up to O((x − p)² y''); unconditionally
-        stable, so it also holds where B' is infinite (a ring whose attractor
-        sits on its own e = 1 singularity) and homogeneous errors would hardly
-        decay.
-        """
-        a, b = (float(z) for z in self.coefficients(x))
-        h = np.array([math.cos(x), math.sin(x), 1.0])
-        r = b / (x - p)
-        return (h + r * y_p) / (self._K * a + r)
-
-    @staticmethod
-    def _piece(nodes, values):
-        x = np.asarray(nodes, dtype=float)
-        v = np.asarray(values, dtype=float)
-        order = np.argsort(x)
-        x, v = x[order], v[order]
-        keep = np.concatenate([[True], np.diff(x) > 0])
-        return x[keep], v[keep]
-
-    def _assemble(self, pieces):
-        xs, coefs, coarse_err = [], [], 0.0
-        for x, v in pieces:
-            spline = interpolate.CubicSpline(x, v, axis=0)
-            if x.size >= 8:
-                coarse = interpolate.CubicSpline(x[::2], v[::2], axis=0)
-                scale = np.maximum(np.abs(v).max(axis=0), 1e-300)
-                coarse_err = max(coarse_err, float(np.max(np.abs(coarse(x[1::2]) - v[1::2]) / scale)))
-            xs.append(x[:-1])
-            coefs.append(spline.c)  # (4, n-1, 3)
-        self.error_estimate = coarse_err
-        self.x = np.concatenate(xs + [np.array([_HALF_PI])])
-        self.c = np.concatenate(coefs, axis=1)
-        self._xl = self.x.tolist()
-        self._cl = [self.c[:, i, :].T.tolist() for i in range(self.c.shape[1])]  # per interval: 3 × 4
-        vals = self.evaluate(self.x)
-        x_n, th_n = vals[:, 0], vals[:, 1]
-        with np.errstate(divide='ignore'):
-            q = np.where(x_n > 0, th_n / np.where(x_n > 0, x_n, 1.0), np.inf)
-        q[0] = 0.0
-        q[-1] = np.inf
-        if not np.all(np.diff(q[:-1]) > 0):
-            raise RuntimeError('θ_f/x_f is not monotone in the velocity angle for this object')
-        self._ratiol = q.tolist()
-
-    # -- evaluation --------------------------------------------------------
-    def evaluate(self, beta):
-        """X, Θ, T at β (array) as an (..., 3) array."""
-        beta = np.clip(np.asarray(beta, dtype=float), 0.0, _HALF_PI)
-        i = np.clip(np.searchsorted(self.x, beta, side='right') - 1, 0, self.c.shape[1] - 1)
-        s = (beta - self.x[i])[..., None]
-        c = self.c[:, i, :]
-        return ((c[0] * s + c[1]) * s + c[2]) * s + c[3]
-
-    def evaluate1(self, beta):
-        """Scalar X, Θ, T at one β (pure Python, ~µs)."""
-        beta = min(max(beta, 0.0), _HALF_PI)
-        i = min(max(bisect.bisect_right(self._xl, beta) - 1, 0), len(self._cl) - 1)
-        s = beta - self._xl[i]
-        return tuple(((c[0] * s + c[1]) * s + c[2]) * s + c[3] for c in self._cl[i])
-
-    def angle_for_ratio(self, q):
-        """β with Θ(β)/X(β) = q ≥ 0 (q = ∞ gives π/2)."""
-        if q <= 0.0:
-            return 0.0
-        if math.isinf(q):
-            return _HALF_PI
-        i = bisect.bisect_right(self._ratiol, q) - 1
-        i = min(max(i, 0), len(self._cl) - 1)
-        cx, ct = self._cl[i][0], self._cl[i][1]
-        h = [ct[k] - q * cx[k] for k in range(4)]
-        width = self._xl[i + 1] - self._xl[i]
-        q0, q1 = self._ratiol[i], self._ratiol[i + 1]
-        s = width * ((q - q0) / (q1 - q0) if math.isfinite(q1) else 0.5)
-        for _ in range(30):
-            val = ((h[0] * s + h[1]) * s + h[2]) * s + h[3]
-            der = (3.0 * h[0] * s + 2.0 * h[1]) * s + h[2]
-            step = val / der if der != 0.0 else 0.0
-            s_new = min(max(s - step, 0.0), width)
-            if abs(s_new - s) <= 1e-16 * max(1.0, self._xl[i]):
-                s = s_new
-                break
-            s = s_new
-        return self._xl[i] + s
-
-    @staticmethod
-    @functools.lru_cache(maxsize=64)
-    def for_shape(support: SupportDistribution, kappa: float) -> 'SlideTable':
-        """Shared table for a support shape and κ (cached: built once per shape)."""
-        return SlideTable(support, kappa)
+    distance: float  #: x_f [m], along the initial velocity
+    rotation: float  #: θ_f [rad], signed like ω0
+    duration: float  #: t_f [s]
 
 
 class SlidingObject:
-    """A rotationally symmetric object sliding on a plane with Coulomb friction.
+    """
+    A rotationally symmetric object sliding on a plane with Coulomb friction.
 
     Parameters (SI)
     ---------------
@@ -377,35 +74,49 @@ class SlidingObject:
     friction : surface Coulomb coefficient μ.  gravity : m/s².
     """
 
-    def __init__(self, mass, radius, support='disc', inertia=None, support_inner_radius=0.0,
-                 friction=0.25, gravity=9.81, support_profile=None):
+    def __init__(
+        self,
+        mass,
+        radius,
+        support='disc',
+        inertia=None,
+        support_inner_radius=0.0,
+        friction=0.25,
+        gravity=9.81,
+        support_profile=None,
+    ):
         self.mass = _check_positive('mass', mass)
         self.radius = _check_positive('radius', radius)
         self.friction = _check_positive('friction', friction)
         self.gravity = _check_positive('gravity', gravity)
         if inertia is None:
-            inertia = 0.5 * self.mass * self.radius ** 2
+            inertia = 0.5 * self.mass * self.radius**2
         self.inertia = _check_positive('inertia', inertia)
         inner = support_inner_radius
         if not (isinstance(inner, (int, float, np.floating, np.integer)) and math.isfinite(inner)):
             raise ValueError(f'support_inner_radius must be a finite number; got {inner!r}')
         if support == 'annulus' and not (0.0 <= inner < self.radius):
-            raise ValueError(f'support_inner_radius must be in [0, radius={self.radius}) for an annulus; got {inner!r}')
+            raise ValueError(
+                f'support_inner_radius must be in [0, radius={self.radius}) for an annulus; '
+                f'got {inner!r}'
+            )
         profile = None
         if support_profile is not None:
             radii, pressures = support_profile
             profile = (np.asarray(radii, dtype=float) / self.radius, pressures)
         self.support = make_support(support, float(inner) / self.radius, profile)
-        self.kappa = self.mass * self.radius ** 2 / self.inertia
+        self.kappa = self.mass * self.radius**2 / self.inertia
         self.table = SlideTable.for_shape(self.support, self.kappa)
         self._mu_g = self.friction * self.gravity
 
     def __repr__(self):
-        return (f'SlidingObject(mass={self.mass}, radius={self.radius}, support={self.support!r}, '
-                f'inertia={self.inertia}, friction={self.friction}, gravity={self.gravity})')
+        return (
+            f'SlidingObject(mass={self.mass}, radius={self.radius}, support={self.support!r}, '
+            f'inertia={self.inertia}, friction={self.friction}, gravity={self.gravity})'
+        )
 
     def with_friction(self, friction):
-        """The same object on a surface of another μ (shares the table)."""
+        """Return the same object on a surface of another μ (sharing the table)."""
         clone = object.__new__(SlidingObject)
         clone.__dict__.update(self.__dict__)
         clone.friction = _check_positive('friction', friction)
@@ -419,12 +130,14 @@ class SlidingObject:
         if not (math.isfinite(v0) and math.isfinite(omega0)):
             raise ValueError(f'v0 and omega0 must be finite; got {v0!r}, {omega0!r}')
         if v0 < 0.0:
-            raise ValueError(f'v0 is a speed along the initial velocity and must be ≥ 0; got {v0!r}')
+            raise ValueError(
+                f'v0 is a speed along the initial velocity and must be ≥ 0; got {v0!r}'
+            )
         w = self.radius * abs(omega0)
         return math.atan2(w, v0), v0 * v0 + w * w
 
     def slide_full(self, v0, omega0) -> SlideResult:
-        """Rest distance [m], signed rotation [rad] and duration [s] from (v0 [m/s], ω0 [rad/s])."""
+        """Rest distance [m], signed rotation [rad] and duration [s] for (v0 [m/s], ω0 [rad/s])."""
         beta, lam2 = self._velocity_angle(v0, omega0)
         if lam2 == 0.0:
             return SlideResult(0.0, 0.0, 0.0)
@@ -433,20 +146,28 @@ class SlidingObject:
             return SlideResult(lam2 / (2.0 * self._mu_g), 0.0, math.sqrt(lam2) / self._mu_g)
         if v0 == 0.0:  # pure spin, eq. 28: A(π/2) = κ ρ̄
             k_rho = self.kappa * self.table.mean_radius
-            return SlideResult(0.0, sign * lam2 / (2.0 * k_rho * self._mu_g * self.radius),
-                               math.sqrt(lam2) / (k_rho * self._mu_g))
-        xs, ts, tt = self.table.evaluate1(beta)
-        return SlideResult(lam2 * xs / self._mu_g, sign * lam2 * ts / (self._mu_g * self.radius),
-                           math.sqrt(lam2) * tt / self._mu_g)
+            return SlideResult(
+                0.0,
+                sign * lam2 / (2.0 * k_rho * self._mu_g * self.radius),
+                math.sqrt(lam2) / (k_rho * self._mu_g),
+            )
+        xs, ts, tt = self.table.evaluate_scalar(beta)
+        return SlideResult(
+            lam2 * xs / self._mu_g,
+            sign * lam2 * ts / (self._mu_g * self.radius),
+            math.sqrt(lam2) * tt / self._mu_g,
+        )
 
     def slide(self, v0, omega0):
-        """(x_f, θ_f): distance along the initial velocity [m] and signed rotation [rad] at rest."""
+        """Rest (x_f [m] along the initial velocity, signed θ_f [rad]) for (v0 [m/s], ω0)."""
         r = self.slide_full(v0, omega0)
         return r.distance, r.rotation
 
     def slide_array(self, v0, omega0):
         """Vectorised :meth:`slide` over arrays (v0 ≥ 0): arrays x_f [m], θ_f [rad]."""
-        v0, omega0 = np.broadcast_arrays(np.asarray(v0, dtype=float), np.asarray(omega0, dtype=float))
+        v0, omega0 = np.broadcast_arrays(
+            np.asarray(v0, dtype=float), np.asarray(omega0, dtype=float)
+        )
         if np.any(~np.isfinite(v0)) or np.any(~np.isfinite(omega0)) or np.any(v0 < 0):
             raise ValueError('v0 must be finite and ≥ 0, omega0 finite')
         w = self.radius * np.abs(omega0)
@@ -459,7 +180,8 @@ class SlidingObject:
 
     # -- inverse -----------------------------------------------------------
     def solve_inverse(self, distance, rotation):
-        """(v0 [m/s], ω0 [rad/s]) that make the object stop ``distance`` away, turned by ``rotation``.
+        """
+        Give (v0 [m/s], ω0 [rad/s]) that stop the object ``distance`` away, turned ``rotation``.
 
         The ratio θ_f/x_f depends on the velocity angle alone and is monotone
         in it: one root find on the table, then the quadratic scaling.
@@ -467,55 +189,66 @@ class SlidingObject:
         d = float(distance)
         a = float(rotation)
         if not (math.isfinite(d) and math.isfinite(a)):
-            raise ValueError(f'distance and rotation must be finite; got {distance!r}, {rotation!r}')
+            raise ValueError(
+                f'distance and rotation must be finite; got {distance!r}, {rotation!r}'
+            )
         if d < 0.0:
             raise ValueError(f'distance must be ≥ 0; got {distance!r}')
         if a == 0.0:  # pure slide, eq. 27
             return math.sqrt(2.0 * self._mu_g * d), 0.0
         if d == 0.0:  # pure spin, eq. 28
-            lam = math.sqrt(2.0 * self.kappa * self.table.mean_radius * abs(a) * self._mu_g * self.radius)
+            lam = math.sqrt(
+                2.0 * self.kappa * self.table.mean_radius * abs(a) * self._mu_g * self.radius
+            )
             return 0.0, math.copysign(lam / self.radius, a)
         beta = self.table.angle_for_ratio(abs(a) * self.radius / d)
-        xs = self.table.evaluate1(beta)[0]
+        xs = self.table.evaluate_scalar(beta)[0]
         lam = math.sqrt(d * self._mu_g / xs)
         return lam * math.cos(beta), math.copysign(lam * math.sin(beta) / self.radius, a)
 
     # -- trajectory ----------------------------------------------------------
-    def trajectory(self, v0, omega0, n=400, sigma_end=30.0):
-        """States from strike to rest of the exact coupled dynamics, from the tables.
+    def trajectory(self, v0, omega0, n=400, sigma_end=30.0) -> Trajectory:
+        """
+        States from strike to rest of the exact coupled dynamics, from the tables.
 
         A state with speed λ and angle β still has λ² X(β)/μg to slide, so the
         path is the rest pose minus what remains, along the master flow of β
-        (:meth:`SlideTable.angle_path`); no ODE is solved per call.  Returns a
-        dict of arrays ``t`` [s], ``x`` [m] (along the initial velocity),
-        ``theta`` [rad], ``v`` [m/s], ``omega`` [rad/s], ending at rest.
+        (:meth:`SlideTable.angle_path`); no ODE is solved per call.  The
+        :class:`Trajectory` has ``n + 1`` samples, the last one at rest.
         """
         beta0, lam2 = self._velocity_angle(v0, omega0)
         rest = self.slide_full(v0, omega0)
         if lam2 == 0.0:
-            z = np.zeros(1)
-            return {'t': z, 'x': z, 'theta': z, 'v': z, 'omega': z}
+            return Trajectory.at_rest()
         sign = 1.0 if omega0 >= 0.0 else -1.0
-        sigma = np.concatenate([np.linspace(0.0, 6.0, n - n // 4), np.linspace(6.0, sigma_end, n // 4 + 1)[1:]])
+        sigma = np.concatenate(
+            [np.linspace(0.0, 6.0, n - n // 4), np.linspace(6.0, sigma_end, n // 4 + 1)[1:]]
+        )
         beta = self.table.angle_path(beta0, sigma)
         lam = math.sqrt(lam2) * np.exp(-sigma)
         left = self.table.evaluate(beta)
-        left[0] = self.table.evaluate1(beta0)   # exactly the rest pose at σ = 0
-        mg, R = self._mu_g, self.radius
-        out = {
-            't': rest.duration - lam * left[:, 2] / mg,
-            'x': rest.distance - lam * lam * left[:, 0] / mg,
-            'theta': rest.rotation - sign * lam * lam * left[:, 1] / (mg * R),
-            'v': lam * np.cos(beta),
-            'omega': sign * lam * np.sin(beta) / R,
-        }
-        if omega0 == 0.0 or v0 == 0.0:   # eqs. 25–28: one of the motions is absent
-            out['x' if v0 == 0.0 else 'theta'][:] = 0.0
-        out['t'][0] = out['x'][0] = out['theta'][0] = 0.0
-        for key, end in (('t', rest.duration), ('x', rest.distance), ('theta', rest.rotation),
-                         ('v', 0.0), ('omega', 0.0)):
-            out[key] = np.append(out[key], end)
-        return out
+        left[0] = self.table.evaluate_scalar(beta0)  # exactly the rest pose at σ = 0
+        mu_g, radius = self._mu_g, self.radius
+        t = rest.duration - lam * left[:, 2] / mu_g
+        x = rest.distance - lam * lam * left[:, 0] / mu_g
+        theta = rest.rotation - sign * lam * lam * left[:, 1] / (mu_g * radius)
+        if v0 == 0.0:  # eqs. 25–28: one of the motions is absent
+            x[:] = 0.0
+        if omega0 == 0.0:
+            theta[:] = 0.0
+        t[0] = x[0] = theta[0] = 0.0
+        return Trajectory(
+            np.append(t, rest.duration),
+            np.append(x, rest.distance),
+            np.append(theta, rest.rotation),
+            np.append(lam * np.cos(beta), 0.0),
+            np.append(sign * lam * np.sin(beta) / radius, 0.0),
+        )
+
+    def warm_up(self):
+        """Build what :meth:`trajectory` needs now rather than on the first call; returns self."""
+        self.table.warm_up()
+        return self
 
     # -- shape facts -----------------------------------------------------------
     @property
@@ -525,7 +258,8 @@ class SlidingObject:
 
 
 def integrate_slide(obj: SlidingObject, v0, omega0, n=400, rtol=1e-11, s_end=40.0):
-    """Independent forward integration of eqs. 6–9 in the log-speed variable σ.
+    """
+    Independent forward integration of eqs. 6–9 in the log-speed variable σ.
 
     Used for trajectories, the paper's bisection baseline and to check the
     tables.  σ = −ln(λ/λ0) runs over [0, 40], after which λ ≤ 4e-18 λ0.
@@ -533,33 +267,36 @@ def integrate_slide(obj: SlidingObject, v0, omega0, n=400, rtol=1e-11, s_end=40.
     beta0, lam2 = obj._velocity_angle(v0, omega0)
     sign = 1.0 if omega0 >= 0.0 else -1.0
     if lam2 == 0.0:
-        z = np.zeros(1)
-        return {'t': z, 'x': z, 'theta': z, 'v': z, 'omega': z}
+        return Trajectory.at_rest()
     lam0 = math.sqrt(lam2)
     tab = obj.table
-    mg, R = obj._mu_g, obj.radius
+    mu_g, radius = obj._mu_g, obj.radius
 
     def rhs(s, y):
-        beta = min(max(y[0], 0.0), _HALF_PI)
+        beta = min(max(y[0], 0.0), HALF_PI)
         a, b = tab.coefficients(beta)
         a, b = float(a), float(b)
         e1, e2 = math.exp(-s), math.exp(-2.0 * s)
         return [-b / a, e1 / a, e2 * math.cos(beta) / a, e2 * math.sin(beta) / a]
 
-    sol = integrate.solve_ivp(rhs, (0.0, s_end), [beta0, 0.0, 0.0, 0.0], method='DOP853',
-                              rtol=rtol, atol=1e-14, dense_output=True)
+    sol = integrate.solve_ivp(
+        rhs,
+        (0.0, s_end),
+        [beta0, 0.0, 0.0, 0.0],
+        method='DOP853',
+        rtol=rtol,
+        atol=1e-14,
+        dense_output=True,
+    )
     s_mid = min(6.0, 0.5 * s_end)
-    s = np.concatenate([np.linspace(0.0, s_mid, n - n // 4), np.linspace(s_mid, s_end, n // 4 + 1)[1:]])
+    s = np.concatenate(
+        [np.linspace(0.0, s_mid, n - n // 4), np.linspace(s_mid, s_end, n // 4 + 1)[1:]]
+    )
     y = sol.sol(s)
     lam = lam0 * np.exp(-s)
-    beta = np.clip(y[0], 0.0, _HALF_PI)
-    out = {
-        't': lam0 * y[1] / mg,
-        'x': lam2 * y[2] / mg,
-        'theta': sign * lam2 * y[3] / (mg * R),
-        'v': lam * np.cos(beta),
-        'omega': sign * lam * np.sin(beta) / R,
-    }
-    out['v'][-1] = 0.0
-    out['omega'][-1] = 0.0
-    return out
+    beta = np.clip(y[0], 0.0, HALF_PI)
+    speed = np.append(lam[:-1] * np.cos(beta[:-1]), 0.0)
+    omega = np.append(sign * lam[:-1] * np.sin(beta[:-1]) / radius, 0.0)
+    return Trajectory(
+        lam0 * y[1] / mu_g, lam2 * y[2] / mu_g, sign * lam2 * y[3] / (mu_g * radius), speed, omega
+    )

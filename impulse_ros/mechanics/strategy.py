@@ -1,4 +1,5 @@
-"""Planning strikes between planar poses: angle branches and multi-strike strategies (§5.4).
+"""
+Planning strikes between planar poses: angle branches and multi-strike strategies (§5.4).
 
 Poses are (x [m], y [m], θ [rad]) in a fixed world frame (REP-105 ``odom``).
 A rotationally symmetric object slides in a straight line along its initial
@@ -6,42 +7,16 @@ velocity, so one strike from ``start`` to ``goal`` is the inverse sliding
 problem for ``d = |goal − start|`` and a rotation α ≡ θ_goal − θ_start (mod 2π),
 followed by the impact problem for heading ``atan2(goal − start)``.
 """
+
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, replace
+import math
 
-from .impact import InfeasibleStrike, Strike, Striker, cone_limit, impact, strike_for
+from .geometry import Pose2D, pose_after_slide, TWO_PI, wrap_angle
+from .impact import cone_limit, impact, InfeasibleStrike, Strike, strike_for, Striker
 
-__all__ = ['Pose2D', 'StrikePlan', 'wrap_angle', 'plan_strike', 'plan_strikes', 'rest_pose', 'execute_strikes']
-
-_TWO_PI = 2.0 * math.pi
-
-
-def wrap_angle(a):
-    """Angle in (−π, π]."""
-    w = math.remainder(float(a), _TWO_PI)
-    return math.pi if w == -math.pi else w
-
-
-@dataclass(frozen=True)
-class Pose2D:
-    """Planar pose: position [m] and yaw [rad] in the world frame."""
-
-    x: float
-    y: float
-    theta: float = 0.0
-
-    def __post_init__(self):
-        for name in ('x', 'y', 'theta'):
-            if not math.isfinite(getattr(self, name)):
-                raise ValueError(f'pose {name} must be finite; got {getattr(self, name)!r}')
-
-    def distance_to(self, other):
-        return math.hypot(other.x - self.x, other.y - self.y)
-
-    def angle_error(self, other):
-        return abs(wrap_angle(other.theta - self.theta))
+__all__ = ['StrikePlan', 'plan_strike', 'plan_strikes', 'rest_pose', 'execute_strikes']
 
 
 @dataclass(frozen=True)
@@ -49,15 +24,15 @@ class StrikePlan:
     """One planned strike and what it is predicted to do."""
 
     start: Pose2D
-    goal: Pose2D             #: the rest pose this strike aims at
-    rotation: float          #: α [rad]: the branch θ_goal − θ_start + 2πk chosen
-    branch: int              #: k
-    v0: float                #: [m/s] object speed after impact
-    omega0: float            #: [rad/s]
-    heading: float           #: [rad] direction of v0
-    strike: Strike           #: contact point and striker velocity (world)
-    energy: float            #: [J] kinetic energy given to the object
-    duration: float          #: [s] predicted slide time
+    goal: Pose2D  #: the rest pose this strike aims at
+    rotation: float  #: α [rad]: the branch θ_goal − θ_start + 2πk chosen
+    branch: int  #: k
+    v0: float  #: [m/s] object speed after impact
+    omega0: float  #: [rad/s]
+    heading: float  #: [rad] direction of v0
+    strike: Strike  #: contact point and striker velocity (world)
+    energy: float  #: [J] kinetic energy given to the object
+    duration: float  #: [s] predicted slide time
 
     @property
     def distance(self):
@@ -66,12 +41,11 @@ class StrikePlan:
 
 def rest_pose(obj, start: Pose2D, heading, v0, omega0):
     """Rest pose after leaving ``start`` with speed v0 along ``heading`` and spin ω0."""
-    d, th = obj.slide(v0, omega0)
-    return Pose2D(start.x + d * math.cos(heading), start.y + d * math.sin(heading), start.theta + th)
+    return pose_after_slide(start, heading, *obj.slide(v0, omega0))
 
 
 def execute_strikes(obj, striker, start: Pose2D, plans):
-    """Play ``plans`` through the forward impact and sliding models: [(impact result, rest pose)]."""
+    """Play ``plans`` through the forward impact and sliding models: [(impact, rest pose)]."""
     out, pose = [], start
     for p in plans:
         hit = impact(obj, striker, (pose.x, pose.y), p.strike.contact, p.strike.velocity)
@@ -82,12 +56,13 @@ def execute_strikes(obj, striker, start: Pose2D, plans):
 
 def _candidates(delta, max_turns):
     base = wrap_angle(delta)
-    ks = sorted(range(-max_turns, max_turns + 1), key=lambda k: abs(base + _TWO_PI * k))
-    return [(k, base + _TWO_PI * k) for k in ks]
+    ks = sorted(range(-max_turns, max_turns + 1), key=lambda k: abs(base + TWO_PI * k))
+    return [(k, base + TWO_PI * k) for k in ks]
 
 
 def plan_strike(obj, striker: Striker, start: Pose2D, goal: Pose2D, max_turns=2, rotation=None):
-    """Least-energy feasible single strike from ``start`` to rest at ``goal``.
+    """
+    Least-energy feasible single strike from ``start`` to rest at ``goal``.
 
     Tries the rotations α = wrap(θ_goal − θ_start) + 2πk, |k| ≤ max_turns (both
     directions of spin) unless ``rotation`` fixes α.  Raises
@@ -97,8 +72,12 @@ def plan_strike(obj, striker: Striker, start: Pose2D, goal: Pose2D, max_turns=2,
     d = start.distance_to(goal)
     if not math.isfinite(d):
         raise InfeasibleStrike(f'the goal is too far away to plan for (distance {d} m)')
-    heading = math.atan2(goal.y - start.y, goal.x - start.x)
-    options = [(0, float(rotation))] if rotation is not None else _candidates(goal.theta - start.theta, max_turns)
+    heading = start.heading_to(goal)
+    options = (
+        [(0, float(rotation))]
+        if rotation is not None
+        else _candidates(goal.theta - start.theta, max_turns)
+    )
     best, reasons = None, []
     for k, alpha in options:
         if d == 0.0 and alpha == 0.0:
@@ -121,7 +100,7 @@ def plan_strike(obj, striker: Striker, start: Pose2D, goal: Pose2D, max_turns=2,
 def _ratio_limit(obj, striker):
     """Largest |α| R / d one strike can produce (cone edge mapped through Θ/X)."""
     beta = math.atan(cone_limit(obj, striker))
-    x, th, _ = obj.table.evaluate1(beta)
+    x, th, _ = obj.table.evaluate_scalar(beta)
     return th / x
 
 
@@ -131,7 +110,9 @@ def _legs(obj, striker, start, goal, margin):
     alpha = wrap_angle(goal.theta - start.theta)
     q = _ratio_limit(obj, striker)
     if q <= 0.0:
-        raise InfeasibleStrike('the striker has no friction (μ_s = 0): it cannot turn the object at all')
+        raise InfeasibleStrike(
+            'the striker has no friction (μ_s = 0): it cannot turn the object at all'
+        )
     reach = max(0.5 * d, margin * abs(alpha) * obj.radius / (2.0 * q))
     mx, my = 0.5 * (start.x + goal.x), 0.5 * (start.y + goal.y)
     off = math.sqrt(max(reach * reach - 0.25 * d * d, 0.0))
@@ -145,15 +126,21 @@ def _subdivide(legs, parts):
     for a, b, alpha in legs:
         for i in range(parts):
             f0, f1 = i / parts, (i + 1) / parts
-            p0 = Pose2D(a.x + f0 * (b.x - a.x), a.y + f0 * (b.y - a.y), a.theta + f0 * alpha)
-            p1 = Pose2D(a.x + f1 * (b.x - a.x), a.y + f1 * (b.y - a.y), a.theta + f1 * alpha)
-            out.append((p0, p1, alpha / parts))
+            out.append((a.toward(b, f0, alpha), a.toward(b, f1, alpha), alpha / parts))
     return out
 
 
-def plan_strikes(obj, striker: Striker, start: Pose2D, goal: Pose2D, max_strikes=8,
-                 final_distance=None, margin=1.02):
-    """A sequence of strikes from ``start`` to ``goal`` (error-free model).
+def plan_strikes(
+    obj,
+    striker: Striker,
+    start: Pose2D,
+    goal: Pose2D,
+    max_strikes=8,
+    final_distance=None,
+    margin=1.02,
+):
+    """
+    Plan a sequence of strikes from ``start`` to ``goal`` (error-free model).
 
     One strike when one suffices.  Otherwise, without errors, two always do
     when the speed limit allows (§5.4): out to a point on the bisector far
@@ -169,9 +156,7 @@ def plan_strikes(obj, striker: Striker, start: Pose2D, goal: Pose2D, max_strikes
         # Approach point on the straight line, at final_distance before the goal.
         d = start.distance_to(goal)
         f = 1.0 - final_distance / d
-        alpha = wrap_angle(goal.theta - start.theta)
-        waypoint = Pose2D(start.x + f * (goal.x - start.x), start.y + f * (goal.y - start.y),
-                          start.theta + f * alpha)
+        waypoint = start.toward(goal, f)
         head = plan_strikes(obj, striker, start, waypoint, max_strikes - 1, None, margin)
         tail = plan_strikes(obj, striker, waypoint, goal, max_strikes - len(head), None, margin)
         return head + tail
@@ -181,7 +166,7 @@ def plan_strikes(obj, striker: Striker, start: Pose2D, goal: Pose2D, max_strikes
         first_reason = str(single_failure)
     d, alpha = start.distance_to(goal), wrap_angle(goal.theta - start.theta)
     if d > 0.0 and abs(alpha) * obj.radius <= _ratio_limit(obj, striker) * d / margin:
-        legs = [(start, goal, alpha)]   # inside the cone: only the speed limit binds
+        legs = [(start, goal, alpha)]  # inside the cone: only the speed limit binds
     else:
         legs = _legs(obj, striker, start, goal, margin)
     for parts in range(1, max_strikes + 1):

@@ -1,7 +1,9 @@
-"""A small goal client: publishes ``goal_pose`` and follows the planner's ``diagnostics``.
+"""
+A small goal client: publishes ``goal_pose`` and follows the planner's ``diagnostics``.
 
 Used by the demo and the integration tests; spin it with any executor.
 """
+
 from __future__ import annotations
 
 from diagnostic_msgs.msg import DiagnosticArray
@@ -14,13 +16,13 @@ TERMINAL = ('succeeded', 'failed', 'rejected', 'preempted')
 class GoalClient(Node):
     def __init__(self, name='impulse_goal_client', on_status=None, **kwargs):
         super().__init__(name, **kwargs)
-        self.statuses = []            # every status dict received, in order
+        self.statuses = []  # every status dict received, in order
         self.pose = None
         self._on_status = on_status
         self._goal_pub = self.create_publisher(Pose2DMsg, 'goal_pose', 10)
         self.create_subscription(DiagnosticArray, 'diagnostics', self._on_diag, 10)
         self.create_subscription(Pose2DMsg, 'puck/pose', self._on_pose, 10)
-        self._watermark = 0           # highest goal id seen before the last send
+        self._watermark = 0  # highest goal id seen before the last send
 
     def _on_pose(self, msg):
         self.pose = msg

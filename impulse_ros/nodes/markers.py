@@ -1,17 +1,17 @@
-"""RViz markers of the planner's view: puck, goal ghost, contact point, striker arrow, predicted path."""
-from __future__ import annotations
+"""RViz markers of the planner's view: puck, goal ghost, contact, striker arrow, predicted path."""
 
-import math
+from __future__ import annotations
 
 from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
 from .msgs import yaw_to_quaternion
+from ..mechanics import slide_path
 
 NS = 'impulse_ros'
 PUCK, GOAL, CONTACT, STRIKER, PATH = range(5)
-_HEIGHT = 0.02   # m, drawn thickness of the puck
+_HEIGHT = 0.02  # m, drawn thickness of the puck
 
 
 def _marker(mid, kind, frame, stamp, rgba):
@@ -32,7 +32,7 @@ def _disc(mid, pose, radius, frame, stamp, rgba):
 
 
 def build(obj, frame, stamp, pose=None, goal=None, plan=None):
-    """MarkerArray for the current pose, goal and (optional) strike plan; absent parts are deleted."""
+    """Build the MarkerArray of pose, goal and (optional) strike plan; absent parts are deleted."""
     out = MarkerArray()
     if pose is not None:
         out.markers.append(_disc(PUCK, pose, obj.radius, frame, stamp, (0.1, 0.2, 0.8, 1.0)))
@@ -40,8 +40,11 @@ def build(obj, frame, stamp, pose=None, goal=None, plan=None):
         out.markers.append(_disc(GOAL, goal, obj.radius, frame, stamp, (0.1, 0.8, 0.2, 0.35)))
     if plan is not None:
         c = _marker(CONTACT, Marker.SPHERE, frame, stamp, (1.0, 0.8, 0.0, 1.0))
-        c.pose.position.x, c.pose.position.y, c.pose.position.z = plan.strike.contact[0], plan.strike.contact[1], \
-            0.5 * _HEIGHT
+        c.pose.position.x, c.pose.position.y, c.pose.position.z = (
+            plan.strike.contact[0],
+            plan.strike.contact[1],
+            0.5 * _HEIGHT,
+        )
         c.scale.x = c.scale.y = c.scale.z = 0.2 * obj.radius
         a = _marker(STRIKER, Marker.ARROW, frame, stamp, (0.9, 0.1, 0.1, 1.0))
         vx, vy = plan.strike.velocity
@@ -50,9 +53,9 @@ def build(obj, frame, stamp, pose=None, goal=None, plan=None):
         a.points = [Point(x=tip.x - 0.1 * vx, y=tip.y - 0.1 * vy, z=tip.z), tip]
         a.scale.x, a.scale.y, a.scale.z = 0.1 * obj.radius, 0.25 * obj.radius, 0.3 * obj.radius
         path = _marker(PATH, Marker.LINE_STRIP, frame, stamp, (0.6, 0.6, 0.6, 1.0))
-        tr = obj.trajectory(plan.v0, plan.omega0, n=60)
-        ch, sh = math.cos(plan.heading), math.sin(plan.heading)
-        path.points = [Point(x=plan.start.x + d * ch, y=plan.start.y + d * sh, z=0.001) for d in tr['x']]
+        slide = obj.trajectory(plan.v0, plan.omega0, n=60)
+        xs, ys, _ = slide_path(plan.start, plan.heading, slide.x, slide.theta)
+        path.points = [Point(x=float(x), y=float(y), z=0.001) for x, y in zip(xs, ys)]
         path.scale.x = 0.05 * obj.radius
         out.markers += [c, a, path]
     else:

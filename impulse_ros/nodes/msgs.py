@@ -1,11 +1,13 @@
 """Small conversions between messages and the mechanics' planar types."""
+
 from __future__ import annotations
 
 import math
 import sys
 
+from geometry_msgs.msg import Pose2D as Pose2DMsg
+from geometry_msgs.msg import Quaternion
 import rclpy
-from geometry_msgs.msg import Pose2D as Pose2DMsg, Quaternion
 
 from ..mechanics import Pose2D
 
@@ -16,7 +18,7 @@ def yaw_to_quaternion(yaw):
 
 
 def pose_from_msg(msg: Pose2DMsg) -> Pose2D:
-    """Raises ValueError for NaN/Inf fields."""
+    """Convert a Pose2D message; ValueError for NaN/Inf fields."""
     return Pose2D(float(msg.x), float(msg.y), float(msg.theta))
 
 
@@ -29,7 +31,7 @@ def stamp_key(stamp):
 
 
 def run(node_factory, args=None):
-    """main() body shared by the executables: spin until Ctrl-C; exit 1 on invalid parameters."""
+    """Run main() of an executable: spin until Ctrl-C; exit 1 on invalid parameters."""
     rclpy.init(args=args)
     node = None
     try:
@@ -37,8 +39,12 @@ def run(node_factory, args=None):
         rclpy.spin(node)
     except KeyboardInterrupt:
         pass
-    except (ValueError, TypeError, rclpy.exceptions.InvalidParameterValueException,
-            rclpy.exceptions.InvalidParameterTypeException) as exc:
+    except (
+        ValueError,
+        TypeError,
+        rclpy.exceptions.InvalidParameterValueException,
+        rclpy.exceptions.InvalidParameterTypeException,
+    ) as exc:
         print(f'[{node_factory.__name__}] invalid configuration: {exc}', file=sys.stderr)
         return 1
     except rclpy.executors.ExternalShutdownException:

@@ -1,46 +1,49 @@
-"""Simulated puck: integrates strikes and sliding to rest, publishes pose and odometry.
+"""
+Simulated puck: plays strikes and the exact slide to rest, publishes pose and odometry.
 
 Subscribes ``striker/strike_pose`` + ``striker/cmd_vel`` (paired by equal
 stamp) and ``sim/set_pose``; publishes ``puck/pose`` and ``puck/odom``.  The
 impulse comes from its own impact model (friction cone, slip, restitution),
-never from the planner's intent; the slide is the exact coupled dynamics.
+never from the planner's intent; the slide interpolates the exact coupled dynamics'
+trajectory (from the tables, :meth:`SlidingObject.trajectory`).
 """
+
 from __future__ import annotations
 
 import math
 
-import numpy as np
-from geometry_msgs.msg import Pose2D as Pose2DMsg, PoseStamped, TwistStamped
+from geometry_msgs.msg import Pose2D as Pose2DMsg
+from geometry_msgs.msg import PoseStamped, TwistStamped
 from nav_msgs.msg import Odometry
+import numpy as np
 from rclpy.node import Node
 
-from ..mechanics import Pose2D, impact
-from ..mechanics.impact import rotate
 from . import params
 from .msgs import pose_from_msg, pose_to_msg, run, stamp_key, yaw_to_quaternion
+from ..mechanics import impact, Pose2D, pose_after_slide, rotate
 
 
 class Slide:
-    """One slide in world coordinates, sampled from the mechanics' trajectory."""
+    """One slide in world coordinates, interpolated in the mechanics' exact trajectory."""
 
     def __init__(self, obj, start: Pose2D, heading, speed, omega, t0):
         self.start, self.heading, self.t0 = start, heading, t0
-        self.tr = obj.trajectory(speed, omega)
-        self.duration = float(self.tr['t'][-1])
+        self.path = obj.trajectory(speed, omega)
+        self.duration = float(self.path.t[-1])
 
     def state(self, t):
         """(pose, v_world (vx, vy), ω, done) at sim time ``t``."""
         tau = t - self.t0
-        done = tau >= self.duration
-        tau = min(max(tau, 0.0), self.duration)
-        tr = self.tr
-        x = tr['x'][-1] if done else float(np.interp(tau, tr['t'], tr['x']))
-        th = tr['theta'][-1] if done else float(np.interp(tau, tr['t'], tr['theta']))
-        v = 0.0 if done else float(np.interp(tau, tr['t'], tr['v']))
-        w = 0.0 if done else float(np.interp(tau, tr['t'], tr['omega']))
-        c, s = math.cos(self.heading), math.sin(self.heading)
-        pose = Pose2D(self.start.x + x * c, self.start.y + x * s, self.start.theta + th)
-        return pose, (v * c, v * s), w, done
+        path = self.path
+        if tau >= self.duration:
+            rest = pose_after_slide(self.start, self.heading, path.x[-1], path.theta[-1])
+            return rest, (0.0, 0.0), 0.0, True
+        tau = max(tau, 0.0)
+        x, theta, v, w = (
+            float(np.interp(tau, path.t, q)) for q in (path.x, path.theta, path.v, path.omega)
+        )
+        pose = pose_after_slide(self.start, self.heading, x, theta)
+        return pose, rotate((v, 0.0), self.heading), w, False
 
 
 class SimPuckNode(Node):
@@ -58,19 +61,25 @@ class SimPuckNode(Node):
         self.strikes = 0
         self.pose_pub = self.create_publisher(Pose2DMsg, 'puck/pose', 10)
         self.odom_pub = self.create_publisher(Odometry, 'puck/odom', 10)
-        self.create_subscription(PoseStamped, 'striker/strike_pose', lambda m: self._on_strike_part('pose', m), 10)
-        self.create_subscription(TwistStamped, 'striker/cmd_vel', lambda m: self._on_strike_part('vel', m), 10)
+        self.create_subscription(
+            PoseStamped, 'striker/strike_pose', lambda m: self._on_strike_part('pose', m), 10
+        )
+        self.create_subscription(
+            TwistStamped, 'striker/cmd_vel', lambda m: self._on_strike_part('vel', m), 10
+        )
         self.create_subscription(Pose2DMsg, 'sim/set_pose', self._on_set_pose, 10)
         self._last_tick = self.get_clock().now()
         self.create_timer(1.0 / v['sim.rate'], self._tick)
         self.create_timer(1.0 / v['sim.publish_rate'], self._publish)
-        self.get_logger().info(f'simulating {self.obj!r} at ({self.pose.x:.3f}, {self.pose.y:.3f}, '
-                               f'{self.pose.theta:.3f}) in frame {self.frame_id}')
+        self.get_logger().info(
+            f'simulating {self.obj!r} at ({self.pose.x:.3f}, {self.pose.y:.3f}, '
+            f'{self.pose.theta:.3f}) in frame {self.frame_id}'
+        )
 
     def _configure(self):
         v = params.values(self, self._specs)
         self.obj = params.make_object(v)
-        self.obj.table.flows   # every strike needs a trajectory: build the master flow now, not mid-strike
+        self.obj.warm_up()  # every strike plays a trajectory: build its master flow now
         self.striker = params.make_striker(v)
         self.noise = params.make_error_model(v, 'sim.noise.')
         self.frame_id = v['frame_id']
@@ -84,7 +93,9 @@ class SimPuckNode(Node):
             self.get_logger().warning(f'sim/set_pose ignored: {exc}')
             return
         self.slide, self.velocity, self.omega = None, (0.0, 0.0), 0.0
-        self.get_logger().info(f'teleported to ({self.pose.x:.3f}, {self.pose.y:.3f}, {self.pose.theta:.3f})')
+        self.get_logger().info(
+            f'teleported to ({self.pose.x:.3f}, {self.pose.y:.3f}, {self.pose.theta:.3f})'
+        )
         self._publish()
 
     def _on_strike_part(self, kind, msg):
@@ -95,7 +106,7 @@ class SimPuckNode(Node):
             self._strike(pair['pose'], pair['vel'])
         else:
             self._pending[kind][key] = msg
-            for k in list(self._pending[kind])[:-20]:   # bounded: unpaired halves expire
+            for k in list(self._pending[kind])[:-20]:  # bounded: unpaired halves expire
                 del self._pending[kind][k]
 
     def _strike(self, pose_msg, vel_msg):
@@ -104,28 +115,34 @@ class SimPuckNode(Node):
             return
         contact = (pose_msg.pose.position.x, pose_msg.pose.position.y)
         vel = (vel_msg.twist.linear.x, vel_msg.twist.linear.y)
-        n = self.noise
-        delta = self._rng.uniform(-n.direction_error, n.direction_error)
-        scale = 1.0 + self._rng.uniform(-n.speed_error, n.speed_error)
-        mu = self.obj.friction * (1.0 + self._rng.uniform(-n.friction_spread, n.friction_spread))
+        friction_factor, scale, delta = self.noise.sample(self._rng)
         vel = rotate((scale * vel[0], scale * vel[1]), delta)
         try:
-            hit = impact(self.obj, self.striker, (self.pose.x, self.pose.y), contact, vel,
-                         rim_tolerance=0.05 * self.obj.radius)
+            hit = impact(
+                self.obj,
+                self.striker,
+                (self.pose.x, self.pose.y),
+                contact,
+                vel,
+                rim_tolerance=0.05 * self.obj.radius,
+            )
         except ValueError as exc:
             self.get_logger().warning(f'strike ignored: {exc}')
             return
-        surface = self.obj.with_friction(mu)
+        surface = self.obj.with_friction(self.obj.friction * friction_factor)
         rest = surface.slide_full(hit.speed, hit.omega)
         if not all(math.isfinite(v) for v in (rest.distance, rest.rotation, rest.duration)):
-            self.get_logger().warning(f'strike ignored: striker speed {math.hypot(*vel):.3g} m/s overflows the slide')
+            self.get_logger().warning(
+                f'strike ignored: striker speed {math.hypot(*vel):.3g} m/s overflows the slide'
+            )
             return
         self.strikes += 1
         self._advance()
         self.slide = Slide(surface, self.pose, hit.heading, hit.speed, hit.omega, self.sim_time)
         self.get_logger().info(
             f'strike {self.strikes}: v0={hit.speed:.4f} m/s ω0={hit.omega:+.3f} rad/s '
-            f'({"sticking" if hit.sticking else "slipping"}), slide of {self.slide.duration:.3f} s')
+            f'({"sticking" if hit.sticking else "slipping"}), slide of {self.slide.duration:.3f} s'
+        )
 
     # -- simulation ------------------------------------------------------------
     def _advance(self):
@@ -141,7 +158,9 @@ class SimPuckNode(Node):
         self.pose, self.velocity, self.omega, done = self.slide.state(self.sim_time)
         if done:
             self.slide = None
-            self.get_logger().info(f'at rest at ({self.pose.x:.4f}, {self.pose.y:.4f}, {self.pose.theta:.4f})')
+            self.get_logger().info(
+                f'at rest at ({self.pose.x:.4f}, {self.pose.y:.4f}, {self.pose.theta:.4f})'
+            )
             self._publish()
 
     def _publish(self):

@@ -1,0 +1,410 @@
+"""
+Dimensionless slide tables of rotationally symmetric objects (paper §3).
+
+Scaling (why one table per shape suffices)
+------------------------------------------
+With ``u = v`` and ``w = R ω`` and the dimensionless time ``t' = μ g t`` the
+equations of motion (6)–(9) read::
+
+    du/dt' = −φ(β),        dw/dt' = −κ τ(β),        κ = M R² / I,
+
+where ``β = atan2(w, u)``.  Writing ``u + i w = λ e^{iβ}`` and ``σ = −ln λ``::
+
+    dβ/dσ = −B(β)/A(β),    A = φ cos β + κ τ sin β,   B = κ τ cos β − φ sin β.
+
+The rest distance and rotation are homogeneous of degree two in (v0, R ω0)::
+
+    x_f = λ0² X(β0) / (μ g),     θ_f = λ0² Θ(β0) / (μ g R),     t_f = λ0 T(β0) / (μ g)
+
+and, shifting the autonomous flow along itself, X, Θ and T satisfy the *linear*
+first-order equations ``B X' + 2 A X = cos β``, ``B Θ' + 2 A Θ = sin β`` and
+``B T' + A T = 1``.  Their singular points are the zeros of B: the fixed
+points of the flow of β.  β = 0 (spin has died, pure slide) and β = π/2 (pure
+spin) always are; a stable interior zero β* means spin and slide die with the
+fixed ratio tan β* (the uniform disc: v/Rω → 0.653).  Where B > 0 throughout
+(a hockey puck: solid-cylinder inertia on a ring) every motion ends as pure
+slide, the spin dying first in ratio; where B < 0 throughout it ends as pure
+spin.  Integrating each equation away from the attractor is stable; Radau IIA
+collocation (L-stable, for the stiffness next to the fixed points) on a grid
+graded towards fixed points and support breakpoints makes the tables exact to
+~1e-10, and the spline through them is checked by halving.
+"""
+
+from __future__ import annotations
+
+import bisect
+import functools
+import math
+
+import numpy as np
+from scipy import integrate, interpolate, optimize
+
+from .friction import SupportDistribution
+
+__all__ = ['SlideTable', 'HALF_PI']
+
+HALF_PI = 0.5 * math.pi
+# Radau IIA, three stages (order 5, L-stable): nodes and coefficient matrix.
+_S6 = math.sqrt(6.0)
+_RADAU_C = np.array([(4.0 - _S6) / 10.0, (4.0 + _S6) / 10.0, 1.0])
+_RADAU_A = np.array(
+    [
+        [(88.0 - 7.0 * _S6) / 360.0, (296.0 - 169.0 * _S6) / 1800.0, (-2.0 + 3.0 * _S6) / 225.0],
+        [(296.0 + 169.0 * _S6) / 1800.0, (88.0 + 7.0 * _S6) / 360.0, (-2.0 - 3.0 * _S6) / 225.0],
+        [(16.0 - _S6) / 36.0, (16.0 + _S6) / 36.0, 1.0 / 9.0],
+    ]
+)
+
+
+class SlideTable:
+    """
+    Dimensionless X(β), Θ(β), T(β) for one support and κ = M R²/I.
+
+    Built once (``SlideTable.for_shape`` caches it; 0.02–0.5 s, depending on the
+    support's quadrature); evaluation is a binary search and a cubic.
+    ``error_estimate`` is the largest difference between the table and the same
+    table built on every other node (an upper bound of the interpolation error,
+    which shrinks ~16× per halving).
+    """
+
+    def __init__(self, support: SupportDistribution, kappa: float, max_step=2.5e-3):
+        self.support = support
+        self.kappa = float(kappa)
+        self.mean_radius = support.moment(1)
+        self._build(max_step)
+
+    # -- flow -------------------------------------------------------------
+    def coefficients(self, beta):
+        """A(β), B(β) of the module docstring (vectorised)."""
+        beta = np.asarray(beta, dtype=float)
+        phi, tau = self.support.force_torque(beta)
+        c, s = np.cos(beta), np.sin(beta)
+        return phi * c + self.kappa * tau * s, self.kappa * tau * c - phi * s
+
+    def _reliable(self, beta):
+        """|B| well above its rounding error (so 1/B has the right sign)."""
+        phi, tau = self.support.force_torque(np.atleast_1d(beta))
+        c, s = np.cos(beta), np.sin(beta)
+        b = self.kappa * tau * c - phi * s
+        scale = np.abs(self.kappa * tau * c) + np.abs(phi * s)
+        return np.abs(b) > 1e-9 * np.maximum(scale, 1e-300)
+
+    def fixed_points(self):
+        """Zeros of B in [0, π/2] with the flow direction between them."""
+        grid = np.linspace(0.0, HALF_PI, 2049)[1:-1]
+        _, b = self.coefficients(grid)
+        roots = [0.0]
+        for i in np.nonzero(np.sign(b[:-1]) * np.sign(b[1:]) < 0)[0]:
+            roots.append(
+                optimize.brentq(
+                    lambda x: float(self.coefficients(x)[1]),
+                    grid[i],
+                    grid[i + 1],
+                    xtol=1e-15,
+                    rtol=1e-15,
+                )
+            )
+        roots.append(HALF_PI)
+        signs = []
+        for lo, hi in zip(roots[:-1], roots[1:]):
+            mid = grid[(grid > lo) & (grid < hi)]
+            signs.append(float(np.sign(np.median(self.coefficients(mid)[1]))))
+        return roots, signs
+
+    # -- construction ------------------------------------------------------
+    _K = np.array([2.0, 2.0, 1.0])
+
+    @staticmethod
+    def _graded(c0, c1, g0, g1, h_max, ratio=1.03):
+        """
+        Nodes from c0 to c1 whose steps grow with the distance to the nearest singular point.
+
+        The singular points lie ``g0`` before c0 and ``g1`` beyond c1 (a fixed
+        point next to a reliable start, or 0 at a breakpoint); steps are capped
+        at ``h_max``.
+        """
+        length = abs(c1 - c0)
+
+        def side(g):
+            out, x = [0.0], 0.0
+            while x < 0.5 * length:
+                x += min(h_max, max((g + x) * (ratio - 1.0), 1e-13))
+                out.append(x)
+            out = np.array(out)
+            return out[out < 0.5 * length]
+
+        t = np.unique(np.concatenate([side(g0), length - side(g1)[::-1], [length]]))
+        return c0 + math.copysign(1.0, c1 - c0) * t
+
+    def _collocate(self, nodes, y0):
+        """
+        Solve B y' + K A y = h at ``nodes`` by Radau IIA steps between them.
+
+        The equation is linear, so each step is an affine map y → g y + s whose
+        stage systems are solved for all steps at once, with A and B evaluated
+        at every stage point in one vectorised call.
+        """
+        step = np.diff(nodes)
+        beta = nodes[:-1, None] + _RADAU_C[None, :] * step[:, None]
+        a, b = self.coefficients(beta)
+        h = np.stack([np.cos(beta), np.sin(beta), np.ones_like(beta)])  # (component, step, stage)
+        q = self._K[:, None, None] * a[None] / b[None]
+        p = h / b[None]
+        lhs = (
+            np.eye(3)[None, None]
+            + step[None, :, None, None] * _RADAU_A[None, None] * q[:, :, None, :]
+        )
+        rhs = np.stack(
+            [np.ones_like(p), step[None, :, None] * np.einsum('ik,cnk->cni', _RADAU_A, p)], axis=-1
+        )
+        stage = np.linalg.solve(lhs, rhs)
+        gain, shift = stage[:, :, 2, 0].T.tolist(), stage[:, :, 2, 1].T.tolist()
+        ys = [list(map(float, y0))]
+        for g, s in zip(gain, shift):
+            y = ys[-1]
+            ys.append([g[0] * y[0] + s[0], g[1] * y[1] + s[1], g[2] * y[2] + s[2]])
+        return ys
+
+    def _value_at_fixed_point(self, p):
+        a, _ = self.coefficients(p)
+        return np.array([math.cos(p), math.sin(p), 1.0]) / (self._K * float(a))
+
+    def _build(self, max_step):
+        roots, signs = self.fixed_points()
+        self.stable_points = [
+            r
+            for i, r in enumerate(roots)
+            if (i > 0 and signs[i - 1] < 0) or (i < len(signs) and signs[i] > 0)
+        ]
+        breaks = sorted({b for b in self.support.breakpoints if 0.0 < b < HALF_PI})
+        pieces = []  # (beta nodes increasing, values (n, 3))
+        for (lo, hi), sign in zip(zip(roots[:-1], roots[1:]), signs):
+            # B > 0: β decreases along the flow, so lo attracts; integrate lo → hi.
+            start, end = (lo, hi) if sign > 0 else (hi, lo)
+            direction = 1.0 if end > start else -1.0
+            b0 = self._first_reliable(start, end)
+            b1 = self._first_reliable(end, start)
+            cuts = (
+                [b0]
+                + [
+                    x
+                    for x in (breaks if direction > 0 else breaks[::-1])
+                    if min(b0, b1) < x < max(b0, b1)
+                ]
+                + [b1]
+            )
+            # Next to the attractor the solution is on its slow manifold (see _approach).
+            y = self._approach(start, b0, self._value_at_fixed_point(start))
+            nodes, values = [start], [self._value_at_fixed_point(start)]
+            for i, (c0, c1) in enumerate(zip(cuts[:-1], cuts[1:])):
+                grid = self._graded(
+                    c0,
+                    c1,
+                    abs(b0 - start) if i == 0 else 0.0,
+                    abs(end - b1) if i == len(cuts) - 2 else 0.0,
+                    max_step,
+                )
+                ys = self._collocate(grid, y)
+                nodes += list(grid if i == 0 else grid[1:])
+                values += ys if i == 0 else ys[1:]
+                if c1 in breaks:  # close the smooth piece at the breakpoint; start a new one
+                    pieces.append(self._piece(nodes, values))
+                    nodes, values = [c1], [values[-1]]
+                y = ys[-1]
+            nodes.append(end)
+            values.append(self._value_at_fixed_point(end))
+            pieces.append(self._piece(nodes, values))
+        pieces.sort(key=lambda pc: pc[0][0])
+        self._assemble(pieces)
+        self._roots, self._flows = roots, None  # master trajectories: built by warm_up
+
+    def warm_up(self):
+        """
+        Build the master trajectories of the β-flow now (about 0.5 s), not on first use.
+
+        Only :meth:`angle_path` (trajectories) needs them; a node that plays
+        trajectories calls this at start-up so that no strike waits for it.
+        """
+        if self._flows is None:
+            self._flows = self._build_flow(self._roots)
+        return self
+
+    def _build_flow(self, roots, span=1e9):
+        """
+        One master trajectory b(s) of dβ/dσ = −B/A per flow interval.
+
+        The flow is autonomous, so the velocity angle after σ from β0 is
+        b(S(β0) + σ) with S the inverse of b: any trajectory is a shift of these.
+        Each is integrated from the interval's middle until it is within 1e-12
+        of both fixed points (the puck's algebraic approach to β = 0 needs a
+        long σ range, which the adaptive steps cover cheaply).
+        """
+
+        def rhs(_, y):
+            a, b = self.coefficients(min(max(y[0], 0.0), HALF_PI))
+            return [-float(b) / float(a)]
+
+        flows = []
+        for lo, hi in zip(roots[:-1], roots[1:]):
+            mid = 0.5 * (lo + hi)
+
+            def near(_, y, lo=lo, hi=hi):
+                return min(y[0] - lo, hi - y[0]) - 1e-12 * max(1.0, hi)
+
+            near.terminal = True
+            parts = []
+            for direction in (-1.0, 1.0):
+                sol = integrate.solve_ivp(
+                    rhs,
+                    (0.0, direction * span),
+                    [mid],
+                    method='DOP853',
+                    rtol=1e-10,
+                    atol=1e-14,
+                    dense_output=True,
+                    events=near,
+                )
+                t = sol.t
+                fine = (
+                    t[:-1, None] + np.linspace(0.0, 1.0, 33)[None, :-1] * np.diff(t)[:, None]
+                ).ravel()
+                grid = np.append(fine, t[-1])
+                parts.append((grid, sol.sol(grid)[0]))
+            s_all = np.concatenate([parts[0][0][::-1], parts[1][0][1:]])
+            b_all = np.clip(np.concatenate([parts[0][1][::-1], parts[1][1][1:]]), lo, hi)
+            if b_all[0] > b_all[-1]:  # B > 0: β decreases along σ
+                b_inc, s_inc = b_all[::-1], s_all[::-1]
+            else:
+                b_inc, s_inc = b_all, s_all
+            keep = np.concatenate([[True], np.diff(b_inc) > 0])
+            uniq = np.concatenate([[True], np.diff(s_all) > 0])
+            a, b = self.coefficients(b_all[uniq])
+            path = interpolate.CubicHermiteSpline(
+                s_all[uniq], b_all[uniq], -b / a, extrapolate=False
+            )
+            flows.append((lo, hi, path, b_inc[keep], s_inc[keep]))
+        return flows
+
+    def angle_path(self, beta0, sigma):
+        """Velocity angle after log-speed drop σ (array, ≥ 0) from β0."""
+        sigma = np.asarray(sigma, dtype=float)
+        for lo, hi, path, b_inc, s_inc in self.warm_up()._flows:
+            if lo < beta0 < hi:
+                s0 = float(np.interp(beta0, b_inc, s_inc))
+                for _ in range(2):  # Newton on the cubic path: S(β0) to rounding
+                    slope = float(path(s0, 1))
+                    if slope != 0.0:
+                        s0 = min(
+                            max(s0 - (float(path(s0)) - beta0) / slope, path.x[0]), path.x[-1]
+                        )
+                return path(np.clip(s0 + sigma, path.x[0], path.x[-1]))
+        return np.full(sigma.shape, float(beta0))  # a fixed point: the angle never changes
+
+    def _first_reliable(self, point, toward):
+        """Nearest offset from a fixed point where B can be trusted."""
+        sign = 1.0 if toward > point else -1.0
+        for off in np.geomspace(1e-10, 1e-1, 91):
+            x = point + sign * off
+            if abs(off) >= abs(toward - point) / 2:
+                return point + sign * abs(toward - point) / 2
+            if self._reliable(x)[0]:
+                return x
+        return point + sign * 0.1
+
+    def _approach(self, p, x, y_p):
+        """
+        Solution at x next to the attractor p, by one implicit-Euler step from p.
+
+        Exact for the slow manifold up to O((x − p)² y''); unconditionally
+        stable, so it also holds where B' is infinite (a ring whose attractor
+        sits on its own e = 1 singularity) and homogeneous errors would hardly
+        decay.
+        """
+        a, b = (float(z) for z in self.coefficients(x))
+        h = np.array([math.cos(x), math.sin(x), 1.0])
+        r = b / (x - p)
+        return (h + r * y_p) / (self._K * a + r)
+
+    @staticmethod
+    def _piece(nodes, values):
+        x = np.asarray(nodes, dtype=float)
+        v = np.asarray(values, dtype=float)
+        order = np.argsort(x)
+        x, v = x[order], v[order]
+        keep = np.concatenate([[True], np.diff(x) > 0])
+        return x[keep], v[keep]
+
+    def _assemble(self, pieces):
+        xs, coefs, coarse_err = [], [], 0.0
+        for x, v in pieces:
+            spline = interpolate.CubicSpline(x, v, axis=0)
+            if x.size >= 8:
+                coarse = interpolate.CubicSpline(x[::2], v[::2], axis=0)
+                scale = np.maximum(np.abs(v).max(axis=0), 1e-300)
+                coarse_err = max(
+                    coarse_err, float(np.max(np.abs(coarse(x[1::2]) - v[1::2]) / scale))
+                )
+            xs.append(x[:-1])
+            coefs.append(spline.c)  # (4, n-1, 3)
+        self.error_estimate = coarse_err
+        self.x = np.concatenate(xs + [np.array([HALF_PI])])
+        self.c = np.concatenate(coefs, axis=1)
+        self._xl = self.x.tolist()
+        self._cl = [
+            self.c[:, i, :].T.tolist() for i in range(self.c.shape[1])
+        ]  # per interval: 3 × 4
+        vals = self.evaluate(self.x)
+        x_n, th_n = vals[:, 0], vals[:, 1]
+        with np.errstate(divide='ignore'):
+            q = np.where(x_n > 0, th_n / np.where(x_n > 0, x_n, 1.0), np.inf)
+        q[0] = 0.0
+        q[-1] = np.inf
+        if not np.all(np.diff(q[:-1]) > 0):
+            raise RuntimeError('θ_f/x_f is not monotone in the velocity angle for this object')
+        self._ratiol = q.tolist()
+
+    # -- evaluation --------------------------------------------------------
+    def evaluate(self, beta):
+        """X, Θ, T at β (array) as an (..., 3) array."""
+        beta = np.clip(np.asarray(beta, dtype=float), 0.0, HALF_PI)
+        i = np.clip(np.searchsorted(self.x, beta, side='right') - 1, 0, self.c.shape[1] - 1)
+        s = (beta - self.x[i])[..., None]
+        c = self.c[:, i, :]
+        return ((c[0] * s + c[1]) * s + c[2]) * s + c[3]
+
+    def evaluate_scalar(self, beta):
+        """Scalar X, Θ, T at one β (pure Python, ~µs)."""
+        beta = min(max(beta, 0.0), HALF_PI)
+        i = min(max(bisect.bisect_right(self._xl, beta) - 1, 0), len(self._cl) - 1)
+        s = beta - self._xl[i]
+        return tuple(((c[0] * s + c[1]) * s + c[2]) * s + c[3] for c in self._cl[i])
+
+    def angle_for_ratio(self, q):
+        """β with Θ(β)/X(β) = q ≥ 0 (q = ∞ gives π/2)."""
+        if q <= 0.0:
+            return 0.0
+        if math.isinf(q):
+            return HALF_PI
+        i = bisect.bisect_right(self._ratiol, q) - 1
+        i = min(max(i, 0), len(self._cl) - 1)
+        cx, ct = self._cl[i][0], self._cl[i][1]
+        h = [ct[k] - q * cx[k] for k in range(4)]
+        width = self._xl[i + 1] - self._xl[i]
+        q0, q1 = self._ratiol[i], self._ratiol[i + 1]
+        s = width * ((q - q0) / (q1 - q0) if math.isfinite(q1) else 0.5)
+        for _ in range(30):
+            val = ((h[0] * s + h[1]) * s + h[2]) * s + h[3]
+            der = (3.0 * h[0] * s + 2.0 * h[1]) * s + h[2]
+            step = val / der if der != 0.0 else 0.0
+            s_new = min(max(s - step, 0.0), width)
+            if abs(s_new - s) <= 1e-16 * max(1.0, self._xl[i]):
+                s = s_new
+                break
+            s = s_new
+        return self._xl[i] + s
+
+    @staticmethod
+    @functools.lru_cache(maxsize=64)
+    def for_shape(support: SupportDistribution, kappa: float) -> 'SlideTable':
+        """Shared table for a support shape and κ (cached: built once per shape)."""
+        return SlideTable(support, kappa)
