@@ -37,6 +37,7 @@ class Spec:
     high: float = None
     low_open: bool = False  #: reject value == low (ranges are inclusive)
     choices: tuple = ()
+    read_only: bool = False  #: only at start-up (a set at run time is refused)
 
     def range_text(self):
         if self.choices:
@@ -62,106 +63,91 @@ class Spec:
         return None
 
 
-WORKSPACE_LIMIT = 1e3  #: [m] largest |x|, |y| of a pose: farther than any table
-ANGLE_LIMIT = 1e3  #: [rad] largest |θ| accepted before wrapping
+WORKSPACE_LIMIT = 1e3   #: [m] largest |x|, |y| of a pose: farther than any table
+ANGLE_LIMIT = 1e3       #: [rad] largest |θ| of a configured start yaw
+KAPPA_RANGE = (1e-2, 1e2)   #: physical M R² / I: I from 1 % to 100× that of a ring
+
+
+def _spec(name, default, description, low=None, high=None, low_open=False, **kw):
+    return Spec(name, default, description, low, high, low_open, **kw)
+
 
 OBJECT = (
-    Spec('frame_id', 'odom', 'world frame of poses and strikes (REP-105)'),
-    Spec('object.mass', 0.17, 'object mass [kg]', 0.0, 1e3, True),
-    Spec('object.radius', 0.038, 'object rim radius [m]', 0.0, 10.0, True),
-    Spec(
-        'object.inertia',
-        0.0,
-        'moment of inertia about the centre [kg m^2]; 0 = uniform solid disc',
-        0.0,
-        1e3,
-    ),
-    Spec('object.support', 'ring', 'support distribution', choices=('ring', 'disc', 'annulus')),
-    Spec('object.support_inner_radius', 0.0, 'inner radius of an annulus support [m]', 0.0, 10.0),
-    Spec(
-        'surface.friction',
-        0.25,
-        'Coulomb friction coefficient between object and surface',
-        0.0,
-        10.0,
-        True,
-    ),
-    Spec('surface.gravity', 9.81, 'gravitational acceleration [m/s^2]', 0.0, 100.0, True),
-    Spec(
-        'striker.friction', 0.3, 'Coulomb friction coefficient between striker and rim', 0.0, 10.0
-    ),
-    Spec('striker.restitution', 0.5, 'coefficient of restitution striker/object', 0.0, 1.0),
-    Spec('striker.max_speed', 3.0, 'largest striker speed [m/s]', 0.0, 100.0, True),
+    _spec('frame_id', 'odom', 'world frame of poses and strikes (REP-105)'),
+    _spec('object.mass', 0.17, 'object mass [kg]', 1e-3, 100.0),
+    _spec('object.radius', 0.038, 'object rim radius [m]', 1e-3, 1.0),
+    _spec('object.inertia', 0.0, 'moment of inertia about the centre [kg m^2]; '
+          '0 = uniform solid disc', 0.0, 100.0),
+    _spec('object.support', 'ring', 'support distribution',
+          choices=('ring', 'disc', 'annulus')),
+    _spec('object.support_inner_radius', 0.0, 'inner radius of an annulus support [m]',
+          0.0, 1.0),
+    _spec('surface.friction', 0.25, 'Coulomb friction coefficient, object on surface',
+          1e-3, 5.0),
+    _spec('surface.gravity', 9.81, 'gravitational acceleration [m/s^2]', 0.1, 100.0),
+    _spec('striker.friction', 0.3, 'Coulomb friction coefficient, striker on rim', 0.0, 5.0),
+    _spec('striker.restitution', 0.5, 'coefficient of restitution striker/object', 0.0, 1.0),
+    _spec('striker.max_speed', 3.0, 'largest striker speed [m/s]', 0.0, 20.0, True),
 )
 
 PLANNER = (
-    Spec('goal.position_tolerance', 0.005, 'goal position tolerance [m]', 0.0, 10.0, True),
-    Spec('goal.angle_tolerance', 0.05, 'goal angle tolerance [rad]', 0.0, math.pi, True),
-    Spec('planner.max_strikes', 6, 'strikes allowed per goal', 1, 100),
-    Spec(
-        'planner.error.friction_spread',
-        0.0,
-        "planner's bound on the relative surface friction error",
-        0.0,
-        0.99,
-    ),
-    Spec(
-        'planner.error.speed',
-        0.0,
-        "planner's bound on the relative striker speed error",
-        0.0,
-        0.99,
-    ),
-    Spec(
-        'planner.error.direction',
-        0.0,
-        "planner's bound on the striker direction error [rad]",
-        0.0,
-        1.5,
-    ),
-    Spec(
-        'planner.rest_speed',
-        1e-3,
-        'speed below which the observed puck counts as at rest [m/s]',
-        0.0,
-        10.0,
-        True,
-    ),
-    Spec(
-        'planner.strike_timeout',
-        2.0,
-        'time to wait for a strike to move the puck [s]',
-        0.0,
-        3600.0,
-        True,
-    ),
+    _spec('goal.position_tolerance', 0.005, 'goal position tolerance [m]', 0.0, 1.0, True),
+    _spec('goal.angle_tolerance', 0.05, 'goal angle tolerance [rad]', 0.0, math.pi, True),
+    _spec('planner.max_strikes', 6, 'strikes allowed per goal', 1, 100),
+    _spec('planner.error.friction_spread', 0.0,
+          "planner's bound on the relative surface friction error", 0.0, 0.99),
+    _spec('planner.error.speed', 0.0, "planner's bound on the relative striker speed error",
+          0.0, 0.99),
+    _spec('planner.error.direction', 0.0,
+          "planner's bound on the striker direction error [rad]", 0.0, 1.5),
+    _spec('planner.rest_speed', 1e-3,
+          'physical floor of the rest test: slower than this counts as still [m/s]',
+          0.0, 1.0, True),
+    _spec('planner.strike_timeout', 2.0, 'time for a strike to move the puck [s]',
+          0.0, 60.0, True),
+    _spec('planner.pose_timeout', 1.0,
+          'pose silence that fails the goal; no plan from an older pose [s]', 0.0, 60.0, True),
+    _spec('planner.learn', True, 'learn surface friction, restitution and striker friction'),
+    _spec('planner.prior_sigma', 0.3,
+          'prior standard deviation of the learnt log parameters', 0.01, 2.0),
+    _spec('planner.calibration_file', '',
+          'JSON file of the learnt table (load at start, write after each update); '
+          'empty = off'),
 )
 
 SIM = (
-    Spec('sim.rate', 200.0, 'integration and update rate [Hz]', 0.0, 10000.0, True),
-    Spec('sim.publish_rate', 50.0, 'rate of puck/pose and puck/odom [Hz]', 0.0, 10000.0, True),
-    Spec('sim.initial_x', 0.0, 'initial x [m]', -WORKSPACE_LIMIT, WORKSPACE_LIMIT),
-    Spec('sim.initial_y', 0.0, 'initial y [m]', -WORKSPACE_LIMIT, WORKSPACE_LIMIT),
-    Spec('sim.initial_theta', 0.0, 'initial yaw [rad]', -ANGLE_LIMIT, ANGLE_LIMIT),
-    Spec(
-        'sim.time_scale',
-        1.0,
-        'simulated seconds per wall second (> 1 is faster than real time)',
-        0.0,
-        1e6,
-        True,
-    ),
-    Spec(
-        'sim.noise.friction_spread',
-        0.0,
-        'relative surface friction spread per strike (uniform)',
-        0.0,
-        0.99,
-    ),
-    Spec('sim.noise.speed', 0.0, 'relative striker speed noise (uniform)', 0.0, 0.99),
-    Spec('sim.noise.direction', 0.0, 'striker direction noise [rad] (uniform)', 0.0, 1.5),
-    Spec('sim.noise.seed', 0, 'random seed of the noise', 0, 2**31 - 1),
+    _spec('sim.rate', 200.0, 'update rate [Hz]', 1.0, 2000.0),
+    _spec('sim.publish_rate', 50.0, 'rate of puck/pose and puck/odom [Hz]', 1.0, 1000.0),
+    _spec('sim.initial_x', 0.0, 'initial x [m]', -WORKSPACE_LIMIT, WORKSPACE_LIMIT,
+          read_only=True),
+    _spec('sim.initial_y', 0.0, 'initial y [m]', -WORKSPACE_LIMIT, WORKSPACE_LIMIT,
+          read_only=True),
+    _spec('sim.initial_theta', 0.0, 'initial yaw [rad]', -ANGLE_LIMIT, ANGLE_LIMIT,
+          read_only=True),
+    _spec('sim.time_scale', 1.0,
+          'simulated seconds per wall second (> 1 is faster than real time); the planner '
+          'reads it too, to convert what it times into physical seconds', 0.0, 1000.0, True),
+    _spec('sim.command_timeout', 0.5,
+          'largest age or lead of a command stamp, and the wait for its other half [s]',
+          0.0, 60.0, True),
+    _spec('sim.orientation_tolerance', 0.1,
+          'largest disagreement of a strike pose yaw with the contact normal [rad]',
+          0.0, math.pi, True),
+    _spec('sim.noise.friction_spread', 0.0,
+          'relative surface friction spread per strike (uniform)', 0.0, 0.99),
+    _spec('sim.noise.speed', 0.0, 'relative striker speed noise (uniform)', 0.0, 0.99),
+    _spec('sim.noise.direction', 0.0, 'striker direction noise [rad] (uniform)', 0.0, 1.5),
+    _spec('sim.noise.seed', 0, 'random seed of strike and tracker noise', 0, 2**31 - 1),
+    _spec('sim.pose_noise.position', 0.0, 'tracker noise σ per axis on puck/pose [m]',
+          0.0, 0.1),
+    _spec('sim.pose_noise.angle', 0.0, 'tracker noise σ on puck/pose yaw [rad]', 0.0, 1.0),
+    _spec('sim.pose_dropout', 0.0, 'fraction of puck/pose samples dropped', 0.0, 0.99),
+    _spec('sim.pose_latency', 0.0, 'delay of puck/pose behind the truth [s]', 0.0, 5.0),
+    _spec('sim.pose_outliers', 0.0, 'fraction of puck/pose samples 5 cm off', 0.0, 0.5),
 )
+
+#: Parameters both nodes declare (the planner converts its clock with sim.time_scale).
+SHARED_SIM = tuple(s for s in SIM if s.name == 'sim.time_scale')
 
 
 def cross_check(values):
@@ -169,11 +155,16 @@ def cross_check(values):
     if values.get('object.support') == 'annulus':
         inner, radius = values.get('object.support_inner_radius'), values.get('object.radius')
         if inner is not None and radius is not None and not inner < radius:
-            return (
-                f'object.support_inner_radius must be in [0, object.radius={radius:g}) for '
-                'an annulus; '
-                f'got {inner!r}'
-            )
+            return (f'object.support_inner_radius must be in [0, object.radius={radius:g}) '
+                    f'for an annulus; got {inner!r}')
+    mass, radius, inertia = (values.get(k) for k in ('object.mass', 'object.radius',
+                                                     'object.inertia'))
+    if inertia and mass and radius:
+        kappa = mass * radius * radius / inertia
+        if not KAPPA_RANGE[0] <= kappa <= KAPPA_RANGE[1]:
+            low, high = (mass * radius * radius / k for k in KAPPA_RANGE[::-1])
+            return (f'object.inertia must be 0 (solid disc) or in [{low:.3g}, {high:.3g}] '
+                    f'kg m^2 (1 % to 100× M R² for this mass and radius); got {inertia!r}')
     return None
 
 
@@ -243,8 +234,10 @@ def make_object(v):
 
 
 def make_striker(v):
+    """Build the Striker that the parameter values describe."""
     return Striker(v['striker.friction'], v['striker.restitution'], v['striker.max_speed'])
 
 
 def make_error_model(v, prefix):
+    """Build the ErrorModel of the parameters under ``prefix`` (planner.error. or sim.noise.)."""
     return ErrorModel(v[prefix + 'friction_spread'], v[prefix + 'speed'], v[prefix + 'direction'])

@@ -47,16 +47,22 @@ topics:
     semantics: teleport the puck and bring it to rest.
   diagnostics:
     type: diagnostic_msgs/msg/DiagnosticArray
-    publishers: [impulse_planner]
+    publishers: [impulse_planner, sim_puck]
     subscribers: []
     frame: none
     units: {values: SI strings}
     semantics: >-
-      one DiagnosticStatus per goal and state change, name "impulse_planner: goal", message = state
-      (planning | striking | sliding | succeeded | failed | rejected | preempted); values goal_id, state,
-      strike, reason, goal_*, pose_*, position_error [m], angle_error [rad], v0 [m/s], omega0 [rad/s],
-      rotation_branch [rad], predicted_x|y|theta, striker_speed [m/s], error_bound_position [m],
-      error_bound_angle [rad], performability_single (no|maybe|yes), performability_multi (maybe|yes).
+      impulse_planner: one DiagnosticStatus per goal and state change, name "impulse_planner: goal",
+      message = state (planning | striking | sliding | succeeded | failed | rejected | preempted);
+      values goal_id (unique across planner restarts), state, strike, reason, goal_*, pose_*,
+      position_error [m], angle_error [rad], v0 [m/s], omega0 [rad/s], rotation_branch [rad],
+      predicted_x|y|theta, striker_speed [m/s], error_bound_position [m], error_bound_angle [rad],
+      performability_single (no|maybe|yes), performability_multi, strikes_bound; and after every
+      learnt strike "impulse_planner: model" with surface.friction, striker.restitution,
+      striker.friction, each with a _sigma twin, and updates.  sim_puck: "sim_puck: commands"
+      after every command, message = the last refusal (or accepted), values accepted, refused,
+      refused_<reason> (speed | stale | future | replay | frame | orientation | unpaired |
+      malformed | physics).
   markers:
     type: visualization_msgs/msg/MarkerArray
     publishers: [impulse_planner]

@@ -70,6 +70,7 @@ def test_goals_reached_for_each_support(loop):
             'planner.error.speed': 0.05,
             'planner.error.direction': 0.03,
             'planner.max_strikes': 10,
+            'planner.learn': False,   # the configured error model alone sets the verdicts
         }
     ],
     indirect=True,
@@ -151,28 +152,35 @@ def test_sim_rejects_bad_strikes_and_teleports(loop):
     set_pub = node.create_publisher(Pose2DMsg, 'sim/set_pose', 10)
     loop.spin_for(0.3)
 
-    def strike(cx, cy, vx, vy, sec):
+    def strike(cx, cy, vx, vy):
+        # A well-formed command: fresh stamp, the sim's frame, yaw of the inward normal.
+        stamp = node.get_clock().now().to_msg()
         ps, tw = PoseStamped(), TwistStamped()
-        ps.header.stamp.sec = tw.header.stamp.sec = sec
+        ps.header.stamp = tw.header.stamp = stamp
+        ps.header.frame_id = tw.header.frame_id = 'odom'
         ps.pose.position.x, ps.pose.position.y = cx, cy
+        centre = loop.sim.puck.pose
+        yaw = math.atan2(centre.y - cy, centre.x - cx)
+        ps.pose.orientation.z, ps.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
         tw.twist.linear.x, tw.twist.linear.y = vx, vy
         pose_pub.publish(ps)
         vel_pub.publish(tw)
         loop.spin_for(0.3)
 
-    r = loop.sim.obj.radius
-    strike(-0.5 * r, 0.0, 1.0, 0.0, 1)  # contact inside the object
-    strike(-r, 0.0, -1.0, 0.0, 2)  # moving away from it
-    strike(-r, 0.0, 1e200, 0.0, 4)  # absurdly fast: nothing finite to simulate
-    assert loop.sim.strikes == 0 and loop.sim.slide is None
+    r = loop.sim.setup.obj.radius
+    strike(-0.5 * r, 0.0, 1.0, 0.0)  # contact inside the object
+    strike(-r, 0.0, -1.0, 0.0)  # moving away from it
+    strike(-r, 0.0, 2.9, 0.0)  # just under striker.max_speed: executed
+    assert loop.sim.puck.strikes == 1
+    assert loop.spin_until(lambda: not loop.sim.puck.sliding, 5.0)   # a 1.8 s slide
     set_pub.publish(Pose2DMsg(x=1.0, y=2.0, theta=math.pi / 2))
     loop.spin_for(0.3)
-    assert (loop.sim.pose.x, loop.sim.pose.y) == (1.0, 2.0)
+    assert (loop.sim.puck.pose.x, loop.sim.puck.pose.y) == (1.0, 2.0)
     # A real strike along world +x: in the puck frame (yaw π/2) the odometry twist points along −y.
     odoms = []
     node.create_subscription(Odometry, 'puck/odom', odoms.append, 10)
-    strike(1.0 - r, 2.0, 0.3, 0.0, 3)
-    assert loop.sim.strikes == 1
+    strike(1.0 - r, 2.0, 0.3, 0.0)
+    assert loop.sim.puck.strikes == 2
     moving = [o for o in odoms if abs(o.twist.twist.linear.y) > 1e-6]
     assert moving and all(
         o.twist.twist.linear.y < 0 and abs(o.twist.twist.linear.x) < 1e-9 for o in moving
@@ -185,7 +193,7 @@ def test_sim_rejects_bad_strikes_and_teleports(loop):
     'name, value, text',
     [
         ('object.mass', -1.0, 'object.mass'),
-        ('surface.friction', 0.0, '(0, 10]'),
+        ('surface.friction', 0.0, '0.001'),
         ('object.support', 'square', 'ring | disc | annulus'),
         ('striker.restitution', 1.5, 'striker.restitution'),
     ],
@@ -218,7 +226,7 @@ def test_invalid_parameters_rejected_at_set_time():
         assert 'support_inner_radius' in ' '.join(r.reason for r in res)
         assert node.get_parameter('surface.friction').value == 0.25  # nothing changed
         ok = node.set_parameters([Parameter('surface.friction', value=0.4)])[0]
-        assert ok.successful and node.obj.friction == 0.4  # and the model follows
+        assert ok.successful and node.puck.obj.friction == 0.4  # and the model follows
     finally:
         node.destroy_node()
 

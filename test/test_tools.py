@@ -83,7 +83,7 @@ def test_plan_cli_rejects_invalid_yaml(tmp_path):
     bad = tmp_path / 'bad.yaml'
     bad.write_text('/**:\n  ros__parameters:\n    surface:\n      friction: -1.0\n')
     p = run('impulse_ros.plan', '--params-file', str(bad), '--goal', '1', '0', '0')
-    assert p.returncode == 2 and 'surface.friction' in p.stderr and '(0, 10]' in p.stderr
+    assert p.returncode == 2 and 'surface.friction' in p.stderr and '[0.001, 5]' in p.stderr
 
 
 def test_plot_cli_writes_decodable_pngs(tmp_path):
@@ -145,10 +145,13 @@ def test_planner_publishes_markers():
             and kinds[4].type == Marker.LINE_STRIP
         )
         assert all(k.header.frame_id == 'odom' for k in full.markers)
-        r = loop.planner.obj.radius
+        r = loop.planner.setup.obj.radius
         assert math.isclose(kinds[0].scale.x, 2 * r)
         end = kinds[4].points[-1]
-        assert math.hypot(end.x - 0.4, end.y - 0.1) < 1e-6  # predicted path ends at the goal
+        striking = [s for s in loop.client.history() if s['state'] == 'striking']
+        ends = [(float(s['predicted_x']), float(s['predicted_y'])) for s in striking]
+        # The predicted path ends where the strike is predicted to leave the puck.
+        assert min(math.hypot(end.x - x, end.y - y) for x, y in ends) < 1e-6
         assert loop.spin_until(lambda: loop.client.outcome() is not None, 20)
     finally:
         loop.close()

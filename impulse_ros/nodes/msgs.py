@@ -1,5 +1,4 @@
-"""Small conversions between messages and the mechanics' planar types."""
-
+"""Conversions between messages and the mechanics' planar types; the executables' main."""
 from __future__ import annotations
 
 import math
@@ -8,8 +7,13 @@ import sys
 from geometry_msgs.msg import Pose2D as Pose2DMsg
 from geometry_msgs.msg import Quaternion
 import rclpy
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+from rclpy.executors import ExternalShutdownException
 
 from ..mechanics import Pose2D
+
+CONFIGURATION_ERRORS = (ValueError, TypeError, InvalidParameterValueException,
+                        InvalidParameterTypeException)
 
 
 def yaw_to_quaternion(yaw):
@@ -23,35 +27,36 @@ def pose_from_msg(msg: Pose2DMsg) -> Pose2D:
 
 
 def pose_to_msg(pose: Pose2D) -> Pose2DMsg:
+    """Convert a pose to a Pose2D message."""
     return Pose2DMsg(x=pose.x, y=pose.y, theta=pose.theta)
 
 
-def stamp_key(stamp):
-    return (stamp.sec, stamp.nanosec)
+def stamp_seconds(stamp):
+    """Convert a builtin_interfaces/Time to seconds."""
+    return stamp.sec + 1e-9 * stamp.nanosec
 
 
 def run(node_factory, args=None):
-    """Run main() of an executable: spin until Ctrl-C; exit 1 on invalid parameters."""
+    """
+    Run an executable's node: spin until Ctrl-C or shutdown, then clean up.
+
+    Only a failure to *construct* the node (an invalid parameter file or
+    override) is an invalid configuration: it prints one line and exits 1.
+    """
     rclpy.init(args=args)
-    node = None
     try:
-        node = node_factory()
-        rclpy.spin(node)
-    except KeyboardInterrupt:
-        pass
-    except (
-        ValueError,
-        TypeError,
-        rclpy.exceptions.InvalidParameterValueException,
-        rclpy.exceptions.InvalidParameterTypeException,
-    ) as exc:
-        print(f'[{node_factory.__name__}] invalid configuration: {exc}', file=sys.stderr)
-        return 1
-    except rclpy.executors.ExternalShutdownException:
-        pass
-    finally:
-        if node is not None:
+        try:
+            node = node_factory()
+        except CONFIGURATION_ERRORS as exc:
+            print(f'[{node_factory.__name__}] invalid configuration: {exc}', file=sys.stderr)
+            return 1
+        try:
+            rclpy.spin(node)
+        except (KeyboardInterrupt, ExternalShutdownException):
+            pass
+        finally:
             node.destroy_node()
+    finally:
         if rclpy.ok():
             rclpy.shutdown()
     return 0

@@ -1,12 +1,15 @@
 """
 ROS side of the parameter table: descriptors with ranges, validation at declare and set time.
 
-rclpy itself rejects values outside a descriptor's range, at declare and at
-set time, with a message naming the parameter and the range; the on-set
+rclpy itself rejects values outside a descriptor's range and sets of
+read-only parameters, with a message naming the parameter; the on-set
 callback adds what a range cannot say (open bounds, choices, cross-parameter
-constraints).  The table itself lives in :mod:`impulse_ros.config`.
+constraints) and then *builds* the node's derived configuration from the
+would-be values.  If that fails (an inertia that makes the table overflow,
+say), the set is refused with the reason and the node keeps what it had: a
+parameter set always gets a reply and never kills the node.  The table
+itself lives in :mod:`impulse_ros.config`.
 """
-
 from __future__ import annotations
 
 from rcl_interfaces.msg import (
@@ -16,14 +19,23 @@ from rcl_interfaces.msg import (
     SetParametersResult,
 )
 
-from ..config import cross_check, make_error_model, make_object, make_striker  # noqa: F401
-from ..config import OBJECT, PLANNER, SIM  # noqa: F401
+from ..config import (  # noqa: F401  # noqa: F401
+    cross_check,
+    make_error_model,
+    make_object,
+    make_striker,
+    OBJECT,
+    PLANNER,
+    SHARED_SIM,
+    SIM,
+)
 
 
 def descriptor(spec):
     """Build the ParameterDescriptor with the spec's description and range (rqt shows it)."""
-    d = ParameterDescriptor(description=f'{spec.description} (valid: {spec.range_text()})')
-    if isinstance(spec.default, bool) or spec.low is None:
+    d = ParameterDescriptor(description=f'{spec.description} (valid: {spec.range_text()})',
+                            read_only=spec.read_only)
+    if isinstance(spec.default, (bool, str)) or spec.low is None:
         return d
     if isinstance(spec.default, int):
         d.integer_range = [IntegerRange(from_value=int(spec.low), to_value=int(spec.high), step=1)]
@@ -34,13 +46,18 @@ def descriptor(spec):
     return d
 
 
-def declare(node, specs, on_change=None):
+def declare(node, specs, build, apply):
     """
-    Declare ``specs`` on ``node`` with validation; raises on an invalid value (declare time).
+    Declare ``specs`` on ``node``; ``build(values)`` derives a configuration, ``apply`` takes it.
 
-    ``on_change()`` runs once after the declaration and after every accepted set.
+    At declare time an invalid value, or a ``build`` that raises, raises
+    (the executable exits 1 with the reason).  At set time they refuse the
+    set with the reason; an accepted set runs ``apply(built, names)`` with
+    what ``build`` made from exactly the accepted values and the names that
+    were set (empty at declare time).
     """
     table = {s.name: s for s in specs}
+    state = {'declaring': True, 'built': None, 'names': set()}
 
     def on_set(params):
         values = {n: node.get_parameter(n).value for n in table if node.has_parameter(n)}
@@ -53,15 +70,27 @@ def declare(node, specs, on_change=None):
                 return SetParametersResult(successful=False, reason=reason)
             values[p.name] = p.value
         reason = cross_check(values)
+        if reason is None and not state['declaring']:
+            try:
+                state['built'] = build(values)
+                state['names'] = {p.name for p in params}
+            except Exception as exc:  # noqa: B902 - any failure refuses the set, never the node
+                reason = f'the new configuration cannot be built: {exc}'
         return SetParametersResult(successful=reason is None, reason=reason or '')
+
+    def on_accepted(_):
+        built, state['built'] = state['built'], None
+        if built is not None:
+            apply(built, state['names'])
 
     node.add_on_set_parameters_callback(on_set)
     node.declare_parameters('', [(s.name, s.default, descriptor(s)) for s in specs])
-    if on_change is not None:
-        node.add_post_set_parameters_callback(lambda _: on_change())
-        on_change()
+    state['declaring'] = False
+    apply(build(values(node, specs)), set())
+    node.add_post_set_parameters_callback(on_accepted)
     return table
 
 
 def values(node, specs):
+    """Return the current values of ``specs`` on ``node``, by name."""
     return {s.name: node.get_parameter(s.name).value for s in specs}

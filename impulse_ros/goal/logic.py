@@ -1,0 +1,300 @@
+"""
+The goal state machine: from a goal pose to rest within tolerance, or a reason why not.
+
+One :class:`GoalLogic` serves one planner.  The planner node feeds it poses,
+goals and timer ticks with the time of its clock [s]; it answers through
+three callbacks: ``strike(command)`` (send it now), ``status(task)`` (a
+state change to report) and ``model(estimate)`` (the table was re-estimated).
+
+Every goal ends (``GoalState``): succeeded, failed, rejected or preempted.
+A goal fails when the pose stream falls silent for ``pose_timeout``, when a
+slide does not come to rest within a bound derived from its plan, or when the
+strikes run out; a strike that moves nothing within ``strike_timeout`` is
+reported and planned again.  The planner never plans from a pose older than
+``pose_timeout`` and never strikes a puck that is not at rest (see
+:mod:`.rest`).  Physical durations (rest windows, slide times) are clock
+seconds times ``time_scale``, so a faster-than-real-time sim is understood.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+import math
+
+from .estimator import observe_slide, TableEstimator
+from .rest import RestDetector
+from .states import GoalState
+from ..mechanics import ErrorModel, InfeasibleStrike, plan_goal, Pose2D, wrap_angle
+
+__all__ = ['GoalConfig', 'GoalLogic', 'GoalTask', 'StrikeCommand', 'ANGLE_LIMIT',
+           'WORKSPACE_LIMIT']
+
+WORKSPACE_LIMIT = 1e3   #: [m] largest |x|, |y| of a goal: farther than any table
+ANGLE_LIMIT = 1e6       #: [rad] larger yaws lose the precision that wrapping needs (ulp > 1e-10)
+SLIDE_BOUND_FACTOR = 3.0   #: a slide may last this many times its prediction (μ a third of μ̂)
+SLIDE_BOUND_MARGIN = 1.0   #: [s] clock time on top, for rest detection
+
+
+@dataclass(frozen=True)
+class GoalConfig:
+    """What the goal logic needs from the planner's parameters (SI units)."""
+
+    position_tolerance: float = 0.005
+    angle_tolerance: float = 0.05
+    max_strikes: int = 6
+    strike_timeout: float = 2.0     #: [clock s] for a strike to move the object
+    pose_timeout: float = 1.0       #: [clock s] of pose silence that ends a goal
+    rest_speed: float = 1e-3        #: [m/s] physical floor of the rest test
+    learn: bool = True
+    time_scale: float = 1.0         #: physical seconds per clock second
+    error_model: ErrorModel = ErrorModel()   #: configured per-strike errors
+
+
+@dataclass(frozen=True)
+class StrikeCommand:
+    """A strike to send now: the plan and the goal it serves."""
+
+    goal_id: str
+    plan: object                    #: mechanics.StrikePlan
+
+
+@dataclass
+class GoalTask:
+    """Book-keeping of one goal: what ``diagnostics`` reports."""
+
+    id: str  # noqa: A003 - the goal id, as diagnostics names it
+    goal: Pose2D
+    arrival: float
+    state: GoalState = GoalState.PLANNING
+    strikes: int = 0
+    reason: str = ''
+    plan: object = None             #: current StrikePlan
+    bounds: object = None
+    verdict: object = None
+    planned_strikes: int = 0
+    strike_time: float = None
+    deadline: float = None
+    pose: Pose2D = None             #: latest rest-pose estimate (or raw pose)
+    extra: dict = field(default_factory=dict)
+
+
+@dataclass
+class _Experiment:
+    """One strike in flight, kept until its slide ends so that it can be learnt from."""
+
+    start: object                   #: RestEstimate before the strike
+    plan: object
+    predicted: object               #: Trajectory of the planned slide
+
+
+class GoalLogic:
+    """See the module docstring; ``obj``, ``striker`` are the configured models."""
+
+    def __init__(self, obj, striker, config: GoalConfig, strike, status, model=None, log=None,
+                 estimator: TableEstimator = None):
+        self._strike_cb, self._status_cb = strike, status
+        self._model_cb = model or (lambda estimate: None)
+        self._log = log or (lambda level, text: None)
+        self.task = None
+        self.last_pose_time = None
+        self.latest_pose = None
+        self._experiment = None
+        self.rest = RestDetector()
+        self.estimator = None
+        self.configure(obj, striker, config, estimator)
+
+    # -- configuration -----------------------------------------------------------
+    def configure(self, obj, striker, config: GoalConfig, estimator: TableEstimator = None):
+        """Take new models and parameters (also at run time); keeps what was learnt."""
+        self.base_obj, self.base_striker, self.config = obj, striker, config
+        if estimator is not None:
+            self.estimator = estimator
+        elif self.estimator is None:
+            self.estimator = TableEstimator(obj.friction, striker.restitution, striker.friction)
+        rest = self.rest
+        rest.rest_speed, rest.radius = config.rest_speed, obj.radius
+        self._refresh_models()
+
+    def _refresh_models(self):
+        cfg = self.config
+        if cfg.learn:
+            self.obj = self.base_obj.with_friction(self.estimator.surface_friction())
+            self.striker = self.estimator.striker(self.base_striker.max_speed)
+            self.model = self.estimator.error_model(cfg.error_model)
+        else:
+            self.obj, self.striker, self.model = self.base_obj, self.base_striker, cfg.error_model
+
+    # -- inputs ------------------------------------------------------------------
+    def on_pose(self, t, pose: Pose2D):
+        """Take a tracker sample that arrived at clock time ``t`` [s]."""
+        self.last_pose_time, self.latest_pose = t, pose
+        self.rest.add(t * self.config.time_scale, pose)
+        self.step(t)
+
+    def on_goal(self, t, goal_id, x, y, theta):
+        """
+        Take a goal that arrived at ``t``; return its task.  It preempts the current goal.
+
+        Malformed (non-finite), out-of-workspace and unwrappable goals are
+        rejected with a reason; the yaw is wrapped to (−π, π].
+        """
+        reason = _goal_problem(x, y, theta)
+        if reason:
+            task = GoalTask(goal_id, None, t, GoalState.REJECTED, reason=reason)
+            task.extra = {'goal_x': x, 'goal_y': y, 'goal_theta': theta}
+            self._status_cb(task)
+            return task
+        previous = self.task
+        self.task = GoalTask(goal_id, Pose2D(float(x), float(y), wrap_angle(theta)), t)
+        # Strike first when the puck is ready, report after: keeps goal-to-command latency low.
+        self.step(t)
+        if previous is not None and not previous.state.terminal:
+            self._set(previous, GoalState.PREEMPTED, f'preempted by goal {goal_id}')
+        if self.task.state is GoalState.PLANNING and self.task.strikes == 0:
+            waiting = ('waiting for the puck pose' if self.last_pose_time is None
+                       else 'waiting for the puck to be at rest')
+            self._set(self.task, GoalState.PLANNING, waiting)
+        return self.task
+
+    def tick(self, t):
+        """Advance timeouts without a new pose (call a few times per second)."""
+        self.step(t)
+
+    # -- the machine ---------------------------------------------------------------
+    def step(self, t):
+        """Move the current goal as far as the observations allow."""
+        self._finish_experiment(t)
+        task = self.task
+        if task is None or task.state.terminal:
+            return
+        cfg = self.config
+        silent = self._pose_silence(t)
+        if silent > cfg.pose_timeout:
+            what = ('no pose ever arrived on puck/pose' if self.last_pose_time is None
+                    else 'the puck/pose stream fell silent')
+            self._set(task, GoalState.FAILED,
+                      f'{what} for {silent:.2f} s (planner.pose_timeout {cfg.pose_timeout} s)')
+            return
+        if task.state is GoalState.STRIKING:
+            self._check_strike(t, task)
+        elif task.state is GoalState.SLIDING:
+            self._check_slide(t, task)
+        if task.state is GoalState.PLANNING:
+            self._plan_if_ready(t, task)
+
+    def _pose_silence(self, t):
+        """Clock seconds without a pose, counted from the goal's arrival at the earliest."""
+        last = -math.inf if self.last_pose_time is None else self.last_pose_time
+        return t - max(last, self.task.arrival)
+
+    def _check_strike(self, t, task):
+        if self.rest.motion_seen:
+            self._set(task, GoalState.SLIDING, f'strike {task.strikes} moving the puck')
+            return
+        if t - task.strike_time > self.config.strike_timeout:
+            self._experiment = None
+            self.rest.reset(t * self.config.time_scale)   # at rest where it was: find it again
+            self._set(task, GoalState.PLANNING,
+                      f'strike {task.strikes} moved nothing within '
+                      f'{self.config.strike_timeout} s (planner.strike_timeout); planning again')
+
+    def _check_slide(self, t, task):
+        if self.rest.at_rest:
+            task.pose = self.rest.estimate().pose
+            task.state = GoalState.PLANNING   # evaluated right below, reported there
+        elif t > task.deadline:
+            self._experiment = None
+            self._set(task, GoalState.FAILED,
+                      f'the slide of strike {task.strikes} did not come to rest within '
+                      f'{task.deadline - task.strike_time:.2f} s (predicted '
+                      f'{task.plan.duration:.2f} s of physical time)')
+
+    def _plan_if_ready(self, t, task):
+        rest = self.rest.estimate() if self.rest.at_rest else None
+        if rest is None or t - rest.last / self.config.time_scale > self.config.pose_timeout:
+            return   # never plan from a moving puck or from an old pose
+        task.pose = rest.pose
+        cfg = self.config
+        pos_err, ang_err = rest.pose.distance_to(task.goal), rest.pose.angle_error(task.goal)
+        if pos_err <= cfg.position_tolerance and ang_err <= cfg.angle_tolerance:
+            self._set(task, GoalState.SUCCEEDED,
+                      f'within tolerance after {task.strikes} strike(s): '
+                      f'{pos_err * 1000:.2f} mm, {ang_err:.4f} rad')
+            return
+        remaining = cfg.max_strikes - task.strikes
+        if remaining <= 0:
+            self._set(task, GoalState.FAILED,
+                      f'not within tolerance after {task.strikes} strikes: '
+                      f'{pos_err * 1000:.2f} mm, {ang_err:.4f} rad')
+            return
+        self._plan_and_strike(t, task, rest, remaining)
+
+    def _plan_and_strike(self, t, task, rest, remaining):
+        first = GoalState.REJECTED if task.strikes == 0 else GoalState.FAILED
+        try:
+            goal_plan = plan_goal(self.obj, self.striker, rest.pose, task.goal, self.model,
+                                  position_tolerance=self.config.position_tolerance,
+                                  angle_tolerance=self.config.angle_tolerance,
+                                  max_strikes=remaining)
+        except InfeasibleStrike as exc:
+            self._set(task, first, f'unreachable: {exc}')
+            return
+        except (ValueError, ArithmeticError) as exc:   # report, never crash the node
+            self._set(task, first, f'cannot plan: {exc}')
+            return
+        plan = goal_plan.strikes[0]
+        if not plan.strike.speed <= self.base_striker.max_speed:   # never exceed the limit
+            self._set(task, GoalState.FAILED,
+                      f'internal: strike speed {plan.strike.speed:.3f} m/s above max_speed')
+            return
+        predicted = self.obj.trajectory(plan.v0, plan.omega0, n=200)
+        task.plan, task.bounds, task.verdict = plan, goal_plan.bounds, goal_plan.verdict
+        task.planned_strikes = task.strikes + len(goal_plan.strikes)
+        task.strikes += 1
+        task.strike_time = t
+        scale = self.config.time_scale
+        task.deadline = t + (SLIDE_BOUND_FACTOR * plan.duration) / scale + SLIDE_BOUND_MARGIN \
+            + self.config.strike_timeout
+        self._experiment = _Experiment(rest, plan, predicted)
+        self.rest.reset(t * scale, reference=rest.pose)
+        self._strike_cb(StrikeCommand(task.id, plan))
+        self._set(task, GoalState.STRIKING,
+                  f'strike {task.strikes} of {task.planned_strikes} planned')
+
+    def _finish_experiment(self, t):
+        """Learn from a strike whose slide has ended (whichever goal it served)."""
+        exp = self._experiment
+        if exp is None or not (self.rest.motion_seen and self.rest.at_rest):
+            return
+        self._experiment = None
+        if not self.config.learn:
+            return
+        rest = self.rest.estimate()
+        obs = observe_slide(list(self.rest.track), exp.start, rest, exp.predicted)
+        ok = self.estimator.update(self.base_obj, exp.start.pose, exp.plan.strike, obs,
+                                   self.base_striker.max_speed, self.config.error_model)
+        if ok:
+            self._refresh_models()
+            self._model_cb(self.estimator.estimate())
+        else:
+            self._log('warn', 'strike outcome not informative; model estimate unchanged')
+
+    def _set(self, task, state, reason):
+        task.state, task.reason = state, reason
+        self._status_cb(task)
+
+
+def _goal_problem(x, y, theta):
+    """Why a goal cannot be accepted, or '' when it can."""
+    values = {'x': x, 'y': y, 'theta': theta}
+    for name, value in values.items():
+        if not math.isfinite(value):
+            return f'malformed goal: {name} must be finite; got {value!r}'
+    for name in ('x', 'y'):
+        if abs(values[name]) > WORKSPACE_LIMIT:
+            return (f'goal {name} = {values[name]:.6g} m is outside the workspace '
+                    f'(|{name}| ≤ {WORKSPACE_LIMIT:g} m)')
+    if abs(theta) > ANGLE_LIMIT:
+        return (f'goal theta = {theta:.6g} rad is too large to wrap to (−π, π] meaningfully '
+                f'(|theta| ≤ {ANGLE_LIMIT:g} rad; float spacing there is '
+                f'{math.ulp(theta):.3g} rad)')
+    return ''

@@ -1,0 +1,184 @@
+"""
+The striker driver's gate: pair the two halves of a strike command and refuse unsafe ones.
+
+A strike arrives as a contact pose (position on the rim, yaw of the inward
+normal) and a striker velocity with the same stamp.  A real striker must not
+act on a command that is stale, from the future, replayed, in another frame,
+faster than its limit, geometrically inconsistent or half missing, so each is
+refused with a reason and counted; a refused command never moves the puck.
+Times are seconds on the sim's clock; stamps are converted by the caller.
+"""
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass
+import math
+
+__all__ = ['CommandGate', 'Refusal', 'StrikeRequest']
+
+USED_STAMPS = 4096          #: stamps remembered against replays
+PURE_YAW_TOLERANCE = 1e-3   #: largest |q.x|, |q.y| of a planar orientation
+UNIT_TOLERANCE = 1e-2       #: largest ||q| − 1|
+
+
+@dataclass(frozen=True)
+class StrikeRequest:
+    """A paired, vetted strike command (world frame)."""
+
+    stamp: float              #: [s]
+    contact: tuple            #: (x, y) [m]
+    normal_yaw: float         #: [rad] yaw of the inward contact normal
+    velocity: tuple           #: (vx, vy) [m/s]
+
+    @property
+    def speed(self):
+        """Striker speed [m/s]."""
+        return math.hypot(*self.velocity)
+
+
+@dataclass(frozen=True)
+class Refusal:
+    """Why a command was refused: a short key (counted) and one line for people."""
+
+    key: str
+    text: str
+
+
+class CommandGate:
+    """
+    Pair strike halves by stamp and vet them; see the module docstring.
+
+    ``frame_id``: the only frame accepted; ``max_speed`` [m/s]; ``timeout``
+    [s]: largest age (and lead) of a stamp, and the longest a half waits for
+    its partner; ``orientation_tolerance`` [rad]: largest disagreement of the
+    pose's yaw with the contact normal.
+    """
+
+    def __init__(self, frame_id, max_speed, timeout, orientation_tolerance):
+        self.frame_id, self.max_speed = frame_id, max_speed
+        self.timeout, self.orientation_tolerance = timeout, orientation_tolerance
+        self.counts = Counter()
+        self._pending = {'pose': {}, 'vel': {}}
+        self._used = {}
+
+    def offer_pose(self, now, stamp, frame_id, contact, quaternion, center):
+        """
+        Take a strike pose; return (StrikeRequest or None, [Refusal]).
+
+        ``quaternion`` is (x, y, z, w); ``center`` the puck's centre now.
+        """
+        values = tuple(contact) + tuple(quaternion)
+        problem = self._common(now, stamp, frame_id, values, 'pose')
+        if problem is None:
+            problem = self._orientation(contact, quaternion, center)
+        return self._pair(now, stamp, 'pose', (tuple(contact), quaternion), problem)
+
+    def offer_velocity(self, now, stamp, frame_id, linear, angular):
+        """Take a striker velocity (linear, angular 3-vectors); return as :meth:`offer_pose`."""
+        values = tuple(linear) + tuple(angular)
+        problem = self._common(now, stamp, frame_id, values, 'vel')
+        if problem is None and (abs(linear[2]) > 1e-6 or any(abs(w) > 1e-6 for w in angular)):
+            problem = Refusal('malformed', 'striker velocity must be planar (linear.z and '
+                                           f'angular all 0); got linear.z {linear[2]:.3g}, '
+                                           f'angular {tuple(angular)}')
+        speed = math.hypot(linear[0], linear[1])
+        if problem is None and not speed <= self.max_speed:
+            problem = Refusal('speed', f'striker speed {speed:.4g} m/s is above '
+                                       f'striker.max_speed {self.max_speed:g} m/s')
+        return self._pair(now, stamp, 'vel', (linear[0], linear[1]), problem)
+
+    def expire(self, now):
+        """Refuse halves whose partner has not arrived within the timeout."""
+        out = []
+        for kind, pending in self._pending.items():
+            late = [s for s, (arrived, _) in pending.items() if now - arrived > self.timeout]
+            for stamp in late:
+                del pending[stamp]
+                self._remember(stamp)
+                other = 'cmd_vel' if kind == 'pose' else 'strike_pose'
+                out.append(self._count(Refusal(
+                    'unpaired', f'{"strike_pose" if kind == "pose" else "cmd_vel"} of stamp '
+                                f'{stamp:.3f} s had no {other} within {self.timeout:g} s')))
+        return out
+
+    # -- rules ---------------------------------------------------------------------
+    def _common(self, now, stamp, frame_id, values, kind):
+        if not all(math.isfinite(v) for v in values) or not math.isfinite(stamp):
+            return Refusal('malformed', f'{self._name(kind)} has a non-finite field')
+        if frame_id != self.frame_id:
+            return Refusal('frame', f'{self._name(kind)} frame_id {frame_id!r} is not '
+                                    f'{self.frame_id!r}')
+        if now - stamp > self.timeout:
+            return Refusal('stale', f'{self._name(kind)} stamp is {now - stamp:.3f} s old '
+                                    f'(sim.command_timeout {self.timeout:g} s)')
+        if stamp - now > self.timeout:
+            return Refusal('future', f'{self._name(kind)} stamp is {stamp - now:.3f} s in the '
+                                     f'future (sim.command_timeout {self.timeout:g} s)')
+        if stamp in self._used or stamp in self._pending[kind]:
+            return Refusal('replay', f'{self._name(kind)} stamp {stamp:.9f} s was already used')
+        return None
+
+    def _orientation(self, contact, quaternion, center):
+        qx, qy, qz, qw = quaternion
+        norm = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
+        if abs(norm - 1.0) > UNIT_TOLERANCE or max(abs(qx), abs(qy)) > PURE_YAW_TOLERANCE * norm:
+            return Refusal('orientation', 'strike_pose orientation must be a unit yaw '
+                                          f'quaternion; got ({qx:.3g}, {qy:.3g}, {qz:.3g}, '
+                                          f'{qw:.3g})')
+        yaw = 2.0 * math.atan2(qz, qw)
+        dx, dy = center[0] - contact[0], center[1] - contact[1]
+        if math.hypot(dx, dy) == 0.0:
+            return Refusal('orientation', 'strike_pose contact is at the puck centre')
+        normal = math.atan2(dy, dx)
+        off = abs(math.remainder(yaw - normal, 2.0 * math.pi))
+        if off > self.orientation_tolerance:
+            return Refusal('orientation', f'strike_pose yaw {yaw:.3f} rad disagrees with the '
+                                          f'contact normal {normal:.3f} rad by {off:.3f} rad '
+                                          f'(sim.orientation_tolerance '
+                                          f'{self.orientation_tolerance:g} rad)')
+        return None
+
+    # -- pairing ---------------------------------------------------------------------
+    def _pair(self, now, stamp, kind, payload, problem):
+        other = 'vel' if kind == 'pose' else 'pose'
+        refusals = []
+        if problem is not None:
+            refusals.append(self._count(problem))
+            if math.isfinite(stamp):
+                if stamp in self._pending[other]:   # its partner goes too
+                    del self._pending[other][stamp]
+                    refusals.append(self._count(Refusal(
+                        'unpaired', f'{self._name(other)} of stamp {stamp:.3f} s lost its '
+                                    f'partner ({problem.key})')))
+                self._remember(stamp)
+            return None, refusals
+        if stamp not in self._pending[other]:
+            self._pending[kind][stamp] = (now, payload)
+            return None, refusals
+        _, partner = self._pending[other].pop(stamp)
+        self._remember(stamp)
+        pose_half, velocity = (payload, partner) if kind == 'pose' else (partner, payload)
+        contact, quaternion = pose_half
+        yaw = 2.0 * math.atan2(quaternion[2], quaternion[3])
+        return StrikeRequest(stamp, contact, yaw, tuple(velocity)), refusals
+
+    def accept(self):
+        """Count a paired command that was executed."""
+        self.counts['accepted'] += 1
+
+    def refuse(self, key, text):
+        """Count a refusal found after pairing (by the physics); returns it."""
+        return self._count(Refusal(key, text))
+
+    def _remember(self, stamp):
+        self._used[stamp] = True
+        while len(self._used) > USED_STAMPS:
+            del self._used[next(iter(self._used))]
+
+    def _count(self, refusal):
+        self.counts[refusal.key] += 1
+        return refusal
+
+    @staticmethod
+    def _name(kind):
+        return 'strike_pose' if kind == 'pose' else 'cmd_vel'

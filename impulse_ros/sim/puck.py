@@ -1,0 +1,95 @@
+"""
+The simulated puck: its own impact model and the exact slide, on a clock the caller owns.
+
+The impulse comes from :func:`mechanics.impact` (friction cone, slip,
+restitution) with the sim's own object, striker and noise, never from the
+planner's intent; the slide interpolates the exact coupled trajectory
+(:meth:`SlidingObject.trajectory`).  Times are simulated seconds.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..mechanics import ErrorModel, impact, Pose2D, pose_after_slide, rotate
+
+__all__ = ['SimulatedPuck']
+
+
+class _Slide:
+    """One slide in world coordinates, from ``t0`` on."""
+
+    def __init__(self, obj, start: Pose2D, heading, speed, omega, t0):
+        self.start, self.heading, self.t0 = start, heading, t0
+        self.path = obj.trajectory(speed, omega)
+        self.duration = float(self.path.t[-1])
+
+    def state(self, t):
+        """(pose, world velocity (vx, vy), ω, done) at time ``t``."""
+        tau = t - self.t0
+        path = self.path
+        if tau >= self.duration:
+            rest = pose_after_slide(self.start, self.heading, path.x[-1], path.theta[-1])
+            return rest, (0.0, 0.0), 0.0, True
+        tau = max(tau, 0.0)
+        x, theta, v, w = (float(np.interp(tau, path.t, q))
+                          for q in (path.x, path.theta, path.v, path.omega))
+        pose = pose_after_slide(self.start, self.heading, x, theta)
+        return pose, rotate((v, 0.0), self.heading), w, False
+
+
+class SimulatedPuck:
+    """
+    A symmetric object on the table: strike it, advance time, read its state.
+
+    ``obj`` (SlidingObject) and ``striker`` are the *true* models; ``noise``
+    (ErrorModel) draws per-strike errors from ``rng``.
+    """
+
+    def __init__(self, obj, striker, pose: Pose2D, noise=ErrorModel(), seed=0):
+        self.obj, self.striker, self.noise = obj.warm_up(), striker, noise
+        self.rng = np.random.default_rng(seed)
+        self.pose = pose
+        self.velocity, self.omega = (0.0, 0.0), 0.0
+        self.slide = None
+        self.strikes = 0
+
+    @property
+    def sliding(self):
+        """Whether a slide is under way."""
+        return self.slide is not None
+
+    def teleport(self, pose: Pose2D):
+        """Put the puck at ``pose``, at rest."""
+        self.pose, self.slide, self.velocity, self.omega = pose, None, (0.0, 0.0), 0.0
+
+    def strike(self, t, contact, velocity):
+        """
+        Hit the puck at time ``t``; returns (ImpactResult, slide duration) or raises ValueError.
+
+        Refused (ValueError with the reason) while sliding, off the rim, when
+        the striker does not approach, or when the slide would overflow.
+        """
+        if self.sliding:
+            raise ValueError('the puck is still sliding')
+        friction_factor, scale, delta = self.noise.sample(self.rng)
+        vel = rotate((scale * velocity[0], scale * velocity[1]), delta)
+        hit = impact(self.obj, self.striker, (self.pose.x, self.pose.y), contact, vel,
+                     rim_tolerance=0.05 * self.obj.radius)
+        surface = self.obj.with_friction(self.obj.friction * friction_factor)
+        rest = surface.slide_full(hit.speed, hit.omega)
+        if not all(math.isfinite(v) for v in (rest.distance, rest.rotation, rest.duration)):
+            raise ValueError(f'striker speed {math.hypot(*vel):.3g} m/s overflows the slide')
+        self.strikes += 1
+        self.slide = _Slide(surface, self.pose, hit.heading, hit.speed, hit.omega, t)
+        return hit, self.slide.duration
+
+    def advance(self, t):
+        """Bring the state to time ``t``; True when a slide ended just now."""
+        if self.slide is None:
+            return False
+        self.pose, self.velocity, self.omega, done = self.slide.state(t)
+        if done:
+            self.slide = None
+        return done
