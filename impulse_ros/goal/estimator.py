@@ -144,7 +144,7 @@ class TableEstimator:
     """
 
     def __init__(self, friction, restitution, striker_friction, prior_sigma=0.3,
-                 process_sigma=0.01, model_floor=0.005):
+                 process_sigma=0.003, model_floor=0.002):
         self.learn_striker_friction = striker_friction > 0.0
         self.mean = _pack(friction, restitution, striker_friction)
         self.cov = np.eye(3) * prior_sigma ** 2
@@ -190,30 +190,30 @@ class TableEstimator:
 
     def striker(self, max_speed):
         """
-        Return the striker to plan with: estimated e, and μ_s two σ below its estimate.
+        Return the striker to plan with: the estimated e and μ_s.
 
-        Strikes planned inside that narrower friction cone stick for the true
-        μ_s with ~98 % probability, so the μ_s uncertainty does not turn
-        planned sticking strikes into slipping ones.
+        μ_s shows only in slipping strikes; while the planner's strikes stick
+        it stays at its configured value, which is what the cone is planned with.
         """
         _, e, mu_s = self.values()
-        return Striker(mu_s * math.exp(-2.0 * math.sqrt(self.cov[2, 2])), e, max_speed)
+        return Striker(mu_s, e, max_speed)
 
-    def error_model(self, base: ErrorModel) -> ErrorModel:
+    def error_model(self, base: ErrorModel, sigmas=2.0) -> ErrorModel:
         """
         Widen ``base`` (the configured per-strike errors) by what is not yet known.
 
         The rest pose scales with the gain (1 + e)²/μ, whose log has variance
-        gᵀPg; its ±2σ widen the friction spread.  A sticking strike's direction
-        moves by sin δ cos δ · d ln(1 + e) ≤ μ_s/(1 + μ_s²) · σ_e; ±2σ widen the
-        direction error.  Independent errors add in quadrature.
+        gᵀPg; its ±``sigmas``·σ widen the friction spread.  A sticking strike's
+        direction moves by sin δ cos δ · d ln(1 + e) ≤ μ_s/(1 + μ_s²) · σ_e;
+        ±``sigmas``·σ widen the direction error.  Independent errors add in
+        quadrature.
         """
         sigma_gain = math.sqrt(max(float(GAIN_SENSITIVITY @ self.cov @ GAIN_SENSITIVITY), 0.0))
         _, _, mu_s = self.values()
         slope = mu_s / (1.0 + mu_s * mu_s)
         sigma_dir = slope * math.sqrt(self.cov[1, 1])
-        spread = min(math.hypot(base.friction_spread, 2.0 * sigma_gain), 0.9)
-        direction = min(math.hypot(base.direction_error, 2.0 * sigma_dir), 1.0)
+        spread = min(math.hypot(base.friction_spread, sigmas * sigma_gain), 0.9)
+        direction = min(math.hypot(base.direction_error, sigmas * sigma_dir), 1.0)
         return ErrorModel(spread, base.speed_error, direction)
 
     # -- learning ------------------------------------------------------------------
@@ -235,19 +235,27 @@ class TableEstimator:
             jac[:, j] = dh / step
         return jac
 
-    def _noise(self, obs: Observation, base: ErrorModel):
-        """Measurement covariance: tracker error, configured strike errors, model floor."""
+    def _noise(self, obs: Observation, base: ErrorModel, radius):
+        """
+        Measurement standard deviations of (x_f, θ_f, heading, t_f).
+
+        The tracker's error of the start and rest poses; the start pose's error
+        also moves the contact point on the real rim by ~σ, which turns the
+        impulse by ~σ/R and changes the spin in proportion; the configured
+        per-strike errors (uniform, so half-width/√3); and the model floor.
+        """
         d = max(obs.distance, 1e-9)
         k = self.model_floor
         spread = math.hypot(2.0 * base.speed_error, base.friction_spread) / math.sqrt(3.0)
-        sd = np.array([
+        turn = obs.position_sigma / radius          # impulse direction error from the contact
+        return np.array([
             math.hypot(math.sqrt(2.0) * obs.position_sigma, (k + spread) * d),
-            math.hypot(math.sqrt(2.0) * obs.angle_sigma, (k + spread) * abs(obs.rotation) + 1e-3),
-            math.hypot(math.sqrt(2.0) * obs.position_sigma / d,
-                       base.direction_error / math.sqrt(3.0) + 2e-3),
-            math.hypot(obs.duration_sigma, (2.0 * k + spread) * obs.duration),
+            math.hypot(math.sqrt(2.0) * obs.angle_sigma,
+                       (k + spread + turn) * abs(obs.rotation) + 1e-3),
+            math.hypot(math.sqrt(2.0) * obs.position_sigma / d, turn,
+                       base.direction_error / math.sqrt(3.0) + k),
+            math.hypot(obs.duration_sigma, (k + spread) * obs.duration),
         ])
-        return sd
 
     def update(self, obj, start, strike, obs: Observation, max_speed,
                base: ErrorModel = ErrorModel(), iterations=4):
@@ -260,7 +268,7 @@ class TableEstimator:
         heading of a slide too short to have one.
         """
         z = np.array([obs.distance, obs.rotation, obs.heading, obs.duration])
-        sd = self._noise(obs, base)
+        sd = self._noise(obs, base, obj.radius)
         rows = np.isfinite(z) & np.isfinite(sd)
         if obs.distance < 20.0 * max(obs.position_sigma, 1e-6):
             rows[2] = False

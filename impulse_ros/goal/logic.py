@@ -17,7 +17,7 @@ seconds times ``time_scale``, so a faster-than-real-time sim is understood.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 import math
 
 from .estimator import observe_slide, TableEstimator
@@ -32,6 +32,8 @@ WORKSPACE_LIMIT = 1e3   #: [m] largest |x|, |y| of a goal: farther than any tabl
 ANGLE_LIMIT = 1e6       #: [rad] larger yaws lose the precision that wrapping needs (ulp > 1e-10)
 SLIDE_BOUND_FACTOR = 3.0   #: a slide may last this many times its prediction (μ a third of μ̂)
 SLIDE_BOUND_MARGIN = 1.0   #: [s] clock time on top, for rest detection
+REST_PRECISION = 60.0      #: plan once the rest pose is known to tolerance / this ...
+MAX_REST_SAMPLES = 200     #: ... or from this many still samples at the most
 
 
 @dataclass(frozen=True)
@@ -47,6 +49,7 @@ class GoalConfig:
     learn: bool = True
     time_scale: float = 1.0         #: physical seconds per clock second
     error_model: ErrorModel = ErrorModel()   #: configured per-strike errors
+    confidence: float = 1.5         #: σ of learnt and tracker uncertainty inside the error bounds
 
 
 @dataclass(frozen=True)
@@ -119,7 +122,7 @@ class GoalLogic:
         if cfg.learn:
             self.obj = self.base_obj.with_friction(self.estimator.surface_friction())
             self.striker = self.estimator.striker(self.base_striker.max_speed)
-            self.model = self.estimator.error_model(cfg.error_model)
+            self.model = self.estimator.error_model(cfg.error_model, cfg.confidence)
         else:
             self.obj, self.striker, self.model = self.base_obj, self.base_striker, cfg.error_model
 
@@ -212,6 +215,8 @@ class GoalLogic:
         rest = self.rest.estimate() if self.rest.at_rest else None
         if rest is None or t - rest.last / self.config.time_scale > self.config.pose_timeout:
             return   # never plan from a moving puck or from an old pose
+        if not self._precise(rest):
+            return   # a few more still samples make the start pose (and the strike) precise
         task.pose = rest.pose
         cfg = self.config
         pos_err, ang_err = rest.pose.distance_to(task.goal), rest.pose.angle_error(task.goal)
@@ -228,10 +233,27 @@ class GoalLogic:
             return
         self._plan_and_strike(t, task, rest, remaining)
 
+    def _precise(self, rest):
+        """
+        Whether the rest pose is known well enough to plan from.
+
+        The start pose's error turns the impulse by ~σ/R and so moves the rest
+        pose by ~σ d/R: a noisy tracker is averaged down to a fraction of the
+        tolerance first (at 0.5 mm noise and 5 mm tolerance, ~40 samples).
+        """
+        cfg = self.config
+        return (rest.samples >= MAX_REST_SAMPLES
+                or (rest.position_sigma <= cfg.position_tolerance / REST_PRECISION
+                    and rest.angle_sigma <= cfg.angle_tolerance / REST_PRECISION))
+
     def _plan_and_strike(self, t, task, rest, remaining):
         first = GoalState.REJECTED if task.strikes == 0 else GoalState.FAILED
+        # The start pose's error moves the contact on the real rim: the impulse turns by ~σ/R.
+        model = self.model
+        turn = self.config.confidence * rest.position_sigma / self.obj.radius
+        model = replace(model, direction_error=min(math.hypot(model.direction_error, turn), 1.0))
         try:
-            goal_plan = plan_goal(self.obj, self.striker, rest.pose, task.goal, self.model,
+            goal_plan = plan_goal(self.obj, self.striker, rest.pose, task.goal, model,
                                   position_tolerance=self.config.position_tolerance,
                                   angle_tolerance=self.config.angle_tolerance,
                                   max_strikes=remaining)

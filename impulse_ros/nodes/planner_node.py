@@ -92,7 +92,8 @@ class PlannerNode(Node):
             rest_speed=values['planner.rest_speed'],
             learn=values['planner.learn'],
             time_scale=values['sim.time_scale'],
-            error_model=params.make_error_model(values, 'planner.error.'))
+            error_model=params.make_error_model(values, 'planner.error.'),
+            confidence=values['planner.confidence'])
         obj.solve_inverse(0.1, 0.1)   # the table must answer before the set is accepted
         return _Setup(dict(values), obj, striker, config)
 

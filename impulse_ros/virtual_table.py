@@ -1,0 +1,131 @@
+"""
+The whole loop without ROS: goal logic, command gate, simulated puck and tracker on a fake clock.
+
+The planner node and the sim node are thin adapters around exactly these
+classes (:class:`goal.GoalLogic`, :class:`sim.CommandGate`,
+:class:`sim.SimulatedPuck`, :class:`sim.Tracker`), so this loop answers the
+same questions as the nodes over DDS, thousands of times faster and
+reproducibly: the real-table benchmark and the goal-logic tests run on it.
+Clock: simulated seconds, stepped by ``1 / sim.rate``; the tracker samples
+at ``sim.publish_rate``; timers tick at 20 Hz as the planner's do.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+import math
+
+from . import config
+from .goal import GoalConfig, GoalLogic, GoalState, TableEstimator
+from .mechanics import Pose2D
+from .sim import CommandGate, SimulatedPuck, Tracker
+
+__all__ = ['GoalOutcome', 'VirtualTable', 'goal_config']
+
+
+def goal_config(values):
+    """The :class:`GoalConfig` the planner node builds from the same parameter values."""
+    return GoalConfig(
+        position_tolerance=values['goal.position_tolerance'],
+        angle_tolerance=values['goal.angle_tolerance'],
+        max_strikes=values['planner.max_strikes'],
+        strike_timeout=values['planner.strike_timeout'],
+        pose_timeout=values['planner.pose_timeout'],
+        rest_speed=values['planner.rest_speed'],
+        learn=values['planner.learn'],
+        time_scale=1.0,
+        error_model=config.make_error_model(values, 'planner.error.'),
+        confidence=values['planner.confidence'])
+
+
+@dataclass(frozen=True)
+class GoalOutcome:
+    """How one goal ended, with what the benchmark counts."""
+
+    state: GoalState
+    strikes: int
+    reason: str
+    position_error: float        #: [m] true final position error (from the sim's truth)
+    angle_error: float           #: [rad]
+    duration: float              #: [s] from goal to terminal status
+    refused: int                 #: strikes the sim refused (a moving puck among them)
+
+
+class VirtualTable:
+    """
+    Planner values and sim values (both parameter dicts, see :mod:`impulse_ros.config`).
+
+    The planner believes ``planner`` (its object, surface and striker); the
+    table is ``sim`` (the truth: its μ, e, μ_s, noise and tracker).
+    """
+
+    def __init__(self, planner, sim, estimator: TableEstimator = None):
+        self.t = 0.0
+        self.dt = 1.0 / sim['sim.rate']
+        self.sample_period = 1.0 / sim['sim.publish_rate']
+        self._next_sample = 0.0
+        self._next_tick = 0.0
+        self.statuses = []
+        self.refusals = []
+        self.logic = GoalLogic(config.make_object(planner), config.make_striker(planner),
+                               goal_config(planner), self._on_strike, self.statuses.append,
+                               estimator=estimator)
+        start = Pose2D(sim['sim.initial_x'], sim['sim.initial_y'], sim['sim.initial_theta'])
+        self.puck = SimulatedPuck(config.make_object(sim), config.make_striker(sim), start,
+                                  config.make_error_model(sim, 'sim.noise.'),
+                                  sim['sim.noise.seed'])
+        self.tracker = Tracker(sim['sim.pose_noise.position'], sim['sim.pose_noise.angle'],
+                               sim['sim.pose_dropout'], sim['sim.pose_latency'],
+                               sim['sim.pose_outliers'], seed=sim['sim.noise.seed'] + 1)
+        self.gate = CommandGate(sim['frame_id'], sim['striker.max_speed'],
+                                sim['sim.command_timeout'], sim['sim.orientation_tolerance'])
+        self._ids = 0
+
+    def _on_strike(self, command):
+        """What the sim node does with the two halves of a command sent now."""
+        s = command.plan.strike
+        q = (0.0, 0.0, math.sin(0.5 * s.heading), math.cos(0.5 * s.heading))
+        centre = (self.puck.pose.x, self.puck.pose.y)
+        _, refused = self.gate.offer_pose(self.t, self.t, 'odom', s.contact, q, centre)
+        request, more = self.gate.offer_velocity(self.t, self.t, 'odom',
+                                                 (s.velocity[0], s.velocity[1], 0.0),
+                                                 (0.0, 0.0, 0.0))
+        self.refusals += refused + more
+        if request is not None:
+            try:
+                self.puck.strike(self.t, request.contact, request.velocity)
+                self.gate.accept()
+            except ValueError as exc:
+                self.refusals.append(self.gate.refuse('physics', str(exc)))
+
+    def step(self):
+        """Advance the fake clock by one sim step."""
+        self.t += self.dt
+        self.puck.advance(self.t)
+        if self.t >= self._next_sample:
+            self._next_sample += self.sample_period
+            self.tracker.observe(self.t, self.puck.pose)
+        for seen in self.tracker.due(self.t):
+            self.logic.on_pose(self.t, seen)
+        if self.t >= self._next_tick:
+            self._next_tick += 0.05
+            self.logic.tick(self.t)
+
+    def settle(self, seconds):
+        """Run the clock for ``seconds`` with no goal change."""
+        end = self.t + seconds
+        while self.t < end:
+            self.step()
+
+    def run_goal(self, x, y, theta, timeout=120.0) -> GoalOutcome:
+        """Send a goal and run until it ends (or ``timeout`` simulated seconds pass)."""
+        self._ids += 1
+        refused_before = len(self.refusals)
+        t0 = self.t
+        task = self.logic.on_goal(self.t, str(self._ids), x, y, theta)
+        while not task.state.terminal and self.t - t0 < timeout:
+            self.step()
+        truth = self.puck.pose
+        goal = task.goal or Pose2D(0.0, 0.0, 0.0)
+        return GoalOutcome(task.state, task.strikes, task.reason, truth.distance_to(goal),
+                           truth.angle_error(goal), self.t - t0,
+                           len(self.refusals) - refused_before)
