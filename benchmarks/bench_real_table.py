@@ -67,8 +67,10 @@ def run(table, learn, goals):
     for goal in goals:
         outcomes.append(vt.run_goal(*goal))
         est = vt.logic.estimator.estimate() if learn else None
-        mu, e = (est.friction, est.restitution) if est else (planner['surface.friction'],
-                                                            planner['striker.restitution'])
+        if est is None:
+            mu, e = planner['surface.friction'], planner['striker.restitution']
+        else:
+            mu, e = est.friction, est.restitution
         gain_errors.append(abs(gain(mu, e) / true_gain - 1.0))
     return outcomes, gain_errors, vt
 

@@ -14,6 +14,7 @@ import os
 
 import yaml
 
+from .goal import GoalConfig
 from .mechanics import ErrorModel, SlidingObject, Striker
 
 
@@ -244,3 +245,18 @@ def make_striker(v):
 def make_error_model(v, prefix):
     """Build the ErrorModel of the parameters under ``prefix`` (planner.error. or sim.noise.)."""
     return ErrorModel(v[prefix + 'friction_spread'], v[prefix + 'speed'], v[prefix + 'direction'])
+
+
+def make_goal_config(v):
+    """Build the goal logic's :class:`GoalConfig` from the planner's parameter values."""
+    return GoalConfig(
+        position_tolerance=v['goal.position_tolerance'],
+        angle_tolerance=v['goal.angle_tolerance'],
+        max_strikes=v['planner.max_strikes'],
+        strike_timeout=v['planner.strike_timeout'],
+        pose_timeout=v['planner.pose_timeout'],
+        rest_speed=v['planner.rest_speed'],
+        learn=v['planner.learn'],
+        time_scale=v.get('sim.time_scale', 1.0),
+        error_model=make_error_model(v, 'planner.error.'),
+        confidence=v['planner.confidence'])

@@ -15,26 +15,11 @@ from dataclasses import dataclass
 import math
 
 from . import config
-from .goal import GoalConfig, GoalLogic, GoalState, TableEstimator
+from .goal import GoalLogic, GoalState, TableEstimator
 from .mechanics import Pose2D
 from .sim import CommandGate, SimulatedPuck, Tracker
 
-__all__ = ['GoalOutcome', 'VirtualTable', 'goal_config']
-
-
-def goal_config(values):
-    """The :class:`GoalConfig` the planner node builds from the same parameter values."""
-    return GoalConfig(
-        position_tolerance=values['goal.position_tolerance'],
-        angle_tolerance=values['goal.angle_tolerance'],
-        max_strikes=values['planner.max_strikes'],
-        strike_timeout=values['planner.strike_timeout'],
-        pose_timeout=values['planner.pose_timeout'],
-        rest_speed=values['planner.rest_speed'],
-        learn=values['planner.learn'],
-        time_scale=1.0,
-        error_model=config.make_error_model(values, 'planner.error.'),
-        confidence=values['planner.confidence'])
+__all__ = ['GoalOutcome', 'VirtualTable']
 
 
 @dataclass(frozen=True)
@@ -58,8 +43,11 @@ class VirtualTable:
     table is ``sim`` (the truth: its μ, e, μ_s, noise and tracker).
     """
 
-    def __init__(self, planner, sim, estimator: TableEstimator = None):
+    def __init__(self, planner, sim, estimator: TableEstimator = None,
+                 command_delay=0.0):
         self.t = 0.0
+        self.command_delay = command_delay     #: [s] from the planner's send to the striker
+        self._in_flight = []
         self.dt = 1.0 / sim['sim.rate']
         self.sample_period = 1.0 / sim['sim.publish_rate']
         self._next_sample = 0.0
@@ -67,7 +55,7 @@ class VirtualTable:
         self.statuses = []
         self.refusals = []
         self.logic = GoalLogic(config.make_object(planner), config.make_striker(planner),
-                               goal_config(planner), self._on_strike, self.statuses.append,
+                               config.make_goal_config(planner), self._on_strike, self.statuses.append,
                                estimator=estimator)
         start = Pose2D(sim['sim.initial_x'], sim['sim.initial_y'], sim['sim.initial_theta'])
         self.puck = SimulatedPuck(config.make_object(sim), config.make_striker(sim), start,
@@ -81,12 +69,16 @@ class VirtualTable:
         self._ids = 0
 
     def _on_strike(self, command):
-        """What the sim node does with the two halves of a command sent now."""
+        """Send a command: it reaches the striker ``command_delay`` later, stamped now."""
+        self._in_flight.append((self.t + self.command_delay, self.t, command))
+
+    def _deliver(self, stamp, command):
+        """Do what the sim node does with the two halves of a command."""
         s = command.plan.strike
         q = (0.0, 0.0, math.sin(0.5 * s.heading), math.cos(0.5 * s.heading))
         centre = (self.puck.pose.x, self.puck.pose.y)
-        _, refused = self.gate.offer_pose(self.t, self.t, 'odom', s.contact, q, centre)
-        request, more = self.gate.offer_velocity(self.t, self.t, 'odom',
+        _, refused = self.gate.offer_pose(self.t, stamp, 'odom', s.contact, q, centre)
+        request, more = self.gate.offer_velocity(self.t, stamp, 'odom',
                                                  (s.velocity[0], s.velocity[1], 0.0),
                                                  (0.0, 0.0, 0.0))
         self.refusals += refused + more
@@ -101,6 +93,9 @@ class VirtualTable:
         """Advance the fake clock by one sim step."""
         self.t += self.dt
         self.puck.advance(self.t)
+        while self._in_flight and self._in_flight[0][0] <= self.t:
+            _, stamp, command = self._in_flight.pop(0)
+            self._deliver(stamp, command)
         if self.t >= self._next_sample:
             self._next_sample += self.sample_period
             self.tracker.observe(self.t, self.puck.pose)

@@ -83,17 +83,7 @@ class PlannerNode(Node):
     def _build(self, values):
         obj = params.make_object(values)
         striker = params.make_striker(values)
-        config = GoalConfig(
-            position_tolerance=values['goal.position_tolerance'],
-            angle_tolerance=values['goal.angle_tolerance'],
-            max_strikes=values['planner.max_strikes'],
-            strike_timeout=values['planner.strike_timeout'],
-            pose_timeout=values['planner.pose_timeout'],
-            rest_speed=values['planner.rest_speed'],
-            learn=values['planner.learn'],
-            time_scale=values['sim.time_scale'],
-            error_model=params.make_error_model(values, 'planner.error.'),
-            confidence=values['planner.confidence'])
+        config = params.make_goal_config(values)
         obj.solve_inverse(0.1, 0.1)   # the table must answer before the set is accepted
         return _Setup(dict(values), obj, striker, config)
 

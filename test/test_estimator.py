@@ -1,0 +1,103 @@
+"""The table estimator on synthetic strike outcomes: it converges, and its sigma is honest."""
+import json
+import math
+
+from impulse_ros.goal import load_calibration, Observation, save_calibration, TableEstimator
+from impulse_ros.mechanics import impact, plan_strike, Pose2D, SlidingObject, Striker
+import numpy as np
+import pytest
+
+PUCK = SlidingObject(0.17, 0.038, support='ring', friction=0.25)
+MAX_SPEED = 3.0
+
+
+def outcome(mu, e, mu_s, start, strike, rng, sigma_p=1e-4, sigma_a=1e-3, sigma_t=5e-3):
+    """Report what the tracker would see of ``strike`` on a table (μ, e, μ_s)."""
+    hit = impact(PUCK, Striker(mu_s, e, MAX_SPEED), (start.x, start.y), strike.contact,
+                 strike.velocity)
+    rest = PUCK.with_friction(mu).slide_full(hit.speed, hit.omega)
+    d = rest.distance + rng.normal(0, sigma_p)
+    heading = hit.heading + rng.normal(0, sigma_p / max(rest.distance, 1e-3))
+    return Observation(d, rest.rotation + rng.normal(0, sigma_a), heading,
+                       rest.duration + rng.normal(0, sigma_t), sigma_p / math.sqrt(2.0),
+                       sigma_a / math.sqrt(2.0), sigma_t)
+
+
+def learn(truth, strikes, seed, with_duration=True):
+    """Run ``strikes`` planned strikes on the true table; return the estimator."""
+    rng = np.random.default_rng(seed)
+    est = TableEstimator(0.25, 0.5, 0.3)
+    start = Pose2D(0.0, 0.0, 0.0)
+    for _ in range(strikes):
+        heading, dist = rng.uniform(-math.pi, math.pi), rng.uniform(0.1, 0.6)
+        goal = Pose2D(start.x + dist * math.cos(heading), start.y + dist * math.sin(heading),
+                      start.theta + rng.uniform(-1.0, 1.0))
+        plan = plan_strike(PUCK.with_friction(est.surface_friction()), est.striker(MAX_SPEED),
+                           start, goal)
+        obs = outcome(*truth, start, plan.strike, rng)
+        if not with_duration:
+            obs = Observation(obs.distance, obs.rotation, obs.heading, math.nan,
+                              obs.position_sigma, obs.angle_sigma, math.nan)
+        assert est.update(PUCK, start, plan.strike, obs, MAX_SPEED)
+    return est
+
+
+def test_converges_on_a_mismatched_table():
+    est = learn((0.32, 0.35, 0.42), 12, seed=1).estimate()
+    assert est.friction == pytest.approx(0.32, rel=0.01)
+    assert est.restitution == pytest.approx(0.35, abs=0.01)
+    assert est.updates == 12
+
+
+def test_rest_poses_fix_the_gain_and_durations_sharpen_the_split():
+    without = learn((0.36, 0.28, 0.3), 10, seed=2, with_duration=False)
+    mu, e, _ = without.values()
+    assert (1 + e) ** 2 / mu == pytest.approx(1.28 ** 2 / 0.36, rel=0.005)
+    # Off-centre (spinning) strikes' headings depend on e alone, so rest poses separate μ
+    # and e too; the slide durations (∝ (1 + e)/μ) only sharpen that.
+    with_t = learn((0.36, 0.28, 0.3), 10, seed=2).estimate()
+    assert with_t.friction_sigma < without.estimate().friction_sigma
+    assert with_t.friction == pytest.approx(0.36, rel=0.01)
+
+
+def test_sigma_is_consistent_over_seeded_runs():
+    """The truth lies inside 2σ in at least 90 % of runs, for μ and for e."""
+    rng = np.random.default_rng(11)
+    inside = {'friction': 0, 'restitution': 0}
+    runs = 40
+    for seed in range(runs):
+        truth = (0.25 * math.exp(rng.normal(0, 0.2)),
+                 min(0.95, 0.5 * math.exp(rng.normal(0, 0.2))), 0.3)
+        est = learn(truth, 4, seed).estimate()
+        inside['friction'] += abs(est.friction - truth[0]) <= 2 * est.friction_sigma
+        inside['restitution'] += abs(est.restitution - truth[1]) <= 2 * est.restitution_sigma
+    assert min(inside.values()) >= 0.9 * runs, inside
+
+
+def test_error_model_shrinks_as_it_learns():
+    from impulse_ros.mechanics import ErrorModel
+    fresh = TableEstimator(0.25, 0.5, 0.3).error_model(ErrorModel(), 2.0)
+    learnt = learn((0.32, 0.35, 0.42), 8, seed=3).error_model(ErrorModel(), 2.0)
+    assert learnt.friction_spread < 0.1 * fresh.friction_spread
+    base = ErrorModel(0.05, 0.02, 0.01)
+    assert TableEstimator(0.25, 0.5, 0.3).error_model(base).speed_error == 0.02
+
+
+def test_calibration_file_round_trip_and_corruption(tmp_path):
+    path = tmp_path / 'table.json'
+    est = learn((0.32, 0.35, 0.42), 5, seed=4)
+    save_calibration(str(path), est)
+    data = json.loads(path.read_text())
+    assert data['values']['surface.friction'] == pytest.approx(est.estimate().friction)
+    again = TableEstimator(0.25, 0.5, 0.3)
+    assert 'loaded' in load_calibration(str(path), again)
+    assert again.estimate() == est.estimate()
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith('.calibration-')]
+    fresh = TableEstimator(0.25, 0.5, 0.3)
+    for text in ('{not json', '{"state": {"mean": [1, 2], "covariance": []}}',
+                 '{"state": {"mean": [0, 0, 0], "covariance": [[1,0,0],[0,-1,0],[0,0,1]]}}'):
+        path.write_text(text)
+        line = load_calibration(str(path), fresh)
+        assert 'corrupt' in line and 'configured values' in line
+        assert fresh.estimate().friction == pytest.approx(0.25)
+    assert 'no calibration file' in load_calibration(str(tmp_path / 'missing.json'), fresh)

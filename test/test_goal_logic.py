@@ -1,0 +1,142 @@
+"""The goal state machine on a fake clock: every goal ends, never a strike at a moving puck."""
+import math
+
+from impulse_ros import config
+from impulse_ros.goal import GoalConfig, GoalLogic, GoalState
+from impulse_ros.mechanics import Pose2D, SlidingObject, Striker
+from impulse_ros.virtual_table import VirtualTable
+import pytest
+
+DEFAULTS = {s.name: s.default for s in config.OBJECT + config.PLANNER + config.SIM}
+NOISY = {'sim.pose_noise.position': 5e-4, 'sim.pose_noise.angle': 5e-3, 'sim.pose_dropout': 0.1,
+         'sim.pose_outliers': 0.01, 'sim.pose_latency': 0.03}
+TABLE = {'surface.friction': 0.32, 'striker.restitution': 0.35, 'striker.friction': 0.42}
+
+
+class Recorder:
+    """A GoalLogic with callbacks that record, and a hand-driven clock."""
+
+    def __init__(self, **cfg):
+        self.strikes, self.statuses = [], []
+        self.logic = GoalLogic(SlidingObject(0.17, 0.038, support='ring'), Striker(),
+                               GoalConfig(**cfg), self.strikes.append, self._status)
+
+    def _status(self, task):
+        self.statuses.append((task.id, task.state, task.reason))
+
+    def still(self, t0, t1, pose=Pose2D(0.0, 0.0, 0.0), rate=50.0):
+        t = t0
+        while t < t1:
+            self.logic.on_pose(t, pose)
+            t += 1.0 / rate
+        return t
+
+
+def test_goal_with_no_pose_fails_after_the_pose_timeout():
+    r = Recorder(pose_timeout=1.0)
+    task = r.logic.on_goal(0.0, 'a', 0.3, 0.0, 0.0)
+    assert task.state is GoalState.PLANNING and 'waiting for the puck pose' in task.reason
+    r.logic.tick(0.9)
+    assert task.state is GoalState.PLANNING
+    r.logic.tick(1.05)
+    assert task.state is GoalState.FAILED and 'puck/pose' in task.reason and not r.strikes
+
+
+def test_pose_stream_falling_silent_mid_slide_fails_the_goal():
+    r = Recorder(pose_timeout=0.5, learn=False)
+    t = r.still(0.0, 1.5)
+    task = r.logic.on_goal(t, 'a', 0.3, 0.0, 0.0)
+    assert task.state is GoalState.STRIKING and len(r.strikes) == 1
+    r.logic.on_pose(t + 0.02, Pose2D(0.01, 0.0, 0.0))   # moving...
+    r.logic.on_pose(t + 0.04, Pose2D(0.02, 0.0, 0.0))
+    assert task.state is GoalState.SLIDING
+    r.logic.tick(t + 0.3)
+    assert task.state is GoalState.SLIDING
+    r.logic.tick(t + 0.6)                                 # ...and then nothing
+    assert task.state is GoalState.FAILED and 'fell silent' in task.reason
+
+
+def test_strike_that_moves_nothing_is_reported_and_planned_again():
+    r = Recorder(strike_timeout=0.5, max_strikes=2, learn=False)
+    t = r.still(0.0, 1.0)
+    task = r.logic.on_goal(t, 'a', 0.3, 0.0, 0.0)
+    t = r.still(t, t + 2.0)                 # the striker never acts: the puck stays
+    reasons = [s[2] for s in r.statuses if s[0] == 'a']
+    assert any('moved nothing' in x and 'planner.strike_timeout' in x for x in reasons)
+    assert len(r.strikes) == 2               # planned again ...
+    t = r.still(t, t + 2.0)
+    assert task.state is GoalState.FAILED    # ... until the strikes ran out
+    assert 'after 2 strikes' in task.reason
+
+
+def test_slide_that_never_rests_fails_with_a_bound_from_the_plan():
+    r = Recorder(learn=False)
+    t = r.still(0.0, 1.0)
+    task = r.logic.on_goal(t, 'a', 0.3, 0.0, 0.0)
+    bound = task.deadline - task.strike_time
+    assert bound > 3 * task.plan.duration
+    x = 0.0
+    while task.state is not GoalState.FAILED and t < 60.0:
+        t += 0.02
+        x += 0.005                           # creeping forever (someone pushes it)
+        r.logic.on_pose(t, Pose2D(x, 0.0, 0.0))
+    assert 'did not come to rest' in task.reason and t <= task.deadline + 0.05
+    assert len(r.strikes) == 1
+
+
+@pytest.mark.parametrize('goal, state, text', [
+    ((0.3, 0.0, 7.0), GoalState.STRIKING, ''),
+    ((0.3, 0.0, 1e300), GoalState.REJECTED, 'too large to wrap'),
+    ((0.3, 0.0, float('nan')), GoalState.REJECTED, 'must be finite'),
+    ((5e3, 0.0, 0.0), GoalState.REJECTED, 'outside the workspace'),
+])
+def test_goals_are_wrapped_or_refused_on_arrival(goal, state, text):
+    r = Recorder(learn=False)
+    t = r.still(0.0, 1.0)
+    task = r.logic.on_goal(t, 'g', *goal)
+    assert task.state is state and text in task.reason
+    if state is GoalState.STRIKING:
+        assert task.goal.theta == pytest.approx(7.0 - 2 * math.pi)
+    else:
+        assert not r.strikes
+
+
+def test_a_new_goal_preempts_and_the_old_one_ends():
+    r = Recorder(learn=False)
+    t = r.still(0.0, 1.0)
+    first = r.logic.on_goal(t, 'a', 0.3, 0.0, 0.0)
+    second = r.logic.on_goal(t + 0.01, 'b', -0.3, 0.0, 0.0)
+    assert first.state is GoalState.PREEMPTED and 'goal b' in first.reason
+    assert not second.state.terminal
+
+
+def test_noisy_mismatched_table_every_goal_reached_no_strike_at_a_moving_puck():
+    vt = VirtualTable(dict(DEFAULTS), dict(DEFAULTS, **TABLE, **NOISY))
+    vt.settle(0.5)
+    goals = [(0.4, 0.1, 1.0), (0.0, 0.3, -2.0), (-0.3, -0.2, 0.5), (0.2, -0.4, 3.0),
+             (0.25, -0.35, 2.0), (0.0, 0.0, 0.0)]
+    outcomes = [vt.run_goal(*g) for g in goals]
+    assert all(o.state is GoalState.SUCCEEDED for o in outcomes), [o.reason for o in outcomes]
+    assert all(o.position_error <= 0.005 and o.angle_error <= 0.05 for o in outcomes)
+    assert vt.refusals == []
+    est = vt.logic.estimator.estimate()
+    assert est.friction == pytest.approx(0.32, rel=0.03) and est.updates >= len(goals)
+
+
+def test_planner_stall_strikes_once_per_motion():
+    """Regression: commands reach the striker 0.1 s late while still poses keep arriving."""
+    vt = VirtualTable(dict(DEFAULTS, **{'planner.learn': False}), dict(DEFAULTS, **NOISY),
+                      command_delay=0.1)
+    vt.settle(0.5)
+    for goal in ((0.3, 0.1, 0.5), (0.31, 0.1, 2.5), (0.0, 0.0, 0.0)):
+        out = vt.run_goal(*goal)
+        assert out.state is GoalState.SUCCEEDED, out.reason
+    assert vt.refusals == []                  # no strike ever met a sliding puck
+    assert vt.puck.strikes == vt.gate.counts['accepted']
+
+
+def test_learning_off_keeps_the_configured_model():
+    vt = VirtualTable(dict(DEFAULTS, **{'planner.learn': False}), dict(DEFAULTS, **TABLE))
+    vt.settle(0.5)
+    vt.run_goal(0.3, 0.0, 0.5)
+    assert vt.logic.estimator.updates == 0 and vt.logic.obj.friction == 0.25
