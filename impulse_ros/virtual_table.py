@@ -55,7 +55,8 @@ class VirtualTable:
         self.statuses = []
         self.refusals = []
         self.logic = GoalLogic(config.make_object(planner), config.make_striker(planner),
-                               config.make_goal_config(planner), self._on_strike, self.statuses.append,
+                               config.make_goal_config(planner), self._on_strike,
+                               self.statuses.append,
                                estimator=estimator)
         start = Pose2D(sim['sim.initial_x'], sim['sim.initial_y'], sim['sim.initial_theta'])
         self.puck = SimulatedPuck(config.make_object(sim), config.make_striker(sim), start,
