@@ -18,8 +18,11 @@ def overrides(values):
 
 
 class Loop:
-    def __init__(self, with_sim=True, **params):
+    """Planner, sim and goal client; ``params`` go to both nodes, ``sim_params`` to the sim."""
+
+    def __init__(self, with_sim=True, sim_params=None, **params):
         values = dict(FAST, **params)
+        self._sim_values = dict(values, **(sim_params or {}))
         self.executor = SingleThreadedExecutor()
         self.planner = PlannerNode(parameter_overrides=overrides(values))
         self.sim = None
@@ -33,7 +36,7 @@ class Loop:
             self.add_sim()
 
     def add_sim(self):
-        self.sim = SimPuckNode(parameter_overrides=overrides(self._values))
+        self.sim = SimPuckNode(parameter_overrides=overrides(self._sim_values))
         self.executor.add_node(self.sim)
 
     def spin_for(self, seconds):

@@ -1,3 +1,4 @@
+import json
 import math
 import os
 import subprocess
@@ -244,3 +245,41 @@ def test_executable_exits_nonzero_on_invalid_file(tmp_path):
         )
         assert proc.returncode != 0
         assert 'object.mass' in proc.stderr
+
+
+TRACKER = {'sim.pose_noise.position': 5e-4, 'sim.pose_noise.angle': 5e-3,
+           'sim.pose_dropout': 0.05, 'surface.friction': 0.32, 'striker.restitution': 0.35,
+           'striker.friction': 0.42}
+
+
+def test_noisy_tracker_and_unknown_table_over_dds(tmp_path):
+    """The real-table case over topics: the planner learns μ and e and writes its calibration."""
+    calibration = tmp_path / 'table.json'
+    loop = Loop(sim_params=TRACKER, **{'sim.time_scale': 5.0, 'sim.publish_rate': 100.0,
+                                       'planner.calibration_file': str(calibration)})
+    try:
+        loop.wait_connected()
+        for goal in ((0.4, 0.1, 1.0), (0.1, -0.2, -1.5), (-0.2, 0.2, 2.0)):
+            _check(loop.goal(*goal, timeout=60))
+        models = [m for m in loop.client.models if int(m['updates']) > 0]
+        assert models, 'no "impulse_planner: model" status after learning'
+        last = models[-1]
+        for key in ('surface.friction', 'striker.restitution', 'striker.friction'):
+            assert float(last[key + '_sigma']) > 0.0
+        assert abs(float(last['surface.friction']) - 0.32) < abs(0.25 - 0.32)
+        saved = json.loads(calibration.read_text())
+        assert saved['values']['updates'] == int(last['updates'])
+    finally:
+        loop.close()
+
+
+def test_corrupt_calibration_file_is_one_line_and_the_configured_values(tmp_path):
+    calibration = tmp_path / 'table.json'
+    calibration.write_text('{"state": 17}')
+    node = PlannerNode(parameter_overrides=[
+        Parameter('planner.calibration_file', value=str(calibration))])
+    try:
+        assert node.logic.estimator.estimate().friction == pytest.approx(0.25)
+        assert node.logic.estimator.updates == 0
+    finally:
+        node.destroy_node()

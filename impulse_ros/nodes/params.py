@@ -12,23 +12,12 @@ itself lives in :mod:`impulse_ros.config`.
 """
 from __future__ import annotations
 
-from rcl_interfaces.msg import (
-    FloatingPointRange,
-    IntegerRange,
-    ParameterDescriptor,
-    SetParametersResult,
-)
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rcl_interfaces.msg import SetParametersResult
 
-from ..config import (  # noqa: F401  # noqa: F401
-    cross_check,
-    make_error_model,
-    make_object,
-    make_striker,
-    OBJECT,
-    PLANNER,
-    SHARED_SIM,
-    SIM,
-)
+# The parameter table and its builders, re-exported for the nodes.
+from ..config import cross_check, make_error_model, make_goal_config  # noqa: F401
+from ..config import make_object, make_striker, OBJECT, PLANNER, SHARED_SIM, SIM  # noqa: F401
 
 
 def descriptor(spec):
