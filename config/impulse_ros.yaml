@@ -10,32 +10,45 @@
       support: ring            # ring | disc | annulus
       support_inner_radius: 0.0  # m, annulus only
     surface:
-      friction: 0.25           # Coulomb coefficient, object on surface
+      friction: 0.25           # Coulomb coefficient, object on surface (the planner's prior)
       gravity: 9.81            # m/s^2
     striker:
-      friction: 0.3            # Coulomb coefficient, striker on rim
-      restitution: 0.5
-      max_speed: 3.0           # m/s
+      friction: 0.3            # Coulomb coefficient, striker on rim (the planner's prior)
+      restitution: 0.5         # (the planner's prior)
+      max_speed: 3.0           # m/s; the sim refuses faster commands
     goal:
       position_tolerance: 0.005  # m
       angle_tolerance: 0.05      # rad
     planner:
       max_strikes: 6
-      rest_speed: 0.001        # m/s, observed speed that counts as rest
+      rest_speed: 0.001        # m/s, physical floor of the rest test
       strike_timeout: 2.0      # s, wait for a strike to move the puck
-      error:                   # the planner's belief about errors (bounds, verdicts, approach strikes)
+      pose_timeout: 1.0        # s of puck/pose silence that fails a goal
+      learn: true              # learn surface.friction, striker.restitution, striker.friction
+      prior_sigma: 0.3         # prior standard deviation of the learnt log parameters
+      confidence: 1.5          # sigmas of learnt and tracker uncertainty inside the bounds
+      calibration_file: ''     # JSON of the learnt table; empty = off
+      error:                   # the planner's belief about per-strike errors
         friction_spread: 0.0   # relative
         speed: 0.0             # relative
         direction: 0.0         # rad
     sim:
-      rate: 200.0              # Hz, integration/update rate
+      rate: 200.0              # Hz, update rate
       publish_rate: 50.0       # Hz, puck/pose and puck/odom
-      initial_x: 0.0
+      initial_x: 0.0           # read-only after start-up
       initial_y: 0.0
       initial_theta: 0.0
-      time_scale: 1.0          # > 1 runs faster than real time
+      time_scale: 1.0          # > 1 runs faster than real time (the planner reads it too)
+      command_timeout: 0.5     # s, largest age or lead of a command stamp
+      orientation_tolerance: 0.1  # rad, strike pose yaw against the contact normal
       noise:
         friction_spread: 0.0   # relative, uniform per strike
         speed: 0.0             # relative striker speed error
         direction: 0.0         # rad, striker direction error
-        seed: 0
+        seed: 0                # seeds strike and tracker noise
+      pose_noise:              # the camera tracker rehearsed on puck/pose (odom stays the truth)
+        position: 0.0          # m, sigma per axis
+        angle: 0.0             # rad, sigma
+      pose_dropout: 0.0        # fraction of samples dropped
+      pose_latency: 0.0        # s
+      pose_outliers: 0.0       # fraction of samples 5 cm off

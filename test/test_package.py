@@ -12,13 +12,47 @@ ROOT = os.path.join(os.path.dirname(__file__), '..')
 
 def test_mechanics_core_does_not_import_ros():
     code = (
-        'import sys, impulse_ros.mechanics, impulse_ros.config; '
+        'import sys, impulse_ros.mechanics, impulse_ros.config, impulse_ros.goal, '
+        'impulse_ros.sim, impulse_ros.virtual_table; '
         'bad = sorted(m for m in sys.modules if m.split(".")[0] in ("rclpy", '
         '"rcl_interfaces", "geometry_msgs")); '
         'print(",".join(bad)); sys.exit(1 if bad else 0)'
     )
     proc = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0, f'ROS modules imported by the core: {proc.stdout}'
+
+
+LAYERS = {'mechanics': 0, 'goal': 1, 'sim': 1, 'config': 2, 'nodes': 3}
+
+
+def _imports(path):
+    """impulse_ros subpackages a module imports (relative imports resolved)."""
+    import ast
+    rel = os.path.relpath(path, os.path.join(ROOT, 'impulse_ros')).split(os.sep)
+    out = set()
+    for node in ast.walk(ast.parse(open(path, encoding='utf-8').read())):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = rel[:-node.level] if node.level <= len(rel) - 1 else []
+                parts = base + (node.module.split('.') if node.module else [])
+            elif node.module and node.module.startswith('impulse_ros'):
+                parts = node.module.split('.')[1:]
+            else:
+                continue
+            out.add(parts[0] if parts else '')
+    return out
+
+
+def test_nothing_imports_upward():
+    """Layers import downward only: mechanics, goal logic and sim, config, nodes, tools."""
+    for layer in ('mechanics', 'goal', 'sim', 'nodes'):
+        folder = os.path.join(ROOT, 'impulse_ros', layer)
+        for name in os.listdir(folder):
+            if not name.endswith('.py'):
+                continue
+            for target in _imports(os.path.join(folder, name)) - {layer}:
+                level = LAYERS.get(target, 4)   # anything else is a tool
+                assert level < LAYERS[layer], f'{layer}/{name} imports {target}'
 
 
 def test_shipped_yaml_has_only_declared_parameters():
