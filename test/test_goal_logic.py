@@ -36,10 +36,21 @@ def test_goal_with_no_pose_fails_after_the_pose_timeout():
     r = Recorder(pose_timeout=1.0)
     task = r.logic.on_goal(0.0, 'a', 0.3, 0.0, 0.0)
     assert task.state is GoalState.PLANNING and 'waiting for the puck pose' in task.reason
-    r.logic.tick(0.9)
+    for k in range(1, 19):                  # the planner's 20 Hz timer
+        r.logic.tick(0.05 * k)
     assert task.state is GoalState.PLANNING
+    r.logic.tick(0.95)
     r.logic.tick(1.05)
     assert task.state is GoalState.FAILED and 'puck/pose' in task.reason and not r.strikes
+
+
+def test_a_busy_planner_does_not_blame_the_pose_stream():
+    r = Recorder(pose_timeout=1.0)
+    task = r.logic.on_goal(0.0, 'a', 0.3, 0.0, 0.0)
+    r.logic.tick(1.5)                        # the planner itself stalled for 1.5 s ...
+    assert task.state is GoalState.PLANNING  # ... the queued poses get their chance first
+    r.logic.tick(1.55)
+    assert task.state is GoalState.FAILED
 
 
 def test_pose_stream_falling_silent_mid_slide_fails_the_goal():
@@ -50,9 +61,11 @@ def test_pose_stream_falling_silent_mid_slide_fails_the_goal():
     r.logic.on_pose(t + 0.02, Pose2D(0.01, 0.0, 0.0))   # moving...
     r.logic.on_pose(t + 0.04, Pose2D(0.02, 0.0, 0.0))
     assert task.state is GoalState.SLIDING
-    r.logic.tick(t + 0.3)
-    assert task.state is GoalState.SLIDING
-    r.logic.tick(t + 0.6)                                 # ...and then nothing
+    for k in range(1, 11):                                # ...and then nothing
+        r.logic.tick(t + 0.05 * k)
+        assert task.state is GoalState.SLIDING
+    for k in range(11, 13):
+        r.logic.tick(t + 0.05 * k)
     assert task.state is GoalState.FAILED and 'fell silent' in task.reason
 
 

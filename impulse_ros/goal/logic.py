@@ -32,6 +32,7 @@ WORKSPACE_LIMIT = 1e3   #: [m] largest |x|, |y| of a goal: farther than any tabl
 ANGLE_LIMIT = 1e6       #: [rad] larger yaws lose the precision that wrapping needs (ulp > 1e-10)
 SLIDE_BOUND_FACTOR = 3.0   #: a slide may last this many times its prediction (μ a third of μ̂)
 SLIDE_BOUND_MARGIN = 1.0   #: [s] clock time on top, for rest detection
+STALL = 0.2                #: [s] a gap between steps this long means the planner was busy
 REST_PRECISION = 60.0      #: plan once the rest pose is known to tolerance / this ...
 MAX_REST_SAMPLES = 200     #: ... or from this many still samples at the most
 
@@ -101,6 +102,7 @@ class GoalLogic:
         self.last_pose_time = None
         self.latest_pose = None
         self._experiment = None
+        self._last_step = -math.inf
         self.rest = RestDetector()
         self.estimator = None
         self.configure(obj, striker, config, estimator)
@@ -108,7 +110,7 @@ class GoalLogic:
     # -- configuration -----------------------------------------------------------
     def configure(self, obj, striker, config: GoalConfig, estimator: TableEstimator = None):
         """Take new models and parameters (also at run time); keeps what was learnt."""
-        self.base_obj, self.base_striker, self.config = obj, striker, config
+        self.base_obj, self.base_striker, self.config = obj.warm_up(), striker, config
         if estimator is not None:
             self.estimator = estimator
         elif self.estimator is None:
@@ -165,13 +167,15 @@ class GoalLogic:
     # -- the machine ---------------------------------------------------------------
     def step(self, t):
         """Move the current goal as far as the observations allow."""
+        awake, self._last_step = self._last_step, t
         self._finish_experiment(t)
         task = self.task
         if task is None or task.state.terminal:
             return
         cfg = self.config
         silent = self._pose_silence(t)
-        if silent > cfg.pose_timeout:
+        # A planner that was itself busy has poses queued: only an awake planner may blame them.
+        if silent > cfg.pose_timeout and t - awake <= STALL:
             what = ('no pose ever arrived on puck/pose' if self.last_pose_time is None
                     else 'the puck/pose stream fell silent')
             self._set(task, GoalState.FAILED,
