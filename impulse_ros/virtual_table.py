@@ -77,8 +77,8 @@ class VirtualTable:
         """Do what the sim node does with the two halves of a command."""
         s = command.plan.strike
         q = (0.0, 0.0, math.sin(0.5 * s.heading), math.cos(0.5 * s.heading))
-        centre = (self.puck.pose.x, self.puck.pose.y)
-        _, refused = self.gate.offer_pose(self.t, stamp, 'odom', s.contact, q, centre)
+        _, refused = self.gate.offer_pose(self.t, stamp, 'odom', s.contact, q,
+                                          self.puck.inward_normal)
         request, more = self.gate.offer_velocity(self.t, stamp, 'odom',
                                                  (s.velocity[0], s.velocity[1], 0.0),
                                                  (0.0, 0.0, 0.0))

@@ -4,8 +4,12 @@ import math
 from impulse_ros.sim import CommandGate
 import pytest
 
-CENTRE = (0.0, 0.0)
 R = 0.038
+
+
+def normal(contact):
+    """Inward normal of a puck of radius R at the origin."""
+    return math.atan2(-contact[1], -contact[0])
 
 
 def yaw_q(yaw):
@@ -18,7 +22,7 @@ def gate():
 
 def offer(g, now=10.0, stamp=10.0, frame='odom', contact=(-R, 0.0), q=yaw_q(0.0),
           v=(1.0, 0.0, 0.0), w=(0.0, 0.0, 0.0), vel_stamp=None, vel_frame='odom'):
-    _, first = g.offer_pose(now, stamp, frame, contact, q, CENTRE)
+    _, first = g.offer_pose(now, stamp, frame, contact, q, normal)
     req, second = g.offer_velocity(now, stamp if vel_stamp is None else vel_stamp, vel_frame,
                                    v, w)
     return req, first + second
@@ -68,7 +72,7 @@ def test_halves_of_different_stamps_never_pair_and_expire():
 
 def test_a_velocity_paired_with_a_pose_sent_long_before_is_refused():
     g = gate()
-    g.offer_pose(5.0, 5.0, 'odom', (-R, 0.0), yaw_q(0.0), CENTRE)
+    g.offer_pose(5.0, 5.0, 'odom', (-R, 0.0), yaw_q(0.0), normal)
     g.expire(6.0)
     req, refusals = g.offer_velocity(10.0, 5.0, 'odom', (1.0, 0.0, 0.0), (0.0, 0.0, 0.0))
     assert req is None and refusals[0].key in ('stale', 'replay')

@@ -104,10 +104,9 @@ class SimPuckNode(Node):
 
     def _on_strike_pose(self, msg):
         p, q = msg.pose.position, msg.pose.orientation
-        center = (self.puck.pose.x, self.puck.pose.y)
         request, refusals = self.gate.offer_pose(
             self._now(), stamp_seconds(msg.header.stamp), msg.header.frame_id, (p.x, p.y),
-            (q.x, q.y, q.z, q.w), center)
+            (q.x, q.y, q.z, q.w), self.puck.inward_normal)
         self._handle(request, refusals)
 
     def _on_cmd_vel(self, msg):

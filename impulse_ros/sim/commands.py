@@ -61,16 +61,18 @@ class CommandGate:
         self._pending = {'pose': {}, 'vel': {}}
         self._used = {}
 
-    def offer_pose(self, now, stamp, frame_id, contact, quaternion, center):
+    def offer_pose(self, now, stamp, frame_id, contact, quaternion, normal):
         """
         Take a strike pose; return (StrikeRequest or None, [Refusal]).
 
-        ``quaternion`` is (x, y, z, w); ``center`` the puck's centre now.
+        ``quaternion`` is (x, y, z, w); ``normal(contact)`` gives the yaw [rad] of
+        the object's inward normal at the contact now (None when the contact
+        is not on its boundary: the physics refuses that, with the distance).
         """
         values = tuple(contact) + tuple(quaternion)
         problem = self._common(now, stamp, frame_id, values, 'pose')
         if problem is None:
-            problem = self._orientation(contact, quaternion, center)
+            problem = self._orientation(quaternion, normal(contact))
         return self._pair(now, stamp, 'pose', (tuple(contact), quaternion), problem)
 
     def offer_velocity(self, now, stamp, frame_id, linear, angular):
@@ -118,18 +120,16 @@ class CommandGate:
             return Refusal('replay', f'{self._name(kind)} stamp {stamp:.9f} s was already used')
         return None
 
-    def _orientation(self, contact, quaternion, center):
+    def _orientation(self, quaternion, normal):
         qx, qy, qz, qw = quaternion
         norm = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
         if abs(norm - 1.0) > UNIT_TOLERANCE or max(abs(qx), abs(qy)) > PURE_YAW_TOLERANCE * norm:
             return Refusal('orientation', 'strike_pose orientation must be a unit yaw '
                                           f'quaternion; got ({qx:.3g}, {qy:.3g}, {qz:.3g}, '
                                           f'{qw:.3g})')
+        if normal is None:
+            return None
         yaw = 2.0 * math.atan2(qz, qw)
-        dx, dy = center[0] - contact[0], center[1] - contact[1]
-        if math.hypot(dx, dy) == 0.0:
-            return Refusal('orientation', 'strike_pose contact is at the puck centre')
-        normal = math.atan2(dy, dx)
         off = abs(math.remainder(yaw - normal, 2.0 * math.pi))
         if off > self.orientation_tolerance:
             return Refusal('orientation', f'strike_pose yaw {yaw:.3f} rad disagrees with the '

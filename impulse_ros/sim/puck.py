@@ -16,6 +16,8 @@ from ..mechanics import ErrorModel, impact, Pose2D, pose_after_slide, rotate
 
 __all__ = ['SimulatedPuck']
 
+RIM_TOLERANCE = 0.05   #: contacts this far off the rim (relative to R) still hit it
+
 
 class _Slide:
     """One slide in world coordinates, from ``t0`` on."""
@@ -60,6 +62,18 @@ class SimulatedPuck:
         """Whether a slide is under way."""
         return self.slide is not None
 
+    def inward_normal(self, contact):
+        """
+        Yaw [rad] of the inward normal at ``contact`` on the rim now; None off the rim.
+
+        Within the impact's rim tolerance (5 % of R) the normal of a round object
+        points at its centre.
+        """
+        dx, dy = self.pose.x - contact[0], self.pose.y - contact[1]
+        if abs(math.hypot(dx, dy) - self.obj.radius) > RIM_TOLERANCE * self.obj.radius:
+            return None
+        return math.atan2(dy, dx)
+
     def teleport(self, pose: Pose2D):
         """Put the puck at ``pose``, at rest."""
         self.pose, self.slide, self.velocity, self.omega = pose, None, (0.0, 0.0), 0.0
@@ -76,7 +90,7 @@ class SimulatedPuck:
         friction_factor, scale, delta = self.noise.sample(self.rng)
         vel = rotate((scale * velocity[0], scale * velocity[1]), delta)
         hit = impact(self.obj, self.striker, (self.pose.x, self.pose.y), contact, vel,
-                     rim_tolerance=0.05 * self.obj.radius)
+                     rim_tolerance=RIM_TOLERANCE * self.obj.radius)
         surface = self.obj.with_friction(self.obj.friction * friction_factor)
         rest = surface.slide_full(hit.speed, hit.omega)
         if not all(math.isfinite(v) for v in (rest.distance, rest.rotation, rest.duration)):
