@@ -5,10 +5,13 @@
     frame_id: odom
     object:
       mass: 0.17               # kg
-      radius: 0.038            # m
+      radius: 0.038            # m (barbell: radius of the end discs)
       inertia: 0.0             # kg m^2; 0 = uniform solid disc, M R^2 / 2
-      support: ring            # ring | disc | annulus
+      support: ring            # ring | disc | annulus | barbell | polygon
       support_inner_radius: 0.0  # m, annulus only
+      length: 0.12             # m, barbell rod between the two masses
+      mass_ratio: 0.5          # barbell: share of the mass at the +x end
+      vertices: [-0.06, -0.02, 0.06, -0.02, 0.06, 0.02, -0.06, 0.02]  # polygon, body frame [m]
     surface:
       friction: 0.25           # Coulomb coefficient, object on surface (the planner's prior)
       gravity: 9.81            # m/s^2

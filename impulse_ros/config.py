@@ -16,6 +16,7 @@ import yaml
 
 from .goal import GoalConfig
 from .mechanics import ErrorModel, SlidingObject, Striker
+from .mechanics.planar import PlanarObject
 
 
 def default_config():
@@ -55,12 +56,26 @@ class Spec:
                 if value in self.choices
                 else f'{self.name} must be one of {self.range_text()}; got {value!r}'
             )
+        if isinstance(self.default, list):
+            return self._check_array(value)
         if self.low is None:
             return None
         if isinstance(value, float) and not math.isfinite(value):
             return f'{self.name} must be finite in {self.range_text()}; got {value!r}'
         if value < self.low or value > self.high or (self.low_open and value == self.low):
             return f'{self.name} must be in {self.range_text()}; got {value!r}'
+        return None
+
+    def _check_array(self, value):
+        """Reason string for a flat x0, y0, x1, y1, … array of finite numbers in range."""
+        values = list(value)
+        if len(values) < 6 or len(values) % 2:
+            return (f'{self.name} must be a flat x0, y0, x1, y1, … array of at least 3 '
+                    f'vertices; got {len(values)} numbers')
+        for v in values:
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) \
+                    or not self.low <= v <= self.high:
+                return f'{self.name} values must be finite in {self.range_text()}; got {v!r}'
         return None
 
 
@@ -76,11 +91,17 @@ def _spec(name, default, description, low=None, high=None, low_open=False, **kw)
 OBJECT = (
     _spec('frame_id', 'odom', 'world frame of poses and strikes (REP-105)'),
     _spec('object.mass', 0.17, 'object mass [kg]', 1e-3, 100.0),
-    _spec('object.radius', 0.038, 'object rim radius [m]', 1e-3, 1.0),
+    _spec('object.radius', 0.038, 'object rim radius [m] (barbell: radius of the end discs)',
+          1e-3, 1.0),
     _spec('object.inertia', 0.0, 'moment of inertia about the centre [kg m^2]; '
           '0 = uniform solid disc', 0.0, 100.0),
-    _spec('object.support', 'ring', 'support distribution',
-          choices=('ring', 'disc', 'annulus')),
+    _spec('object.support', 'ring', 'support distribution (barbell and polygon: non-symmetric)',
+          choices=('ring', 'disc', 'annulus', 'barbell', 'polygon')),
+    _spec('object.length', 0.12, 'barbell rod length between the two masses [m]', 1e-3, 2.0),
+    _spec('object.mass_ratio', 0.5, 'barbell: share of the mass at the +x end', 0.05, 0.95),
+    _spec('object.vertices', [-0.06, -0.02, 0.06, -0.02, 0.06, 0.02, -0.06, 0.02],
+          'polygon vertices in the body frame, x0, y0, x1, y1, … [m], area centroid at 0',
+          -1.0, 1.0),
     _spec('object.support_inner_radius', 0.0, 'inner radius of an annulus support [m]',
           0.0, 1.0),
     _spec('surface.friction', 0.25, 'Coulomb friction coefficient, object on surface',
@@ -163,6 +184,10 @@ def cross_check(values):
                     f'for an annulus; got {inner!r}')
     mass, radius, inertia = (values.get(k) for k in ('object.mass', 'object.radius',
                                                      'object.inertia'))
+    if values.get('object.support') == 'barbell' and values.get('object.inertia'):
+        return 'object.inertia must be 0 for a barbell: it follows from its two point masses'
+    if values.get('object.support') == 'polygon':
+        return None   # the polygon's own constructor checks its inertia and centroid
     if inertia and mass and radius:
         kappa = mass * radius * radius / inertia
         if not KAPPA_RANGE[0] <= kappa <= KAPPA_RANGE[1]:
@@ -198,12 +223,12 @@ def load_yaml(path, specs=None):
         spec = table.get(name)
         if spec is None:
             continue  # parameters of other nodes or tools
-        if (
-            isinstance(spec.default, float)
-            and isinstance(value, int)
-            and not isinstance(value, bool)
-        ):
+        if isinstance(spec.default, float) and isinstance(value, int) \
+                and not isinstance(value, bool):
             value = float(value)
+        if isinstance(spec.default, list) and isinstance(value, list):
+            value = [float(x) if isinstance(x, int) and not isinstance(x, bool) else x
+                     for x in value]
         if type(value) is not type(spec.default):
             raise ValueError(f'{name} must be a {type(spec.default).__name__}; got {value!r}')
         reason = spec.check(value)
@@ -225,7 +250,18 @@ def _flatten(d, prefix, out):
 
 
 def make_object(v):
-    """Build the SlidingObject that the parameter values describe."""
+    """Build the object the parameter values describe: a SlidingObject or a PlanarObject."""
+    support, mass = v['object.support'], v['object.mass']
+    if support == 'barbell':
+        return PlanarObject.barbell(mass, v['object.length'], v['object.mass_ratio'],
+                                    end_radius=v['object.radius'],
+                                    friction=v['surface.friction'], gravity=v['surface.gravity'])
+    if support == 'polygon':
+        flat = [float(x) for x in v['object.vertices']]
+        return PlanarObject.polygon(list(zip(flat[0::2], flat[1::2])), mass,
+                                    friction=v['surface.friction'],
+                                    inertia=v['object.inertia'] or None,
+                                    gravity=v['surface.gravity'])
     return SlidingObject(
         v['object.mass'],
         v['object.radius'],

@@ -23,7 +23,8 @@ import math
 from .estimator import observe_slide, TableEstimator
 from .rest import RestDetector
 from .states import GoalState
-from ..mechanics import ErrorModel, InfeasibleStrike, plan_goal, Pose2D, wrap_angle
+from ..mechanics import ErrorModel, InfeasibleStrike, Pose2D, wrap_angle
+from ..mechanics.shapes import is_planar, plan_goal_for
 
 __all__ = ['GoalConfig', 'GoalLogic', 'GoalTask', 'StrikeCommand', 'ANGLE_LIMIT',
            'WORKSPACE_LIMIT']
@@ -110,7 +111,8 @@ class GoalLogic:
     # -- configuration -----------------------------------------------------------
     def configure(self, obj, striker, config: GoalConfig, estimator: TableEstimator = None):
         """Take new models and parameters (also at run time); keeps what was learnt."""
-        self.base_obj, self.base_striker, self.config = obj.warm_up(), striker, config
+        self.base_obj = obj if is_planar(obj) else obj.warm_up()
+        self.base_striker, self.config = striker, config
         if estimator is not None:
             self.estimator = estimator
         elif self.estimator is None:
@@ -119,9 +121,14 @@ class GoalLogic:
         rest.rest_speed, rest.radius = config.rest_speed, obj.radius
         self._refresh_models()
 
+    @property
+    def learning(self):
+        """Whether strikes are learnt from (the estimator models symmetric objects only)."""
+        return self.config.learn and not is_planar(self.base_obj)
+
     def _refresh_models(self):
         cfg = self.config
-        if cfg.learn:
+        if self.learning:
             self.obj = self.base_obj.with_friction(self.estimator.surface_friction())
             self.striker = self.estimator.striker(self.base_striker.max_speed)
             self.model = self.estimator.error_model(cfg.error_model, cfg.confidence)
@@ -257,10 +264,10 @@ class GoalLogic:
         turn = self.config.confidence * rest.position_sigma / self.obj.radius
         model = replace(model, direction_error=min(math.hypot(model.direction_error, turn), 1.0))
         try:
-            goal_plan = plan_goal(self.obj, self.striker, rest.pose, task.goal, model,
-                                  position_tolerance=self.config.position_tolerance,
-                                  angle_tolerance=self.config.angle_tolerance,
-                                  max_strikes=remaining)
+            goal_plan = plan_goal_for(self.obj, self.striker, rest.pose, task.goal, model,
+                                      position_tolerance=self.config.position_tolerance,
+                                      angle_tolerance=self.config.angle_tolerance,
+                                      max_strikes=remaining)
         except InfeasibleStrike as exc:
             self._set(task, first, f'unreachable: {exc}')
             return
@@ -272,7 +279,6 @@ class GoalLogic:
             self._set(task, GoalState.FAILED,
                       f'internal: strike speed {plan.strike.speed:.3f} m/s above max_speed')
             return
-        predicted = self.obj.trajectory(plan.v0, plan.omega0, n=200)
         task.plan, task.bounds, task.verdict = plan, goal_plan.bounds, goal_plan.verdict
         task.planned_strikes = task.strikes + len(goal_plan.strikes)
         task.strikes += 1
@@ -280,7 +286,9 @@ class GoalLogic:
         scale = self.config.time_scale
         task.deadline = t + (SLIDE_BOUND_FACTOR * plan.duration) / scale + SLIDE_BOUND_MARGIN \
             + self.config.strike_timeout
-        self._experiment = _Experiment(rest, plan, predicted)
+        if self.learning:   # the normalised path maps the slide's progress to its duration
+            self._experiment = _Experiment(rest, plan,
+                                           self.obj.trajectory(plan.v0, plan.omega0, n=200))
         self.rest.reset(t * scale, reference=rest.pose)
         self._strike_cb(StrikeCommand(task.id, plan))
         self._set(task, GoalState.STRIKING,
@@ -292,8 +300,6 @@ class GoalLogic:
         if exp is None or not (self.rest.motion_seen and self.rest.at_rest):
             return
         self._experiment = None
-        if not self.config.learn:
-            return
         rest = self.rest.estimate()
         obs = observe_slide(list(self.rest.track), exp.start, rest, exp.predicted)
         ok = self.estimator.update(self.base_obj, exp.start.pose, exp.plan.strike, obs,

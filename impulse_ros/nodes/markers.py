@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import math
+
 from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
 from .msgs import yaw_to_quaternion
-from ..mechanics import slide_path
+from ..mechanics.shapes import is_planar, world_path
 
 NS = 'impulse_ros'
 PUCK, GOAL, CONTACT, STRIKER, PATH = range(5)
@@ -31,13 +33,29 @@ def _disc(mid, pose, radius, frame, stamp, rgba):
     return m
 
 
+def _outline(mid, obj, pose, frame, stamp, rgba):
+    """Draw a non-symmetric object's outline at ``pose`` (LINE_STRIP): its yaw shows."""
+    m = _marker(mid, Marker.LINE_STRIP, frame, stamp, rgba)
+    c, s = math.cos(pose.theta), math.sin(pose.theta)
+    m.points = [Point(x=pose.x + c * x - s * y, y=pose.y + s * x + c * y, z=0.5 * _HEIGHT)
+                for x, y in obj.outline()]
+    m.scale.x = 0.002
+    return m
+
+
+def _body(mid, obj, pose, frame, stamp, rgba):
+    if is_planar(obj):
+        return _outline(mid, obj, pose, frame, stamp, rgba)
+    return _disc(mid, pose, obj.radius, frame, stamp, rgba)
+
+
 def build(obj, frame, stamp, pose=None, goal=None, plan=None):
     """Build the MarkerArray of pose, goal and (optional) strike plan; absent parts are deleted."""
     out = MarkerArray()
     if pose is not None:
-        out.markers.append(_disc(PUCK, pose, obj.radius, frame, stamp, (0.1, 0.2, 0.8, 1.0)))
+        out.markers.append(_body(PUCK, obj, pose, frame, stamp, (0.1, 0.2, 0.8, 1.0)))
     if goal is not None:
-        out.markers.append(_disc(GOAL, goal, obj.radius, frame, stamp, (0.1, 0.8, 0.2, 0.35)))
+        out.markers.append(_body(GOAL, obj, goal, frame, stamp, (0.1, 0.8, 0.2, 0.35)))
     if plan is not None:
         c = _marker(CONTACT, Marker.SPHERE, frame, stamp, (1.0, 0.8, 0.0, 1.0))
         c.pose.position.x, c.pose.position.y, c.pose.position.z = (
@@ -53,8 +71,7 @@ def build(obj, frame, stamp, pose=None, goal=None, plan=None):
         a.points = [Point(x=tip.x - 0.1 * vx, y=tip.y - 0.1 * vy, z=tip.z), tip]
         a.scale.x, a.scale.y, a.scale.z = 0.1 * obj.radius, 0.25 * obj.radius, 0.3 * obj.radius
         path = _marker(PATH, Marker.LINE_STRIP, frame, stamp, (0.6, 0.6, 0.6, 1.0))
-        slide = obj.trajectory(plan.v0, plan.omega0, n=60)
-        xs, ys, _ = slide_path(plan.start, plan.heading, slide.x, slide.theta)
+        _, xs, ys, _ = world_path(obj, plan, n=60)
         path.points = [Point(x=float(x), y=float(y), z=0.001) for x, y in zip(xs, ys)]
         path.scale.x = 0.05 * obj.radius
         out.markers += [c, a, path]

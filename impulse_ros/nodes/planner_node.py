@@ -32,6 +32,7 @@ from ..goal import (
     TableEstimator,
 )
 from ..mechanics import wrap_angle
+from ..mechanics.shapes import is_planar
 
 _LEVEL = {GoalState.SUCCEEDED: DiagnosticStatus.OK, GoalState.PLANNING: DiagnosticStatus.OK,
           GoalState.STRIKING: DiagnosticStatus.OK, GoalState.SLIDING: DiagnosticStatus.OK,
@@ -84,7 +85,8 @@ class PlannerNode(Node):
         obj = params.make_object(values)
         striker = params.make_striker(values)
         config = params.make_goal_config(values)
-        obj.solve_inverse(0.1, 0.1)   # the table must answer before the set is accepted
+        if not is_planar(obj):
+            obj.solve_inverse(0.1, 0.1)   # the table must answer before the set is accepted
         return _Setup(dict(values), obj, striker, config)
 
     def _apply(self, setup: _Setup, names=()):

@@ -62,7 +62,7 @@ class SimPuckNode(Node):
 
     # -- parameters ------------------------------------------------------------------
     def _build(self, values):
-        obj = params.make_object(values).warm_up()
+        obj = params.make_object(values)
         return _SimSetup(dict(values), obj, params.make_striker(values),
                          params.make_error_model(values, 'sim.noise.'))
 
@@ -123,7 +123,8 @@ class SimPuckNode(Node):
             return
         self._advance()
         try:
-            hit, duration = self.puck.strike(self.sim_time, request.contact, request.velocity)
+            hit, duration = self.puck.strike(self.sim_time, request.contact, request.velocity,
+                                             request.normal_yaw)
         except ValueError as exc:
             self._refused(self.gate.refuse('physics', str(exc)))
             return

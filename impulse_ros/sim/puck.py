@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from ..mechanics import ErrorModel, impact, Pose2D, pose_after_slide, rotate
+from ..mechanics.shapes import is_planar, planar_outcome
 
 __all__ = ['SimulatedPuck']
 
@@ -41,6 +42,28 @@ class _Slide:
         return pose, rotate((v, 0.0), self.heading), w, False
 
 
+class _PlanarSlide:
+    """One slide of a non-symmetric object, from its start-frame trajectory."""
+
+    def __init__(self, obj, start: Pose2D, twist, t0):
+        self.start, self.t0 = start, t0
+        self.path = {k: np.asarray(v, dtype=float) for k, v in obj.trajectory(*twist).items()}
+        self.duration = float(self.path['t'][-1])
+
+    def state(self, t):
+        """(pose, world velocity (vx, vy), ω, done) at time ``t``."""
+        path, start = self.path, self.start
+        tau = min(max(t - self.t0, 0.0), self.duration)
+        done = t - self.t0 >= self.duration
+        x, y, theta, vx, vy, w = (float(np.interp(tau, path['t'], path[k]))
+                                  for k in ('x', 'y', 'theta', 'vx', 'vy', 'omega'))
+        wx, wy = rotate((x, y), start.theta)
+        pose = Pose2D(start.x + wx, start.y + wy, start.theta + theta)
+        if done:
+            return pose, (0.0, 0.0), 0.0, True
+        return pose, rotate((vx, vy), start.theta), w, False
+
+
 class SimulatedPuck:
     """
     A symmetric object on the table: strike it, advance time, read its state.
@@ -50,7 +73,8 @@ class SimulatedPuck:
     """
 
     def __init__(self, obj, striker, pose: Pose2D, noise=ErrorModel(), seed=0):
-        self.obj, self.striker, self.noise = obj.warm_up(), striker, noise
+        self.obj = obj if is_planar(obj) else obj.warm_up()
+        self.striker, self.noise = striker, noise
         self.rng = np.random.default_rng(seed)
         self.pose = pose
         self.velocity, self.omega = (0.0, 0.0), 0.0
@@ -69,6 +93,9 @@ class SimulatedPuck:
         Within the impact's rim tolerance (5 % of R) the normal of a round object
         points at its centre.
         """
+        if is_planar(self.obj):
+            normal = getattr(self.obj, 'inward_normal', None)
+            return normal and normal(self.pose, contact, RIM_TOLERANCE * self.obj.radius)
         dx, dy = self.pose.x - contact[0], self.pose.y - contact[1]
         if abs(math.hypot(dx, dy) - self.obj.radius) > RIM_TOLERANCE * self.obj.radius:
             return None
@@ -78,7 +105,7 @@ class SimulatedPuck:
         """Put the puck at ``pose``, at rest."""
         self.pose, self.slide, self.velocity, self.omega = pose, None, (0.0, 0.0), 0.0
 
-    def strike(self, t, contact, velocity):
+    def strike(self, t, contact, velocity, normal_yaw=None):
         """
         Hit the puck at time ``t``; returns (ImpactResult, slide duration) or raises ValueError.
 
@@ -89,6 +116,15 @@ class SimulatedPuck:
             raise ValueError('the puck is still sliding')
         friction_factor, scale, delta = self.noise.sample(self.rng)
         vel = rotate((scale * velocity[0], scale * velocity[1]), delta)
+        if is_planar(self.obj):   # its own Routh impact at the boundary normal (§4 generalised)
+            normal = self.inward_normal(contact) if normal_yaw is None else normal_yaw
+            if normal is None:
+                raise ValueError("the contact is not on the object's boundary")
+            hit, twist, _ = planar_outcome(self.obj, self.striker, self.pose, contact, normal,
+                                           vel)
+            self.strikes += 1
+            self.slide = _PlanarSlide(self.obj, self.pose, twist, t)
+            return hit, self.slide.duration
         hit = impact(self.obj, self.striker, (self.pose.x, self.pose.y), contact, vel,
                      rim_tolerance=RIM_TOLERANCE * self.obj.radius)
         surface = self.obj.with_friction(self.obj.friction * friction_factor)

@@ -1,0 +1,111 @@
+"""Benchmark: planar (non-symmetric) slides and inverse slides vs a user's solve_ivp shooting.
+
+Prints medians measured in this run, beside the straightforward approach (scipy solve_ivp on
+the body-frame equations with a regularised friction, and scipy.optimize.root shooting on
+it), with the accuracy of both against a tight reference:
+    python benchmarks/bench_planar.py
+"""
+from __future__ import annotations
+
+import math
+import statistics
+import time
+
+import numpy as np
+from scipy import optimize
+from scipy.integrate import solve_ivp
+
+from impulse_ros.mechanics.planar import PlanarObject
+
+BOX = [(-0.06, -0.02), (0.06, -0.02), (0.06, 0.02), (-0.06, 0.02)]
+TWISTS = [(1.0, 0.2, 3.0), (0.5, 0.0, 20.0), (1.0, 0.0, 0.5), (0.5, 0.1, -5.0), (0.3, 0.0, 15.0)]
+GOALS = [(0.3, 0.05, 1.0), (0.2, -0.1, -2.0), (0.05, 0.02, 3.0), (0.15, 0.1, -0.3)]
+
+
+def _median_ms(fn, repeat):
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times) * 1e3
+
+
+def baseline_slide(obj, vx, vy, omega, reg=1e-6, rtol=1e-8):
+    """Slide as a user would: solve_ivp (LSODA) on the physical equations, regularised."""
+    mug = obj.friction * obj.gravity
+    kind_pts = obj.points if obj.kind != 'polygon' else None
+
+    def wrench(u, v, w):
+        if kind_pts is None:
+            fx, fy, tz = obj.wrench(u, v, w)
+            return fx / (obj.mass * mug), fy / (obj.mass * mug), tz / (obj.mass * mug)
+        ux = u - w * kind_pts[:, 1]
+        uy = v + w * kind_pts[:, 0]
+        n = np.sqrt(ux * ux + uy * uy + reg * reg)
+        ex, ey = ux / n, uy / n
+        wt = obj.weights
+        return (-np.sum(wt * ex), -np.sum(wt * ey),
+                -np.sum(wt * (kind_pts[:, 0] * ey - kind_pts[:, 1] * ex)))
+
+    def rhs(t, s):
+        fx, fy, tz = wrench(s[3], s[4], s[5])
+        c, sn = math.cos(s[2]), math.sin(s[2])
+        return [c * s[3] - sn * s[4], sn * s[3] + c * s[4], s[5],
+                mug * fx + s[5] * s[4], mug * fy - s[5] * s[3], obj.mass * mug * tz / obj.inertia]
+    lam0 = math.sqrt(vx * vx + vy * vy + (obj.rho * omega) ** 2)
+
+    def rest(t, s):
+        return math.sqrt(s[3] ** 2 + s[4] ** 2 + (obj.rho * s[5]) ** 2) - 1e-6 * lam0
+    rest.terminal = True
+    sol = solve_ivp(rhs, (0, 4 * lam0 / mug), [0, 0, 0, vx, vy, omega], method='LSODA',
+                    rtol=rtol, atol=1e-12, events=rest)
+    return sol.y[:3, -1]
+
+
+def baseline_inverse(obj, goal, guess):
+    """scipy.optimize.root (hybr) shooting on :func:`baseline_slide`."""
+    sol = optimize.root(lambda u: baseline_slide(obj, *u) - np.array(goal), guess, tol=1e-10)
+    return sol.x
+
+
+def main():
+    t0 = time.perf_counter()
+    box = PlanarObject.polygon(BOX, 0.2)
+    box.table
+    box.equivalent_disc()
+    print(f'box: far-field wrench table + equivalent disc built in '
+          f'{(time.perf_counter() - t0) * 1e3:.0f} ms (table max error {box.table.max_error:.1e})')
+    bar = PlanarObject.barbell(0.2, 0.12, 0.3)
+    bar.equivalent_disc()
+    for name, obj in (('barbell 0.3', bar), ('box 0.12x0.04', box)):
+        ours = [_median_ms(lambda tw=tw: obj.slide(*tw), 15) for tw in TWISTS]
+        base = [_median_ms(lambda tw=tw: baseline_slide(obj, *tw), 2) for tw in TWISTS[:3]]
+        # Ours agrees with converged references to ~1e-9 (test/test_planar_slide.py), so the
+        # difference measures the baseline's own error (regulariser 1e-6 m/s, rtol 1e-8).
+        err_base = []
+        for tw in TWISTS[:3]:
+            got = np.array(obj.slide(*tw))
+            scale = max(math.hypot(got[0], got[1]), 1e-3)
+            err_base.append(np.max(np.abs(baseline_slide(obj, *tw) - got)) / scale)
+        mo, mb = statistics.median(ours), statistics.median(base)
+        print(f'{name}: slide median {mo:.2f} ms (max {max(ours):.2f}); solve_ivp baseline '
+              f'{mb:.1f} ms; ratio {mb / mo:.0f}x; baseline differs from ours by '
+              f'{max(err_base):.1e} (relative)')
+        inv = [_median_ms(lambda g=g: obj.solve_inverse(*g), 3) for g in GOALS]
+        rt = max(max(abs(a - b) for a, b in zip(obj.slide(*obj.solve_inverse(*g))[:2], g[:2]))
+                 for g in GOALS)
+        g = GOALS[0]
+        guess = obj._guess(math.hypot(g[0], g[1]), math.atan2(g[1], g[0]), g[2])
+        guess = [guess[0], guess[1], guess[2] / obj.rho]
+        tb = time.perf_counter()
+        sol = baseline_inverse(obj, g, guess)
+        tb = (time.perf_counter() - tb) * 1e3
+        mi = statistics.median(inv)
+        print(f'{name}: solve_inverse median {mi:.1f} ms (max {max(inv):.1f}), round trip '
+              f'{rt:.1e} m; root+solve_ivp baseline {tb:.0f} ms (one goal, residual '
+              f'{np.max(np.abs(obj.slide(*sol) - np.array(g))):.1e}); ratio {tb / mi:.0f}x')
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,822 @@
+"""Forward and inverse sliding of non-symmetric planar objects (the open problem of paper §5.1).
+
+Frames and units: SI, radians.  The body frame (REP-103: x forward, y left, yaw CCW) has its
+origin at the centre of mass C; ``slide`` takes the twist (vx, vy, ω) just after the strike in
+the body frame of the start pose and returns the rest pose (x, y, θ) of C in that same frame.
+
+Equations of motion (body frame; F, τ from :mod:`planar_friction`, homogeneous of degree 0)::
+
+    M (dv/dt + ω ẑ × v) = F(v, ω),        I dω/dt = τ(v, ω).
+
+Unlike the symmetric case (§3) the rest pose is not homogeneous of degree two in the twist:
+the Coriolis term ω ẑ × v (the body turning under the velocity) is quadratic.
+
+Time-rescaled variable (why the approach to rest costs nothing).  With ρ = √(I/M) the radius of
+gyration, z = (vx, vy, ρ ω) and λ = |z| = √(2 E / M), the friction power gives
+dλ/dt = −μ g ψ(d), ψ = Σ w_i |u_i| / λ > 0 for the direction d = z/λ.  In σ = −ln(λ/λ0)::
+
+    dd/dσ = d + [a(d) + ε e^{−2σ} (d3 d2, −d3 d1, 0)] / ψ(d),      a = (F/μMg, τ/(μMg ρ))
+    d(x, y)/dσ = (λ0²/μg) e^{−2σ} R(θ) (d1, d2) / ψ,   dθ/dσ = ε e^{−2σ} d3 / ψ,
+    dt/dσ = (λ0/μg) e^{−σ} / ψ,                            ε = λ0² / (μ g ρ).
+
+The flow is smooth in σ (the direction settles exponentially while the pose increments decay
+like e^{−2σ}), so an adaptive Dormand–Prince 8(5,3) integration on σ ∈ [0, 14] followed by the
+analytic tail ∫ e^{−2σ} dσ with the direction frozen (relative remainder < e^{−28}) is exact to
+the integrator tolerance.  The integrator is written out in Python floats with the wrench
+evaluated per stage: in closed form for point supports and, for polygons, in closed form for
+ICRs within 25 bounding radii and from the far-field table beyond (:class:`WrenchTable`).
+
+Sticking (point supports).  A point's slip velocity reaches zero linearly in time while the
+body pivots about it; the step size is capped at 0.9 of the predicted time to stick, the last
+≤ 1e-7 of slip velocity is closed by an Euler step, and then the pivot mode is exact: rotation
+about the stuck point p with I_p dω/dt = −μ M g sign(ω) Σ_{j≠p} w_j |r_j − r_p|,
+I_p = I + M |r_p|², while the static force it needs, S = M(−ω̇ ẑ × r_p + ω² r_p) − F',
+stays within μ w_p M g.  |S| is convex in ω², so it is checked at entry and at rest; a re-slip
+point is the root of |S(ω²)| = μ w_p M g, after which sliding resumes with the point slipping
+against S.  For the point-mass barbell S is purely centripetal, so once stuck it stays stuck.
+
+The inverse (``solve_inverse``) is a damped Newton/Broyden iteration in (vx, vy, ρω) started
+from the equivalent symmetric disc (same M, I, friction and mean support radius, via
+:class:`SlidingObject`), with goal-scale continuation as a fallback, over the rotation
+branches θ + 2πk that can be cheapest; the least kinetic energy wins.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+from scipy.integrate._ivp import dop853_coefficients as _dop
+
+from .planar_friction import (
+    _icr_integrals, point_wrench, polygon_area, polygon_centroid, polygon_is_simple,
+    polygon_polar_moment, polygon_wrench, WrenchTable)
+
+__all__ = ['PlanarObject', 'PlanarSlide', 'LateralFriction', 'check_real']
+
+_TWO_PI = 2.0 * math.pi
+_SIGMA_END = 14.0           # e^{−2σ} = 7e-13 of the pose increments are left to the tail
+_STICK = 1e-7               # slip speed (in units of λ) below which a point is taken as stuck
+_NUDGE = 1e-9               # slip speed given to a point that must re-slip
+_TOL = 1e-11                # integrator tolerance on the scaled state (all components O(1))
+_NS = _dop.N_STAGES
+_A = [_dop.A[i, :i].tolist() for i in range(_NS)]
+_B = _dop.B.tolist()
+_C = _dop.C[:_NS].tolist()
+_E3 = _dop.E3.tolist()
+_E5 = _dop.E5.tolist()
+_AV = [_dop.A[i, :i].copy() for i in range(_NS)]
+_BV = _dop.B.copy()
+_E3V = _dop.E3.copy()
+_E5V = _dop.E5.copy()
+
+
+def check_real(name, value):
+    """Return a finite real as float; TypeError for non-numbers and bools, ValueError if NaN/inf."""
+    real = (int, float, np.integer, np.floating)
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, real):
+        raise TypeError(f'{name} must be a real number; got {value!r} ({type(value).__name__})')
+    v = float(value)
+    if not math.isfinite(v):
+        raise ValueError(f'{name} must be finite; got {value!r}')
+    return v
+
+
+def _check_positive(name, value):
+    v = check_real(name, value)
+    if v <= 0.0:
+        raise ValueError(f'{name} must be > 0; got {value!r}')
+    return v
+
+
+def _wrap(a):
+    w = math.remainder(a, _TWO_PI)
+    return math.pi if w == -math.pi else w
+
+
+@dataclass(frozen=True)
+class PlanarSlide:
+    """Outcome of one slide, in the body frame of the start pose."""
+
+    x: float            #: rest position of the centre of mass [m]
+    y: float            #: [m]
+    theta: float        #: rest yaw relative to the start [rad], CCW positive
+    duration: float     #: time to rest [s]
+    pivot: int          #: index of the support point the slide ended pivoting on, or −1
+    steps: int          #: accepted integrator steps (cost indicator)
+
+
+@dataclass(frozen=True)
+class LateralFriction:
+    """How much the friction pushes sideways during a slide (what the symmetric model ignores).
+
+    Frames: the body frame of the start pose.  ``drift`` is the signed offset [m] of the rest
+    position from the line of the initial velocity (positive to its left); ``symmetric`` is
+    the equivalent disc's straight prediction (distance [m], rotation [rad]) for the same
+    initial speed and spin.
+    """
+
+    max_ratio: float        #: max |F⊥| / |F| along the slide (F⊥ ⟂ to the CoM velocity)
+    mean_ratio: float       #: time average of |F⊥| / |F|
+    drift: float            #: [m] lateral offset of the rest position from the initial line
+    along: float            #: [m] rest position along the initial velocity
+    theta: float            #: [rad] rest yaw
+    symmetric: tuple        #: (distance [m], rotation [rad]) of the equivalent disc
+    time: np.ndarray        #: [s] sample times
+    ratio: np.ndarray       #: |F⊥| / |F| at the samples
+
+
+class PlanarObject:
+    """A rigid planar object sliding on a table with Coulomb friction μ (paper §5.1).
+
+    Build with :meth:`barbell` or :meth:`polygon`.  Attributes (SI): ``mass`` [kg],
+    ``inertia`` [kg m²] about the centre of mass, ``friction`` μ, ``gravity`` [m/s²],
+    ``radius`` [m] (largest distance of the boundary from the centre of mass), ``rho`` [m]
+    (radius of gyration √(I/M)), ``kind`` ('barbell' | 'polygon').  Body frame REP-103 with
+    the origin at the centre of mass.
+    """
+
+    def __init__(self, kind, mass, inertia, friction, gravity, points=None, weights=None,
+                 vertices=None, end_radius=None):
+        self.kind = kind
+        self.mass = _check_positive('mass', mass)
+        self.inertia = _check_positive('inertia', inertia)
+        self.friction = _check_positive('friction', friction)
+        self.gravity = _check_positive('gravity', gravity)
+        self.rho = math.sqrt(self.inertia / self.mass)
+        self._mu_g = self.friction * self.gravity
+        self.points = None if points is None else np.asarray(points, dtype=float)
+        self.weights = None if weights is None else np.asarray(weights, dtype=float)
+        self.vertices = None if vertices is None else np.asarray(vertices, dtype=float)
+        self.end_radius = end_radius
+        if kind == 'polygon':
+            self.area = polygon_area(self.vertices)
+            self.radius = float(np.max(np.hypot(self.vertices[:, 0], self.vertices[:, 1])))
+            self.mean_support_radius = float(_icr_integrals(self.vertices, (0.0, 0.0))[0]
+                                             / self.area)
+            self._table = None
+        else:
+            r = np.hypot(self.points[:, 0], self.points[:, 1])
+            self.radius = float(np.max(r) + end_radius)
+            self.mean_support_radius = float(np.sum(self.weights * r))
+            self._pts = [(float(x) / self.rho, float(y) / self.rho, float(w))
+                         for (x, y), w in zip(self.points, self.weights)]
+        self._disc = None
+
+    # -- construction ---------------------------------------------------------------------
+    @classmethod
+    def barbell(cls, mass, length, mass_ratio=0.5, end_radius=0.02, friction=0.25,
+                gravity=9.81):
+        """Two point masses on a massless rod along body x (the paper's §5.1 barbell).
+
+        ``mass_ratio · mass`` [kg] sits at the +x end, at x = (1 − mass_ratio)·length [m], the
+        rest at x = −mass_ratio·length, so the centre of mass is the origin.  The normal force
+        acts at the two points (weights = mass fractions); the contact geometry for strikes is
+        two end discs of radius ``end_radius`` [m] around them.  Inertia is that of the point
+        masses alone, I = M q (1 − q) L² (q = mass_ratio): the discs carry no mass.
+        """
+        mass = _check_positive('mass', mass)
+        length = _check_positive('length', length)
+        q = check_real('mass_ratio', mass_ratio)
+        if not 0.0 < q < 1.0:
+            raise ValueError(f'mass_ratio must be in (0, 1); got {mass_ratio!r}')
+        end_radius = _check_positive('end_radius', end_radius)
+        if end_radius >= 0.5 * length:
+            raise ValueError(f'end_radius must be < length/2 = {0.5 * length} m so the end discs '
+                             f'do not overlap; got {end_radius!r}')
+        pts = [(-q * length, 0.0), ((1.0 - q) * length, 0.0)]
+        inertia = mass * q * (1.0 - q) * length * length
+        obj = cls('barbell', mass, inertia, friction, gravity, points=pts, weights=[1.0 - q, q],
+                  end_radius=end_radius)
+        obj.length, obj.mass_ratio = length, q
+        return obj
+
+    @classmethod
+    def polygon(cls, vertices, mass, friction=0.25, inertia=None, gravity=9.81):
+        """Build a uniform-pressure simple polygon, convex or not, from body-frame vertices [m].
+
+        The area centroid must be the origin (the centre of mass).  ``inertia=None`` [kg m²]
+        means a uniform lamina, I = (M/A) ∫ |r|² dA (closed form).  Either vertex orientation
+        is accepted; self-intersecting polygons and fewer than 3 vertices are rejected.
+        """
+        try:
+            raw = list(vertices)
+        except TypeError:
+            raise TypeError(f'vertices must be a sequence of (x, y) points; got {vertices!r}')
+        if len(raw) < 3:
+            raise ValueError(f'vertices must hold at least 3 points; got {len(raw)}')
+        pts = []
+        for k, v in enumerate(raw):
+            try:
+                x, y = v
+            except (TypeError, ValueError):
+                raise ValueError(f'vertices[{k}] must be an (x, y) pair; got {v!r}')
+            pts.append((check_real(f'vertices[{k}].x', x), check_real(f'vertices[{k}].y', y)))
+        p = np.array(pts)
+        size = float(np.max(np.hypot(p[:, 0], p[:, 1])))
+        area = polygon_area(p)
+        if not polygon_is_simple(pts):
+            raise ValueError('vertices must form a simple polygon (it self-intersects or '
+                             'repeats a vertex)')
+        if size == 0.0 or abs(area) <= 1e-12 * size * size:
+            raise ValueError('vertices must enclose a non-zero area')
+        if area < 0.0:
+            p = p[::-1].copy()
+            area = -area
+        cx, cy = polygon_centroid(p)
+        if math.hypot(cx, cy) > 1e-9 * size:
+            raise ValueError(f'vertices must have their area centroid at the origin (the centre '
+                             f'of mass); the centroid is at ({cx:.6g}, {cy:.6g}) m')
+        mass = _check_positive('mass', mass)
+        if inertia is None:
+            inertia = mass * polygon_polar_moment(p) / area
+        else:
+            inertia = _check_positive('inertia', inertia)
+        return cls('polygon', mass, inertia, friction, gravity, vertices=p)
+
+    def __repr__(self):
+        return (f'PlanarObject.{self.kind}(mass={self.mass}, inertia={self.inertia:.6g}, '
+                f'friction={self.friction}, gravity={self.gravity}, radius={self.radius:.6g})')
+
+    # -- geometry ---------------------------------------------------------------------------
+    def outline(self, n=32):
+        """Return a closed list of body-frame boundary points [m] for drawing.
+
+        Polygon: its vertices, first repeated.  Barbell: the +x end circle, the rod, the −x end
+        circle and back along the rod, as one polyline of ``n`` points per circle.
+        """
+        if self.kind == 'polygon':
+            v = self.vertices.tolist()
+            return [tuple(p) for p in v] + [tuple(v[0])]
+        (x1, _), (x2, _) = self.points.tolist()
+        r = self.end_radius
+        out = []
+        for k in range(n + 1):      # +x circle from its inner point, all the way round
+            a = math.pi + _TWO_PI * k / n
+            out.append((x2 + r * math.cos(a), r * math.sin(a)))
+        for k in range(n + 1):      # −x circle from its inner point
+            a = _TWO_PI * k / n
+            out.append((x1 + r * math.cos(a), r * math.sin(a)))
+        out.append(out[0])
+        return out
+
+    # -- friction -----------------------------------------------------------------------------
+    @property
+    def table(self):
+        """Far-field wrench table of a polygon (built lazily once; ``None`` for point supports)."""
+        if self.kind != 'polygon':
+            return None
+        if self._table is None:
+            self._table = WrenchTable(self.vertices, self.rho)
+        return self._table
+
+    def wrench(self, vx, vy, omega):
+        """Friction force (Fx, Fy) [N] and torque τ [N m] for body twists (vectorised, exact)."""
+        tw = np.stack(np.broadcast_arrays(np.asarray(vx, dtype=float), np.asarray(vy, dtype=float),
+                                          np.asarray(omega, dtype=float)), axis=-1)
+        if self.kind == 'polygon':
+            w = polygon_wrench(self.vertices, tw)
+        else:
+            w = point_wrench(self.points, self.weights, tw)
+        scale = self.friction * self.mass * self.gravity
+        return scale * w[..., 0], scale * w[..., 1], scale * w[..., 2]
+
+    def _accel_fn(self):
+        """Scalar (a1, a2, a3, ψ) of a unit direction d: the right-hand side's only physics."""
+        if self.kind == 'polygon':
+            return self.table.evaluate1
+        pts = self._pts
+        sqrt = math.sqrt
+
+        def accel(d1, d2, d3):
+            a1 = a2 = a3 = psi = 0.0
+            for xr, yr, w in pts:
+                qx, qy = d1 - d3 * yr, d2 + d3 * xr
+                n = sqrt(qx * qx + qy * qy)
+                if n > 0.0:
+                    ex, ey = qx / n, qy / n
+                    a1 -= w * ex
+                    a2 -= w * ey
+                    a3 -= w * (xr * ey - yr * ex)
+                    psi += w * n
+            return a1, a2, a3, psi
+        return accel
+
+    # -- forward ------------------------------------------------------------------------------
+    def _twist(self, vx, vy, omega):
+        return check_real('vx', vx), check_real('vy', vy), check_real('omega', omega)
+
+    def slide(self, vx, vy, omega):
+        """Rest pose (x [m], y [m], θ [rad]) after leaving with body twist (vx, vy [m/s], ω [rad/s]).
+
+        Frames: the body frame of the start pose, origin at the centre of mass.
+        """
+        r = self.slide_full(vx, vy, omega)
+        return r.x, r.y, r.theta
+
+    def slide_full(self, vx, vy, omega) -> PlanarSlide:
+        """Rest pose, duration [s], final pivot and step count of a slide (see :meth:`slide`)."""
+        vx, vy, omega = self._twist(vx, vy, omega)
+        return self._slide(vx, vy, omega, None)
+
+    def _slide(self, vx, vy, omega, record):
+        mg = self._mu_g
+        if omega == 0.0:
+            speed2 = vx * vx + vy * vy
+            if speed2 == 0.0:
+                return PlanarSlide(0.0, 0.0, 0.0, 0.0, -1, 0)
+            # Pure translation: the pressure centre is C, so no torque: straight, eq. 27.
+            speed = math.sqrt(speed2)
+            dist = 0.5 * speed / mg
+            if record is not None:
+                record.append(('translate', vx, vy, speed / mg))
+            return PlanarSlide(dist * vx, dist * vy, 0.0, speed / mg, -1, 0)
+        accel = self._accel_fn()
+        x = y = th = t = 0.0
+        tw = (vx, vy, omega)
+        steps, pivot = 0, -1
+        ignore = -1
+        for _ in range(64):         # slip / pivot phases (in practice ≤ 3)
+            lam = math.sqrt(tw[0] ** 2 + tw[1] ** 2 + (self.rho * tw[2]) ** 2)
+            if lam == 0.0:
+                break
+            d = [tw[0] / lam, tw[1] / lam, self.rho * tw[2] / lam]
+            res = self._slip_phase(accel, d, lam, record, ignore)
+            steps += res[5]
+            c, s = math.cos(th), math.sin(th)
+            x, y = x + c * res[0] - s * res[1], y + s * res[0] + c * res[1]
+            th += res[2]
+            t += res[3]
+            stuck = res[4]
+            if stuck is None:
+                pivot = -1
+                break
+            i, d_end, lam_end = stuck
+            out = self._pivot_phase(i, d_end, lam_end, record)
+            c, s = math.cos(th), math.sin(th)
+            x, y = x + c * out[0] - s * out[1], y + s * out[0] + c * out[1]
+            th += out[2]
+            t += out[3]
+            if out[4] is None:
+                pivot = i
+                break
+            tw = out[4]
+            ignore = i          # the nudged point slips away: do not re-stick it at once
+        else:
+            raise RuntimeError('slide did not settle within 64 slip/stick phases')
+        return PlanarSlide(x, y, th, t, pivot, steps)
+
+    def _slip_phase(self, accel, d, lam0, record, ignore=-1):
+        """Integrate the slip dynamics in σ from direction d and energy speed λ0.
+
+        Returns (x, y, θ, t, stuck, steps) in the frame of the phase start, where stuck is
+        None (slid to rest) or (point index, direction, λ) at the moment a point stuck.
+        Point ``ignore`` (just nudged off a pivot) is not checked until it slips at 100× the
+        stick threshold.
+        """
+        skip = [ignore]
+        mg, rho = self._mu_g, self.rho
+        eps0 = lam0 * lam0 / (mg * rho)
+        exp, cos, sin, sqrt = math.exp, math.cos, math.sin, math.sqrt
+        pts = self._pts if self.kind != 'polygon' else ()
+
+        def rhs(sg, y):
+            d1, d2, d3 = y[0], y[1], y[2]
+            n = sqrt(d1 * d1 + d2 * d2 + d3 * d3)
+            d1, d2, d3 = d1 / n, d2 / n, d3 / n
+            a1, a2, a3, psi = accel(d1, d2, d3)
+            inv = 1.0 / psi
+            e1 = exp(-sg)
+            e2 = e1 * e1
+            cor = eps0 * e2
+            g = e2 * inv
+            th = eps0 * y[5]
+            c, s = cos(th), sin(th)
+            return [d1 + (a1 + cor * d3 * d2) * inv, d2 + (a2 - cor * d3 * d1) * inv,
+                    d3 + a3 * inv, g * (c * d1 - s * d2), g * (s * d1 + c * d2), g * d3,
+                    e1 * inv]
+
+        def stick_check(y, f):
+            """(index of a stuck point or −1, largest step before any point could stick)."""
+            hmax = math.inf
+            for i, (xr, yr, _) in enumerate(pts):
+                qx, qy = y[0] - y[2] * yr, y[1] + y[2] * xr
+                qn = sqrt(qx * qx + qy * qy)
+                if i == skip[0]:
+                    if qn < 100.0 * _STICK:
+                        continue
+                    skip[0] = -1
+                rate = (qx * (f[0] - f[2] * yr) + qy * (f[1] + f[2] * xr)) / qn if qn else -1.0
+                if qn < _STICK:
+                    return i, rate
+                if rate < 0.0:
+                    hmax = min(hmax, 0.9 * qn / -rate)
+            return -1, hmax
+
+        def crossed(y0, y1):
+            for i, (xr, yr, _) in enumerate(pts):
+                if i == skip[0]:
+                    continue
+                q0x, q0y = y0[0] - y0[2] * yr, y0[1] + y0[2] * xr
+                q1x, q1y = y1[0] - y1[2] * yr, y1[1] + y1[2] * xr
+                if q0x * q1x + q0y * q1y <= 0.0:
+                    return True
+            return False
+
+        y = d + [0.0, 0.0, 0.0, 0.0]
+        sg = 0.0
+        f = rhs(sg, y)
+        idx, hmax = stick_check(y, f) if pts else (-1, math.inf)
+        steps = 0
+        h = min(0.05, hmax)
+        if record is not None:
+            rec = ('slip', lam0, eps0, [sg], [list(y)], [list(f)])
+            record.append(rec)
+        kk = np.empty((_NS + 1, 7))
+        yv = np.array(y)
+        while idx < 0 and sg < _SIGMA_END:
+            h = min(h, hmax, _SIGMA_END - sg)
+            # Errors in the direction matter only through later pose increments ∝ e^{−2σ}.
+            wd = _TOL * min(math.exp(2.0 * sg), 1e6)
+            wt = _TOL * min(math.exp(sg), 1e6)
+            while True:
+                kk[0] = f
+                for i in range(1, _NS):
+                    yi = yv + (h * _AV[i]) @ kk[:i]
+                    kk[i] = rhs(sg + _C[i] * h, yi.tolist())
+                y1v = yv + (h * _BV) @ kk[:_NS]
+                y1 = y1v.tolist()
+                f1 = rhs(sg + h, y1)
+                kk[_NS] = f1
+                sc = np.maximum(np.abs(yv), np.abs(y1v)) + 1.0
+                sc[:3] *= wd
+                sc[3:6] *= _TOL
+                sc[6] *= wt
+                e5 = _E5V @ kk / sc
+                e3 = _E3V @ kk / sc
+                e5, e3 = float(e5 @ e5), float(e3 @ e3)
+                err = 0.0 if e5 == 0.0 else h * e5 / math.sqrt((e5 + 0.01 * e3) * 7.0)
+                bad = bool(pts) and crossed(y, y1)
+                if (err <= 1.0 and not bad) or h < 1e-13:
+                    break
+                h *= 0.5 if bad else max(0.2, 0.9 * err ** (-1.0 / 8.0))
+            steps += 1
+            sg += h
+            y, f, yv = y1, f1, y1v
+            if record is not None:
+                rec[3].append(sg)
+                rec[4].append(list(y))
+                rec[5].append(list(f))
+            h *= min(10.0, 0.9 * err ** (-1.0 / 8.0)) if err > 0.0 else 10.0
+            if pts:
+                idx, hmax = stick_check(y, f)
+        l0 = lam0 * lam0 / mg
+        stuck = None
+        if idx >= 0:
+            # Close the last ≤ _STICK of slip velocity by one Euler step, then pin the point.
+            xr, yr, _ = pts[idx]
+            rate = hmax
+            qn = sqrt((y[0] - y[2] * yr) ** 2 + (y[1] + y[2] * xr) ** 2)
+            dsg = 0.0 if rate >= 0.0 else qn / -rate
+            y = [y[m] + dsg * f[m] for m in range(7)]
+            sg += dsg
+            qx, qy = y[0] - y[2] * yr, y[1] + y[2] * xr
+            dvec = [y[0] - qx, y[1] - qy, y[2]]
+            n = math.sqrt(sum(v * v for v in dvec))
+            stuck = (idx, [v / n for v in dvec], lam0 * math.exp(-sg))
+            tail = 0.0
+        else:
+            tail = 1.0
+        # Analytic tail: ∫_{σe}^∞ e^{−2σ} dσ = e^{−2σe}/2 (direction frozen), ∫ e^{−σ} = e^{−σe}.
+        n = math.sqrt(y[0] ** 2 + y[1] ** 2 + y[2] ** 2)
+        d1, d2, d3 = y[0] / n, y[1] / n, y[2] / n
+        psi = accel(d1, d2, d3)[3]
+        e2 = tail * 0.5 * math.exp(-2.0 * sg) / psi
+        th = eps0 * y[5]
+        c, s = math.cos(th), math.sin(th)
+        xs = y[3] + e2 * (c * d1 - s * d2)
+        ys = y[4] + e2 * (s * d1 + c * d2)
+        ths = y[5] + e2 * d3
+        ts = y[6] + tail * math.exp(-sg) / psi
+        if record is not None and tail:
+            rec[3].append(math.inf)
+            rec[4].append([d1, d2, d3, xs, ys, ths, ts])
+            rec[5].append([0.0] * 7)
+        return xs * l0, ys * l0, ths * eps0, ts * lam0 / mg, stuck, steps
+
+    def _pivot_geometry(self, i, s):
+        """α̂ [1/m] (ω̇ = −sign(ω) μ g α̂) and S0 of the static force per unit μMg at point i."""
+        rp = self.points[i]
+        others = [j for j in range(len(self.points)) if j != i]
+        dvec = self.points[others] - rp
+        dist = np.hypot(dvec[:, 0], dvec[:, 1])
+        w = self.weights[others]
+        alpha = float(np.sum(w * dist)) / (self.rho ** 2 + float(rp @ rp))
+        zr = np.array([-rp[1], rp[0]])
+        zd = np.stack([-dvec[:, 1], dvec[:, 0]], axis=1) / dist[:, None]
+        s0 = s * alpha * zr + s * np.sum(w[:, None] * zd, axis=0)
+        return alpha, s0, rp
+
+    def _pivot_phase(self, i, d, lam, record):
+        """Exact rotation about the stuck point i; re-slip when its static force saturates.
+
+        Returns (x, y, θ, t, twist) in the frame of the phase start; twist is None when the
+        object comes to rest pivoting, else the body twist at re-slip (nudged to slip).
+        """
+        mg = self._mu_g
+        omega = lam * d[2] / self.rho
+        s = 1.0 if omega > 0.0 else -1.0
+        alpha, s0, rp = self._pivot_geometry(i, s)
+        wp = float(self.weights[i])
+        xe = omega * omega / mg
+
+        def force(xv):
+            return s0 + xv * rp
+        x_end, twist = 0.0, None
+        if np.hypot(*force(xe)) > wp * (1.0 + 1e-12):
+            x_end = xe           # cannot stick: slip through at once
+        elif np.hypot(*s0) > wp:
+            a2, b2 = float(rp @ rp), float(s0 @ rp)
+            c2 = float(s0 @ s0) - wp * wp
+            disc = max(b2 * b2 - a2 * c2, 0.0)
+            x_end = (-b2 - math.sqrt(disc)) / a2
+            x_end = min(max(x_end, 0.0), xe)
+        dth = s * (xe - x_end) / (2.0 * alpha)
+        dt = (abs(omega) - math.sqrt(x_end * mg)) / (mg * alpha)
+        # CoM turns by Δθ about the pinned point r_p (phase-start frame: pose at the origin).
+        c, sn = math.cos(dth), math.sin(dth)
+        px, py = rp
+        xf = px + c * (-px) - sn * (-py)
+        yf = py + sn * (-px) + c * (-py)
+        if record is not None:
+            record.append(('pivot', i, omega, alpha, x_end, dth, dt))
+        if x_end > 0.0:
+            om = s * math.sqrt(x_end * mg)
+            sdir = force(x_end)
+            sdir = sdir / max(np.hypot(*sdir), 1e-300)
+            lam2 = math.sqrt((om * rp[1]) ** 2 + (om * rp[0]) ** 2 + (self.rho * om) ** 2)
+            # Body twist pivoting about r_p, plus a slip of the point against its static force.
+            vx = om * rp[1] - _NUDGE * lam2 * sdir[0]
+            vy = -om * rp[0] - _NUDGE * lam2 * sdir[1]
+            twist = (vx, vy, om)
+        return xf, yf, dth, dt, twist
+
+    # -- trajectory ---------------------------------------------------------------------------
+    def trajectory(self, vx, vy, omega, n=200):
+        """Sample the slide from strike to rest: dict of arrays, body frame of the start pose.
+
+        Keys ``t`` [s], ``x``, ``y`` [m] (centre of mass), ``theta`` [rad], ``vx``, ``vy``
+        [m/s] (CoM velocity, start frame) and ``omega`` [rad/s]; ``n`` samples uniform in time,
+        the last one exactly the rest pose of :meth:`slide`.
+        """
+        vx, vy, omega = self._twist(vx, vy, omega)
+        n = int(n)
+        if n < 2:
+            raise ValueError(f'n must be ≥ 2; got {n}')
+        record = []
+        rest = self._slide(vx, vy, omega, record)
+        dense = self._dense(record)
+        t_all = dense[0]
+        t = np.linspace(0.0, rest.duration, n)
+        out = {'t': t}
+        for k, key in enumerate(('x', 'y', 'theta', 'vx', 'vy', 'omega'), start=1):
+            out[key] = np.interp(t, t_all, dense[k])
+        out['x'][-1], out['y'][-1], out['theta'][-1] = rest.x, rest.y, rest.theta
+        out['vx'][-1] = out['vy'][-1] = out['omega'][-1] = 0.0
+        return out
+
+    def _dense(self, record, sub=12):
+        """Dense samples (t, x, y, θ, vx, vy, ω) of a recorded slide (start frame)."""
+        mg, rho = self._mu_g, self.rho
+        cols = [[] for _ in range(7)]
+        x0 = y0 = th0 = t0 = 0.0
+
+        def emit(t, x, y, th, vx, vy, om):
+            for col, val in zip(cols, (t, x, y, th, vx, vy, om)):
+                col.append(val)
+        for item in record:
+            c0, s0 = math.cos(th0), math.sin(th0)
+            if item[0] == 'translate':
+                _, vx, vy, dur = item
+                for tau in np.linspace(0.0, 1.0, 64):
+                    f = tau - 0.5 * tau * tau
+                    emit(t0 + tau * dur, x0 + f * dur * vx, y0 + f * dur * vy, th0,
+                         (1 - tau) * vx, (1 - tau) * vy, 0.0)
+                continue
+            if item[0] == 'pivot':
+                _, i, om, alpha, x_end, dth, dt = item
+                px, py = self.points[i]
+                wx, wy = x0 + c0 * px - s0 * py, y0 + s0 * px + c0 * py   # pinned point
+                for tau in np.linspace(0.0, 1.0, 64):
+                    tt = tau * dt
+                    sgn = 1.0 if om > 0 else -1.0
+                    w = om - sgn * mg * alpha * tt
+                    a = om * tt - 0.5 * sgn * mg * alpha * tt * tt
+                    c, s = math.cos(a), math.sin(a)
+                    rx, ry = x0 - wx, y0 - wy
+                    cx, cy = wx + c * rx - s * ry, wy + s * rx + c * ry
+                    # Velocity of C: ω ẑ × (C − pivot).
+                    emit(t0 + tt, cx, cy, th0 + a, -w * (cy - wy), w * (cx - wx), w)
+                c, s = math.cos(dth), math.sin(dth)
+                rx, ry = x0 - wx, y0 - wy
+                x0, y0 = wx + c * rx - s * ry, wy + s * rx + c * ry
+                th0 += dth
+                t0 += dt
+                continue
+            _, lam0, eps0, sgs, ys, fs = item
+            l0, tsc = lam0 * lam0 / mg, lam0 / mg
+            for k in range(len(sgs) - 1):
+                sa, sb = sgs[k], sgs[k + 1]
+                ya, yb = np.array(ys[k]), np.array(ys[k + 1])
+                if math.isinf(sb):
+                    taus, pts_ = [1.0], [yb]
+                else:
+                    hh = sb - sa
+                    fa, fb = np.array(fs[k]), np.array(fs[k + 1])
+                    taus = np.linspace(0.0, 1.0, sub, endpoint=False)
+                    pts_ = []
+                    for u in taus:  # cubic Hermite in σ between accepted steps
+                        h00, h10 = 2 * u ** 3 - 3 * u ** 2 + 1, u ** 3 - 2 * u ** 2 + u
+                        h01, h11 = -2 * u ** 3 + 3 * u ** 2, u ** 3 - u ** 2
+                        pts_.append(h00 * ya + h10 * hh * fa + h01 * yb + h11 * hh * fb)
+                for u, yy in zip(taus, pts_):
+                    sg = math.inf if math.isinf(sb) else sa + u * (sb - sa)
+                    lam = 0.0 if math.isinf(sg) else lam0 * math.exp(-sg)
+                    d = yy[:3] / np.linalg.norm(yy[:3])
+                    th = eps0 * yy[5]
+                    vbx, vby = lam * d[0], lam * d[1]
+                    thw = th0 + th
+                    lx, ly = l0 * yy[3], l0 * yy[4]
+                    emit(t0 + tsc * yy[6], x0 + c0 * lx - s0 * ly, y0 + s0 * lx + c0 * ly, thw,
+                         math.cos(thw) * vbx - math.sin(thw) * vby,
+                         math.sin(thw) * vbx + math.cos(thw) * vby, lam * d[2] / rho)
+            yl = ys[-1]
+            lx, ly = l0 * yl[3], l0 * yl[4]
+            x0, y0 = x0 + c0 * lx - s0 * ly, y0 + s0 * lx + c0 * ly
+            th0 += eps0 * yl[5]
+            t0 += tsc * yl[6]
+        arr = [np.array(col) for col in cols]
+        order = np.argsort(arr[0], kind='stable')
+        return [a[order] for a in arr]
+
+    def lateral_friction(self, vx, vy, omega, n=400) -> LateralFriction:
+        """Quantify the sideways friction of a slide (start body frame; for figures, §5.1).
+
+        Along the slide, the ratio |F⊥|/|F| of the friction component perpendicular to the
+        CoM velocity; at rest, the lateral drift from the initial velocity line, beside the
+        straight prediction of the equivalent symmetric disc.
+        """
+        tr = self.trajectory(vx, vy, omega, n)
+        th = tr['theta']
+        c, s = np.cos(th), np.sin(th)
+        vbx = c * tr['vx'] + s * tr['vy']           # CoM velocity in the current body frame
+        vby = -s * tr['vx'] + c * tr['vy']
+        fx, fy, _ = self.wrench(vbx, vby, tr['omega'])
+        fn = np.hypot(fx, fy)
+        vn = np.hypot(vbx, vby)
+        ok = (fn > 0) & (vn > 1e-9 * max(float(vn.max()), 1e-300))
+        ratio = np.zeros_like(fn)
+        ratio[ok] = np.abs(fx[ok] * vby[ok] - fy[ok] * vbx[ok]) / (fn[ok] * vn[ok])
+        v0 = math.hypot(vx, vy)
+        ux, uy = (vx / v0, vy / v0) if v0 > 0 else (1.0, 0.0)
+        xf, yf = tr['x'][-1], tr['y'][-1]
+        try:
+            sym = self.equivalent_disc().slide(v0, omega)
+        except Exception:   # noqa: B902 - the comparison is optional
+            sym = (math.nan, math.nan)
+        dt = np.diff(tr['t'])
+        mean = float(np.sum(0.5 * (ratio[1:] + ratio[:-1]) * dt) / max(tr['t'][-1], 1e-300))
+        return LateralFriction(float(ratio.max()), mean, ux * yf - uy * xf, ux * xf + uy * yf,
+                               float(th[-1]), tuple(sym), tr['t'], ratio)
+
+    # -- inverse ------------------------------------------------------------------------------
+    def equivalent_disc(self):
+        """Return the symmetric disc with this mass, inertia, friction and mean support radius.
+
+        Disc support of radius R = 1.5 r̄ (so ∫|r| dm matches: same pure spin, eq. 28; pure
+        slides agree for every object).  Built lazily (a table of ~0.3 s, cached per κ).
+        """
+        if self._disc is None:
+            from . import SlidingObject
+            self._disc = SlidingObject(self.mass, 1.5 * self.mean_support_radius,
+                                       support='disc', inertia=self.inertia,
+                                       friction=self.friction, gravity=self.gravity)
+        return self._disc
+
+    def _guess(self, dist, heading, alpha):
+        try:
+            v0, w0 = self.equivalent_disc().solve_inverse(dist, alpha)
+        except Exception:   # noqa: B902 - fall back to the uncoupled closed forms
+            v0 = math.sqrt(2.0 * self._mu_g * dist)
+            w0 = math.copysign(math.sqrt(2.0 * self._mu_g * self.mass * self.mean_support_radius
+                                         * abs(alpha) / self.inertia), alpha)
+        return [v0 * math.cos(heading), v0 * math.sin(heading), self.rho * w0]
+
+    def _residual(self, u, goal):
+        r = self._slide(u[0], u[1], u[2] / self.rho, None)
+        return [r.x - goal[0], r.y - goal[1], self.rho * (r.theta - goal[2])]
+
+    def _newton(self, u, goal, tol, max_iter=40):
+        """Damped Newton with Broyden updates in the scaled unknowns u = (vx, vy, ρω)."""
+        r = self._residual(u, goal)
+        nr = math.sqrt(sum(v * v for v in r))
+        jac = None
+        for _ in range(max_iter):
+            if nr <= tol:
+                return u, nr
+            if jac is None:
+                jac = np.empty((3, 3))
+                for k in range(3):
+                    hk = 1e-7 * max(math.sqrt(sum(v * v for v in u)), 1e-6)
+                    up = list(u)
+                    up[k] += hk
+                    jac[:, k] = (np.array(self._residual(up, goal)) - r) / hk
+                fresh = True
+            else:
+                fresh = False
+            try:
+                step = -np.linalg.solve(jac, r)
+            except np.linalg.LinAlgError:
+                return u, nr
+            lam = 1.0
+            for _ in range(12):
+                un = [u[k] + lam * step[k] for k in range(3)]
+                rn = self._residual(un, goal)
+                nn = math.sqrt(sum(v * v for v in rn))
+                if nn < nr:
+                    break
+                lam *= 0.5
+            else:
+                if fresh:
+                    return u, nr    # no descent even along the true Newton step: noise floor
+                jac = None
+                continue
+            dx = np.array(un) - u
+            df = np.array(rn) - r
+            jac = jac + np.outer(df - jac @ dx, dx) / float(dx @ dx)
+            u, r, nr = un, rn, nn
+        return u, nr
+
+    def _solve_branch(self, gx, gy, alpha):
+        dist, heading = math.hypot(gx, gy), math.atan2(gy, gx)
+        scale = max(dist, self.rho * abs(alpha))
+        tol = 2e-11 * scale         # a few times the slide's own accuracy
+        goal = (gx, gy, alpha)
+        u, nr = self._newton(self._guess(dist, heading, alpha), goal, tol)
+        if nr > tol:
+            # Continuation in the size of the goal from where the disc guess is good.
+            u = None
+            fracs = (0.05, 0.15, 0.3, 0.5, 0.75, 1.0)
+            prev = None
+            for f in fracs:
+                g = (f * gx, f * gy, f * alpha)
+                start = self._guess(f * dist, heading, f * alpha) if u is None else \
+                    [v * math.sqrt(f / prev) for v in u]
+                u, nr = self._newton(start, g, 2e-11 * f * scale)
+                if nr > 1e-9 * f * scale:
+                    return None
+                prev = f
+        return [u[0], u[1], u[2] / self.rho]
+
+    def solve_inverse(self, x, y, theta, branches=True):
+        """Least-energy body twist (vx, vy [m/s], ω [rad/s]) that slides the object to (x, y, θ).
+
+        Goal in the body frame of the start pose [m, rad].  With ``branches`` the rotation is
+        taken modulo 2π and the branches θ + 2πk that can be cheapest (the nearest turn each
+        way) are solved, keeping the least kinetic energy M|v|²/2 + Iω²/2; otherwise θ is the
+        literal rotation.  Raises ValueError when no twist reaches the goal.
+        """
+        gx, gy, gth = check_real('x', x), check_real('y', y), check_real('theta', theta)
+        base = _wrap(gth) if branches else gth
+        if gx == 0.0 and gy == 0.0 and base == 0.0:
+            return 0.0, 0.0, 0.0
+        if base == 0.0:
+            # Pure translation: straight, eq. 27 (any other branch turns a full 2π more).
+            d = math.hypot(gx, gy)
+            v0 = math.sqrt(2.0 * self._mu_g * d)
+            return v0 * gx / d, v0 * gy / d, 0.0
+        alphas = [base]
+        if branches:
+            other = base - math.copysign(_TWO_PI, base)
+            # The far turn only when the equivalent disc says it may be cheaper (20 % margin
+            # for the asymmetry): it costs a second Newton solve.
+            e_near = self._energy(self._guess(math.hypot(gx, gy), 0.0, base))
+            e_far = self._energy(self._guess(math.hypot(gx, gy), 0.0, other))
+            if e_far < 1.2 * e_near:
+                alphas.append(other)
+        best = None
+        for a in alphas:
+            sol = self._solve_branch(gx, gy, a)
+            if sol is None:
+                continue
+            e = 0.5 * self.mass * (sol[0] ** 2 + sol[1] ** 2) + 0.5 * self.inertia * sol[2] ** 2
+            if best is None or e < best[0]:
+                best = (e, sol)
+        if best is None:
+            raise ValueError(f'no initial twist slides the object to the goal '
+                             f'(x={gx:.6g} m, y={gy:.6g} m, theta={gth:.6g} rad): the Newton '
+                             f'iteration and its continuation failed on every rotation branch')
+        return tuple(best[1])
+
+    def _energy(self, u):
+        return 0.5 * self.mass * (u[0] ** 2 + u[1] ** 2 + u[2] ** 2)

@@ -1,0 +1,444 @@
+"""Coulomb friction wrench of a planar rigid body on a table (paper §5.1, non-symmetric objects).
+
+Frames and units: body frame of the object (REP-103: x forward, y left, yaw counter-clockwise),
+origin at the centre of mass; SI units, radians.  A body twist (vx, vy, ω) moves the support
+point r with u(r) = v + ω ẑ × r.  Coulomb friction on each support element opposes its own
+slip direction, so for weighted support points (Σ w_i = 1, normal load w_i M g)::
+
+    F = −μ M g Σ w_i û_i,        τ = −μ M g Σ w_i r_i × û_i                    (i)
+
+and for a uniform pressure over a polygon of area A the sums become (1/A) ∫ dA.  Every
+function here returns the wrench *per unit μ M g*: (fx, fy) dimensionless and τ in metres,
+together with the dissipation rate per unit μ M g, ``power = Σ w_i |u_i|`` [m/s] (the frictional
+power is −μ M g · power).  The wrench is homogeneous of degree 0 in the twist, the power of
+degree 1.
+
+Polygons are integrated in closed form.  With the instantaneous centre of rotation (ICR)
+c = (−vy/ω, vx/ω), u(r) = ω ẑ × (r − c), so the wrench needs only
+
+    S0(c) = ∫ |r − c| dA,        S1(c) = ∫ (r − c)/|r − c| dA = −∇S0,
+
+because r × (ẑ × d) = (r·d) ẑ gives ∫ r × û dA = sign(ω) (S0 + c·S1) ẑ.  Both are sums over
+the signed triangles (c, a, b) fanned from the ICR over the edges a → b; in polar coordinates
+about c the edge is ρ = h / cos ψ, and the radial integrals are elementary (∫ sec³, ∫ sec,
+∫ sec tan).  With s the position along the edge direction e_t measured from the foot of the
+perpendicular, h = (a − c) × e_t the signed distance, n̂ = −ẑ × e_t and p = (point − c)::
+
+    S0 = Σ [h |p| s + h³ asinh(s/|h|)]_a^b / 6,
+    S1 = Σ [h² asinh(s/|h|) n̂ + h |p| e_t]_a^b / 2.
+
+These are exact wherever the ICR lies, inside the polygon included (no kink is smeared).  When
+the ICR is far from the polygon (nearly pure translation) S0 + c·S1 cancels like (|c|/R)², so
+there the smooth integrand is integrated by Gauss–Legendre over fan triangles instead.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = [
+    'point_wrench', 'polygon_wrench', 'polygon_wrench_exact', 'polygon_wrench_quadrature',
+    'polygon_area', 'polygon_centroid', 'polygon_polar_moment', 'polygon_is_simple',
+    'triangle_rule', 'polygon_edges', 'polygon_wrench1', 'WrenchTable',
+]
+
+#: ICR distance, in bounding radii, beyond which polygons use quadrature (cancellation ≤ 16²).
+FAR_ICR = 4.0
+#: Gauss–Legendre order per direction of the collapsed-square rule on each fan triangle.
+FAR_ORDER = 14
+
+
+def _twist_array(twist):
+    t = np.asarray(twist, dtype=float)
+    if t.shape[-1] != 3:
+        raise ValueError(f'twist must have a last axis of length 3 (vx, vy, omega); got {t.shape}')
+    return t
+
+
+def point_wrench(points, weights, twist):
+    """Friction wrench per unit μMg of weighted support points, eq. (i) (vectorised).
+
+    ``points``: (n, 2) body-frame positions [m]; ``weights``: (n,) load fractions summing to 1;
+    ``twist``: (..., 3) body twists (vx [m/s], vy [m/s], ω [rad/s]).  Returns (..., 4):
+    fx, fy (dimensionless), τ [m] and the dissipation ``power`` Σ w_i |u_i| [m/s].  A point
+    with zero slip velocity contributes nothing (its static force is not determined here).
+    """
+    t = _twist_array(twist)
+    r = np.asarray(points, dtype=float)
+    w = np.asarray(weights, dtype=float)
+    ux = t[..., None, 0] - t[..., None, 2] * r[:, 1]
+    uy = t[..., None, 1] + t[..., None, 2] * r[:, 0]
+    speed = np.hypot(ux, uy)
+    inv = np.divide(1.0, speed, out=np.zeros_like(speed), where=speed > 0.0)
+    ex, ey = ux * inv, uy * inv
+    out = np.empty(t.shape[:-1] + (4,))
+    out[..., 0] = -np.sum(w * ex, axis=-1)
+    out[..., 1] = -np.sum(w * ey, axis=-1)
+    out[..., 2] = -np.sum(w * (r[:, 0] * ey - r[:, 1] * ex), axis=-1)
+    out[..., 3] = np.sum(w * speed, axis=-1)
+    return out
+
+
+# -- polygon geometry ------------------------------------------------------------------------
+def polygon_area(vertices):
+    """Signed area [m²] of a polygon (positive when counter-clockwise)."""
+    p = np.asarray(vertices, dtype=float)
+    x, y = p[:, 0], p[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def polygon_centroid(vertices):
+    """Area centroid (x, y) [m] of a simple polygon."""
+    p = np.asarray(vertices, dtype=float)
+    x, y = p[:, 0], p[:, 1]
+    x1, y1 = np.roll(x, -1), np.roll(y, -1)
+    cross = x * y1 - x1 * y
+    a6 = 3.0 * float(np.sum(cross))
+    return float(np.sum((x + x1) * cross)) / a6, float(np.sum((y + y1) * cross)) / a6
+
+
+def polygon_polar_moment(vertices):
+    """Polar second moment of area ∫ |r|² dA [m⁴] about the origin (sign of the orientation)."""
+    p = np.asarray(vertices, dtype=float)
+    x, y = p[:, 0], p[:, 1]
+    x1, y1 = np.roll(x, -1), np.roll(y, -1)
+    cross = x * y1 - x1 * y
+    return float(np.sum(cross * (x * x + x * x1 + x1 * x1 + y * y + y * y1 + y1 * y1))) / 12.0
+
+
+def _segments_cross(p1, p2, q1, q2):
+    """Whether closed segments p1p2 and q1q2 intersect (orientation test with collinear cases)."""
+    def orient(a, b, c):
+        return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+    def on_segment(a, b, c):
+        return (min(a[0], b[0]) <= c[0] <= max(a[0], b[0])
+                and min(a[1], b[1]) <= c[1] <= max(a[1], b[1]))
+    d1, d2 = orient(q1, q2, p1), orient(q1, q2, p2)
+    d3, d4 = orient(p1, p2, q1), orient(p1, p2, q2)
+    if ((d1 > 0) != (d2 > 0)) and ((d3 > 0) != (d4 > 0)) and d1 * d2 < 0 and d3 * d4 < 0:
+        return True
+    return ((d1 == 0 and on_segment(q1, q2, p1)) or (d2 == 0 and on_segment(q1, q2, p2))
+            or (d3 == 0 and on_segment(p1, p2, q1)) or (d4 == 0 and on_segment(p1, p2, q2)))
+
+
+def polygon_is_simple(vertices):
+    """Whether the closed polygon has no self-intersection and no repeated vertex."""
+    p = [tuple(map(float, v)) for v in vertices]
+    n = len(p)
+    for i in range(n):
+        for j in range(i + 1, n):
+            if j == i + 1 or (i == 0 and j == n - 1):
+                if p[i] == p[j]:
+                    return False
+                continue
+            if _segments_cross(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n]):
+                return False
+    return True
+
+
+# -- polygon friction: closed form over ICR-fanned triangles ---------------------------------
+def _icr_integrals(vertices, c):
+    """S0(c) [m³] and S1(c) [m²] of the module docstring for ICRs c (..., 2), CCW vertices."""
+    a = np.asarray(vertices, dtype=float)
+    b = np.roll(a, -1, axis=0)
+    edge = b - a
+    length = np.hypot(edge[:, 0], edge[:, 1])
+    et = edge / length[:, None]
+    nt = np.stack([et[:, 1], -et[:, 0]], axis=1)          # −ẑ × e_t (right-hand normal)
+    c = np.asarray(c, dtype=float)[..., None, :]           # (..., 1, 2)
+    pa, pb = a - c, b - c                                  # (..., n, 2)
+    h = pa[..., 0] * et[:, 1] - pa[..., 1] * et[:, 0]      # signed distance, (a − c) × e_t
+    sa = np.sum(pa * et, axis=-1)
+    sb = np.sum(pb * et, axis=-1)
+    ra = np.hypot(pa[..., 0], pa[..., 1])
+    rb = np.hypot(pb[..., 0], pb[..., 1])
+    habs = np.abs(h)
+    # h² asinh(s/|h|) → 0 as h → 0: the degenerate triangle has no area.
+    safe = np.where(habs > 0.0, habs, 1.0)
+    ash = np.where(habs > 0.0, np.arcsinh(sb / safe) - np.arcsinh(sa / safe), 0.0)
+    s0 = np.sum(h * (rb * sb - ra * sa) + h ** 3 * ash, axis=-1) / 6.0
+    s1 = 0.5 * (np.sum((h * h * ash)[..., None] * nt, axis=-2)
+                + np.sum((h * (rb - ra))[..., None] * et, axis=-2))
+    return s0, s1
+
+
+def triangle_rule(vertices, order=FAR_ORDER):
+    """Gauss points (m, 2) and signed weights (m,) [m²] over triangles fanned from the origin.
+
+    Collapsed-square (Duffy) Gauss–Legendre rule: exact for polynomials of degree
+    2·order − 2 on each triangle (0, a, b); the signed weights integrate over any polygon.
+    """
+    x, wx = np.polynomial.legendre.leggauss(order)
+    x, wx = 0.5 * (x + 1.0), 0.5 * wx
+    xi, eta = np.meshgrid(x, x, indexing='ij')
+    wq = np.outer(wx, wx) * xi                              # Duffy Jacobian ξ
+    xi, eta, wq = xi.ravel(), eta.ravel(), wq.ravel()
+    a = np.asarray(vertices, dtype=float)
+    b = np.roll(a, -1, axis=0)
+    twice_area = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]      # signed
+    s, t = xi * (1.0 - eta), xi * eta
+    pts = s[None, :, None] * a[:, None, :] + t[None, :, None] * b[:, None, :]
+    wts = twice_area[:, None] * wq[None, :]
+    return pts.reshape(-1, 2), wts.ravel()
+
+
+def polygon_wrench_quadrature(rule, area, twist):
+    """Wrench per unit μMg of a uniform polygon by a quadrature ``rule`` (points, weights).
+
+    Accurate when the slip field is smooth over the polygon (ICR well outside it).
+    """
+    t = _twist_array(twist)
+    pts, wts = rule
+    ux = t[..., None, 0] - t[..., None, 2] * pts[:, 1]
+    uy = t[..., None, 1] + t[..., None, 2] * pts[:, 0]
+    speed = np.hypot(ux, uy)
+    inv = np.divide(1.0, speed, out=np.zeros_like(speed), where=speed > 0.0)
+    ex, ey = ux * inv, uy * inv
+    w = wts / area
+    out = np.empty(t.shape[:-1] + (4,))
+    out[..., 0] = -np.sum(w * ex, axis=-1)
+    out[..., 1] = -np.sum(w * ey, axis=-1)
+    out[..., 2] = -np.sum(w * (pts[:, 0] * ey - pts[:, 1] * ex), axis=-1)
+    out[..., 3] = np.sum(w * speed, axis=-1)
+    return out
+
+
+def polygon_wrench_exact(vertices, area, twist):
+    """Closed-form wrench per unit μMg of a uniform CCW polygon for twists with ω ≠ 0.
+
+    Returns (..., 4) like :func:`point_wrench`.  Exact for any ICR; loses ~2 log10(|c|/R)
+    digits to cancellation when the ICR c is far away (use :func:`polygon_wrench` there).
+    """
+    t = _twist_array(twist)
+    om = t[..., 2]
+    c = np.stack([-t[..., 1] / om, t[..., 0] / om], axis=-1)
+    s0, s1 = _icr_integrals(vertices, c)
+    sg = np.sign(om)
+    out = np.empty(t.shape[:-1] + (4,))
+    # ∫ û dA = sign(ω) ẑ × S1 and ∫ r × û dA = sign(ω) (S0 + c·S1).
+    out[..., 0] = sg * s1[..., 1] / area
+    out[..., 1] = -sg * s1[..., 0] / area
+    out[..., 2] = -sg * (s0 + np.sum(c * s1, axis=-1)) / area
+    out[..., 3] = np.abs(om) * s0 / area
+    return out
+
+
+def polygon_wrench(vertices, twist, rule=None, radius=None):
+    """Friction wrench per unit μMg of a uniform-pressure polygon (vectorised, any ICR).
+
+    ``vertices``: (n, 2) body-frame polygon [m] (either orientation); ``twist``: (..., 3).
+    Closed form when the ICR is within ``FAR_ICR`` bounding radii of the centroid-origin,
+    Gauss–Legendre on fan triangles beyond (smooth field), and the exact pure-translation
+    wrench (−v̂, 0) for ω = 0.  Returns (..., 4) as :func:`point_wrench`.
+    """
+    p = np.asarray(vertices, dtype=float)
+    area = polygon_area(p)
+    if area < 0.0:
+        p, area = p[::-1], -area
+    if radius is None:
+        radius = float(np.max(np.hypot(p[:, 0], p[:, 1])))
+    if rule is None:
+        rule = triangle_rule(p)
+    t = _twist_array(twist)
+    flat = t.reshape(-1, 3)
+    out = np.zeros((flat.shape[0], 4))
+    vnorm = np.hypot(flat[:, 0], flat[:, 1])
+    om = flat[:, 2]
+    near = np.abs(om) * FAR_ICR * radius > vnorm
+    far = ~near & (om != 0.0)
+    trans = (om == 0.0) & (vnorm > 0.0)
+    if np.any(near):
+        out[near] = polygon_wrench_exact(p, area, flat[near])
+    if np.any(far):
+        out[far] = polygon_wrench_quadrature(rule, area, flat[far])
+    if np.any(trans):
+        out[trans, 0] = -flat[trans, 0] / vnorm[trans]
+        out[trans, 1] = -flat[trans, 1] / vnorm[trans]
+        out[trans, 3] = vnorm[trans]
+    return out.reshape(t.shape[:-1] + (4,))
+
+
+def polygon_edges(vertices):
+    """Per-edge data (ax, ay, bx, by, etx, ety) of a CCW polygon for :func:`polygon_wrench1`."""
+    p = np.asarray(vertices, dtype=float)
+    q = np.roll(p, -1, axis=0)
+    e = q - p
+    e /= np.hypot(e[:, 0], e[:, 1])[:, None]
+    return [tuple(row) for row in np.column_stack([p, q, e]).tolist()]
+
+
+def polygon_wrench1(edges, area, vx, vy, omega):
+    """Scalar closed-form wrench per unit μMg of a uniform polygon, ω ≠ 0 (pure Python, fast).
+
+    Same formulas as :func:`polygon_wrench_exact`; ``edges`` from :func:`polygon_edges`.
+    Returns (fx, fy, τ [m], power [m/s]).
+    """
+    cx, cy = -vy / omega, vx / omega
+    s0 = s1x = s1y = 0.0
+    asinh, hypot = math.asinh, math.hypot
+    for ax, ay, bx, by, tx, ty in edges:
+        pax, pay, pbx, pby = ax - cx, ay - cy, bx - cx, by - cy
+        h = pax * ty - pay * tx
+        sa, sb = pax * tx + pay * ty, pbx * tx + pby * ty
+        ra, rb = hypot(pax, pay), hypot(pbx, pby)
+        hh = abs(h)
+        ash = asinh(sb / hh) - asinh(sa / hh) if hh > 0.0 else 0.0
+        s0 += h * (rb * sb - ra * sa) + h * h * h * ash
+        g, k = h * h * ash, h * (rb - ra)
+        s1x += g * ty + k * tx
+        s1y += -g * tx + k * ty
+    s0 /= 6.0
+    s1x *= 0.5
+    s1y *= 0.5
+    sg = 1.0 if omega > 0.0 else -1.0
+    return (sg * s1y / area, -sg * s1x / area, -sg * (s0 + cx * s1x + cy * s1y) / area,
+            abs(omega) * s0 / area)
+
+
+class WrenchTable:
+    """Far-field limit surface of a uniform polygon: the wrench for ICRs far outside it.
+
+    Directions d = (vx, vy, ρ ω)/|·| (ρ the radius of gyration [m]) are parametrised as
+    d = (sin β cos γ, sin β sin γ, cos β), ω < 0 by the antipodal symmetry a(−d) = −a(d).
+    The closed form (:func:`polygon_wrench1`) is exact and as cheap as a table lookup for the
+    few edges of a practical polygon, and it carries every kink of the limit surface (ICR on
+    the boundary); only near pure translation does it cancel, like (|c|/R)².  So only the band
+    of directions whose ICR lies beyond ``icr`` bounding radii R is tabulated: there the
+    wrench is analytic.  Tabulated is the residual from pure translation, a − (−v̂, 0) and
+    ψ − |v|, which is O(ρ ω/|v|) small, on a uniform (β, γ) grid (β a few cells past the band
+    and past the equator, γ periodic) with bicubic Hermite interpolation (node derivatives
+    from cubic splines; O(h⁴) error).  ``max_error`` is the largest difference to the exact
+    wrench at the cell centres, measured at build time.
+    """
+
+    def __init__(self, vertices, rho, icr=25.0, n_beta=24, n_gamma=256):
+        p = np.asarray(vertices, dtype=float)
+        area = polygon_area(p)
+        if area < 0.0:
+            p, area = p[::-1], -area
+        self.vertices, self.area, self.rho = p, area, float(rho)
+        self.radius = float(np.max(np.hypot(p[:, 0], p[:, 1])))
+        self.edges = polygon_edges(p)
+        self.rule = triangle_rule(p, 6)          # analytic field far from the ICR: 6² suffices
+        #: |c| > icr R ⇔ ρ sin β > icr R cos β: the table's band.
+        self.icr = float(icr)
+        self.beta0 = math.atan2(self.icr * self.radius, self.rho)
+        pad = 3
+        self.h_beta = (0.5 * math.pi - self.beta0) / n_beta
+        self.h_gamma = 2.0 * math.pi / n_gamma
+        self.n_gamma, self.pad = n_gamma, pad
+        beta = self.beta0 + np.arange(-pad, n_beta + pad + 1) * self.h_beta
+        gamma = np.arange(n_gamma) * self.h_gamma
+        self._build(beta, gamma, self._residual(beta[:, None], gamma[None, :]))
+        self._cells = {}
+        bc = self.beta0 + (np.arange(n_beta) + 0.5) * self.h_beta
+        gc = (np.arange(n_gamma) + 0.5) * self.h_gamma
+        bb, gg = np.meshgrid(bc, gc, indexing='ij')
+        d = np.stack([np.sin(bb) * np.cos(gg), np.sin(bb) * np.sin(gg), np.cos(bb)], axis=-1)
+        self.max_error = float(np.max(np.abs(self.evaluate(d)
+                                             - self._residual(bb, gg) - _translation(d))))
+
+    def _residual(self, beta, gamma):
+        bb, gg = np.broadcast_arrays(beta, gamma)
+        d = np.stack([np.sin(bb) * np.cos(gg), np.sin(bb) * np.sin(gg), np.cos(bb)], axis=-1)
+        tw = d.copy()
+        tw[..., 2] /= self.rho
+        f = polygon_wrench(self.vertices, tw, rule=self.rule, radius=self.radius)
+        f[..., 2] /= self.rho                         # a3 = τ / ρ
+        return f - _translation(d)
+
+    def _build(self, beta, gamma, f):
+        from scipy.interpolate import CubicSpline
+        gp = np.append(gamma, 2.0 * math.pi)
+        fp = np.concatenate([f, f[:, :1]], axis=1)
+        fb = CubicSpline(beta, f, axis=0)(beta, 1)
+        fbp = np.concatenate([fb, fb[:, :1]], axis=1)
+        fg = CubicSpline(gp, fp, axis=1, bc_type='periodic')(gamma, 1)
+        fbg = CubicSpline(gp, fbp, axis=1, bc_type='periodic')(gamma, 1)
+        hb, hg = self.h_beta, self.h_gamma
+        j1 = (np.arange(len(gamma)) + 1) % len(gamma)
+        # Hermite data of each cell, F[k, l]: rows value/∂β at the β ends, columns likewise in γ.
+        big = np.empty((len(beta) - 1, len(gamma), 4, 4, 4))
+        for k, (arr, scale) in enumerate(((f, 1.0), (fg, hg), (fb, hb), (fbg, hb * hg))):
+            r0, c0 = 2 * (k // 2), 2 * (k % 2)
+            big[..., r0, c0] = arr[:-1, :] * scale
+            big[..., r0, c0 + 1] = arr[:-1, j1] * scale
+            big[..., r0 + 1, c0] = arr[1:, :] * scale
+            big[..., r0 + 1, c0 + 1] = arr[1:, j1] * scale
+        hermite = np.array([[1.0, 0, 0, 0], [0, 0, 1.0, 0], [-3.0, 3, -2, -1], [2.0, -2, 1, 1]])
+        # p(s, t) = [1 s s² s³] C [1 t t² t³]ᵀ with C = M F Mᵀ.
+        self.coef = np.einsum('ik,...kl,jl->...ij', hermite, big, hermite)
+
+    def covers(self, d1, d2, d3):
+        """Whether the direction's ICR is beyond ``icr`` R (the table's band)."""
+        return self.rho * math.hypot(d1, d2) > self.icr * self.radius * abs(d3)
+
+    def evaluate(self, d):
+        """(a1, a2, a3, ψ) (..., 4) from the table at unit directions d (..., 3) in the band."""
+        d = np.asarray(d, dtype=float)
+        flip = d[..., 2] < 0.0
+        dd = np.where(flip[..., None], -d, d)
+        beta = np.arctan2(np.hypot(dd[..., 0], dd[..., 1]), dd[..., 2])
+        gamma = np.mod(np.arctan2(dd[..., 1], dd[..., 0]), 2.0 * math.pi)
+        u, w = (beta - self.beta0) / self.h_beta + self.pad, gamma / self.h_gamma
+        i = np.clip(np.floor(u).astype(int), 0, self.coef.shape[0] - 1)
+        j = np.floor(w).astype(int) % self.n_gamma
+        s, t = u - i, w - np.floor(w)
+        c = self.coef[i, j]                            # (..., 4, 4, 4)
+        sp = np.stack([np.ones_like(s), s, s * s, s ** 3], axis=-1)
+        tp = np.stack([np.ones_like(t), t, t * t, t ** 3], axis=-1)
+        out = np.einsum('...i,...kij,...j->...k', sp, c, tp)
+        out[..., :3] *= np.where(flip, -1.0, 1.0)[..., None]
+        return out + _translation(d)
+
+    def evaluate1(self, d1, d2, d3):
+        """(a1, a2, a3, ψ) at one unit direction (pure Python): table in the band, else exact."""
+        rxy = math.hypot(d1, d2)
+        if not self.rho * rxy > self.icr * self.radius * abs(d3):
+            f = polygon_wrench1(self.edges, self.area, d1, d2, d3 / self.rho)
+            return f[0], f[1], f[2] / self.rho, f[3]
+        sign = 1.0
+        if d3 < 0.0:
+            d1, d2, d3, sign = -d1, -d2, -d3, -1.0
+        u = (math.atan2(rxy, d3) - self.beta0) / self.h_beta + self.pad
+        w = math.atan2(d2, d1) / self.h_gamma
+        i, jf = int(u), math.floor(w)
+        j = jf % self.n_gamma
+        key = i * self.n_gamma + j
+        c = self._cells.get(key)
+        if c is None:
+            c = self._cells[key] = self.coef[i, j].tolist()
+        s, t = u - i, w - jf
+        out = []
+        for r0, r1, r2, r3 in c:
+            a0 = ((r0[3] * t + r0[2]) * t + r0[1]) * t + r0[0]
+            a1 = ((r1[3] * t + r1[2]) * t + r1[1]) * t + r1[0]
+            a2 = ((r2[3] * t + r2[2]) * t + r2[1]) * t + r2[0]
+            a3 = ((r3[3] * t + r3[2]) * t + r3[1]) * t + r3[0]
+            out.append(((a3 * s + a2) * s + a1) * s + a0)
+        # Residual back to the full wrench: + (−v̂, 0) and + |v| (direction units).
+        sign_d = sign
+        return (sign_d * out[0] - d1 * sign / rxy, sign_d * out[1] - d2 * sign / rxy,
+                sign_d * out[2], out[3] + rxy)
+
+
+def _translation(d):
+    """Pure-translation part (−v̂, 0, |v|) of (a, ψ) at directions d (..., 3)."""
+    rxy = np.hypot(d[..., 0], d[..., 1])
+    safe = np.where(rxy > 0.0, rxy, 1.0)
+    return np.stack([-d[..., 0] / safe, -d[..., 1] / safe, np.zeros_like(rxy), rxy], axis=-1)
+
+
+def _points_in_polygon(vertices, x, y):
+    """Even–odd rule point-in-polygon test, vectorised over points (x, y)."""
+    inside = np.zeros(np.shape(x), dtype=bool)
+    p = np.asarray(vertices, dtype=float)
+    q = np.roll(p, -1, axis=0)
+    for (ax, ay), (bx, by) in zip(p, q):
+        cond = (ay > y) != (by > y)
+        with np.errstate(divide='ignore', invalid='ignore'):
+            xint = ax + (y - ay) * (bx - ax) / (by - ay)
+        inside ^= cond & (x < xint)
+    return inside

@@ -1,0 +1,373 @@
+"""The impact problem (paper §4) for a non-symmetric planar object and a general contact.
+
+Frames and units: SI, radians.  Body frame of the object (REP-103, origin at the centre of mass
+C) unless a function says world; world poses are :class:`Pose2D` (x, y, yaw CCW).
+
+An infinite-mass striker moving at V hits the object, at rest, at the boundary point c with the
+inward normal n (t = ẑ × n).  An impulse P on the object changes its contact-point velocity by
+K P, with the contact inverse-inertia matrix::
+
+    K = (1/M) 𝟙 + (1/I) (ẑ × c)(ẑ × c)ᵀ,                                          (generalises 30–31)
+
+which couples normal and tangent whenever the normal misses C.  Routh's method follows the
+impulse along P_n: the striker's velocity relative to the contact point is g = V − K P; while
+it slips (g_t ≠ 0) dP = (n + μ_s sign(g_t) t) dP_n; when g_t reaches 0 the contact sticks if
+the sticking ratio r = −(tᵀK n)/(tᵀK t) satisfies |r| ≤ μ_s (dP = (n + r t) dP_n), else it
+slips the other way.  Compression ends where g_n = 0; restitution is Poisson's hypothesis on
+the normal impulse, P_n,final = (1 + e) P_n,compression (energetically consistent, Wang & Mason
+1992; Newton's rule on velocities can add energy when the contact slips and sticks).  The
+object leaves with v = P/M and ω = (c × P)/I (eqs. 32–34 generalised).
+
+Inverse: a required twist fixes P = M v, and c × P = I ω puts the contact on the line of action
+at signed distance I ω / (M |v|) from C.  Candidates are that line's crossings with the boundary
+(polygon edges, barbell end circles) where P lies inside the friction cone |P_t| ≤ μ_s P_n;
+the forward map is positively homogeneous in V, so the striker velocity is found by a 1-D
+search on its direction and a scale; the least striker speed wins.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+from scipy import optimize
+
+from .impact import InfeasibleStrike, Strike, Striker
+from .planar import check_real, PlanarObject
+
+__all__ = ['planar_impact', 'contact_matrix', 'strike_for_twist', 'boundary_contacts',
+           'PlanarStrikePlan', 'plan_planar_strike', 'plan_planar_strikes']
+
+
+def contact_matrix(obj, contact):
+    """K (2×2) [1/kg] of the module docstring for the body-frame contact point c [m]."""
+    cx, cy = float(contact[0]), float(contact[1])
+    zc = np.array([-cy, cx])
+    return np.eye(2) / obj.mass + np.outer(zc, zc) / obj.inertia
+
+
+def _on_boundary(obj, c, n, tol):
+    """Raise ValueError unless c lies on the boundary and n is the inward normal there."""
+    if obj.kind == 'polygon':
+        v = obj.vertices
+        w = np.roll(v, -1, axis=0)
+        best = math.inf
+        normal_ok = False
+        for a, b in zip(v, w):
+            e = b - a
+            ln = math.hypot(*e)
+            s = min(max(float(np.dot(c - a, e)) / ln ** 2, 0.0), 1.0)
+            dist = math.hypot(*(a + s * e - c))
+            best = min(best, dist)
+            if dist <= tol:
+                inward = np.array([-e[1], e[0]]) / ln      # CCW polygon: left normal is inward
+                if 0.0 < s < 1.0:
+                    normal_ok |= float(np.dot(inward, n)) > 1.0 - 1e-6
+                else:
+                    normal_ok |= float(np.dot(inward, n)) > 0.0   # at a vertex: any cone normal
+        if best > tol:
+            raise ValueError(f'contact is {best:.3g} m from the polygon boundary (tolerance '
+                             f'{tol:.3g} m)')
+        if not normal_ok:
+            raise ValueError('normal is not the inward normal of the boundary at the contact')
+        return
+    r = obj.end_radius
+    for p in obj.points:
+        d = p - c
+        dist = math.hypot(*d)
+        if abs(dist - r) <= tol:
+            if float(np.dot(d / dist, n)) < 1.0 - 1e-6:
+                raise ValueError('normal is not the inward normal of the end disc at the contact')
+            return
+    raise ValueError(f'contact is not on an end disc of the barbell (radius {r} m ± {tol:.3g} m)')
+
+
+def _routh(k_matrix, n, t, vel, mu, e):
+    """Impulse (P_n, P_t) and final stick flag of Routh's process (object at rest)."""
+    knn, knt, ktt = n @ k_matrix @ n, n @ k_matrix @ t, t @ k_matrix @ t
+    gn, gt = float(vel @ n), float(vel @ t)
+    pn = pt = 0.0
+    pn_end = None
+    r_stick = -knt / ktt
+    can_stick = abs(r_stick) <= mu
+    mode = 'stick' if gt == 0.0 and can_stick else 'slip'
+    sg = math.copysign(1.0, gt) if gt != 0.0 else -math.copysign(1.0, knt)
+    for _ in range(8):
+        ratio = r_stick if mode == 'stick' else mu * sg
+        dgn = -(knn + knt * ratio)            # dg_n / dP_n
+        dgt = -(knt + ktt * ratio)            # dg_t / dP_n
+        limits = []
+        if pn_end is None:
+            if dgn >= 0.0:
+                raise InfeasibleStrike('the contact jams: friction drives the striker into the '
+                                       'object (normal approach speed never falls)')
+            limits.append((gn / -dgn, 'compressed'))
+        else:
+            limits.append((pn_end - pn, 'end'))
+        if mode == 'slip' and dgt * sg < 0.0:
+            limits.append((gt / -dgt, 'stuck'))
+        step, event = min(limits)
+        step = max(step, 0.0)
+        pn += step
+        pt += ratio * step
+        gn += dgn * step
+        gt += dgt * step
+        if event == 'end':
+            break
+        if event == 'compressed':
+            pn_end = (1.0 + e) * pn
+            gn = 0.0
+            if pn_end <= pn:
+                break
+            continue
+        gt = 0.0                               # 'stuck'
+        if can_stick:
+            mode = 'stick'
+        else:
+            sg = -math.copysign(1.0, knt)
+    return pn, pt, mode == 'stick'
+
+
+def planar_impact(obj: PlanarObject, striker: Striker, contact, normal, velocity):
+    """Twist just after a strike on the object at rest (body frame).
+
+    ``contact`` [m] on the boundary, ``normal`` the inward unit normal there, ``velocity``
+    the striker velocity [m/s].  Returns (vx, vy [m/s], ω [rad/s], impulse (P_n, P_t) [N s],
+    sticking).  ValueError if the contact is off the boundary or the striker does not approach.
+    """
+    c = np.array([check_real('contact x', contact[0]), check_real('contact y', contact[1])])
+    n = np.array([check_real('normal x', normal[0]), check_real('normal y', normal[1])])
+    vel = np.array([check_real('velocity x', velocity[0]), check_real('velocity y', velocity[1])])
+    nn = math.hypot(*n)
+    if nn == 0.0:
+        raise ValueError('normal must be a non-zero vector')
+    n = n / nn
+    _on_boundary(obj, c, n, 1e-6 * obj.radius)
+    if float(vel @ n) <= 0.0:
+        raise ValueError(f'velocity does not approach the object (normal speed '
+                         f'{float(vel @ n):.3g} m/s ≤ 0)')
+    t = np.array([-n[1], n[0]])
+    pn, pt, stuck = _routh(contact_matrix(obj, c), n, t, vel, striker.friction,
+                           striker.restitution)
+    p = pn * n + pt * t
+    omega = float(c[0] * p[1] - c[1] * p[0]) / obj.inertia
+    return float(p[0]) / obj.mass, float(p[1]) / obj.mass, omega, (pn, pt), stuck
+
+
+def boundary_contacts(obj, point, direction):
+    """Crossings of the line point + s·direction with the boundary: [(c, inward normal)]."""
+    p0 = np.asarray(point, dtype=float)
+    u = np.asarray(direction, dtype=float)
+    out = []
+    if obj.kind == 'polygon':
+        v = obj.vertices
+        for a, b in zip(v, np.roll(v, -1, axis=0)):
+            e = b - a
+            den = u[0] * e[1] - u[1] * e[0]
+            if den == 0.0:
+                continue
+            w = a - p0
+            s = (w[0] * e[1] - w[1] * e[0]) / den
+            r = (w[0] * u[1] - w[1] * u[0]) / den
+            if -1e-12 <= r <= 1.0 + 1e-12:
+                ln = math.hypot(*e)
+                out.append((p0 + s * u, np.array([-e[1], e[0]]) / ln))
+        return out
+    rad = obj.end_radius
+    uu = float(u @ u)
+    for ctr in obj.points:
+        w = p0 - ctr
+        b = float(w @ u)
+        disc = b * b - uu * (float(w @ w) - rad * rad)
+        if disc < 0.0:
+            continue
+        for sgn in (-1.0, 1.0):
+            s = (-b + sgn * math.sqrt(disc)) / uu
+            c = p0 + s * u
+            out.append((c, (ctr - c) / rad))
+    return out
+
+
+def _striker_velocity(obj, striker, c, n, p_target):
+    """Least-speed striker velocity V (body frame) whose Routh impulse at (c, n) is p_target."""
+    t = np.array([-n[1], n[0]])
+    k_matrix = contact_matrix(obj, c)
+    target = math.atan2(float(p_target @ t), float(p_target @ n))
+
+    def impulse(phi):
+        vel = math.cos(phi) * n + math.sin(phi) * t
+        pn, pt, _ = _routh(k_matrix, n, t, vel, striker.friction, striker.restitution)
+        return pn, pt
+
+    def angle(phi):
+        pn, pt = impulse(phi)
+        return math.atan2(pt, pn) - target
+    lo, hi = -0.5 * math.pi + 1e-9, 0.5 * math.pi - 1e-9
+    flo, fhi = angle(lo), angle(hi)
+    if flo > 0.0 or fhi < 0.0:
+        return None
+    if flo == 0.0 or fhi == 0.0:
+        phi = lo if flo == 0.0 else hi
+    else:
+        phi = optimize.brentq(angle, lo, hi, xtol=1e-15, rtol=1e-15)
+    pn, pt = impulse(phi)
+    scale = math.hypot(*p_target) / math.hypot(pn, pt)
+    return scale * (math.cos(phi) * n + math.sin(phi) * t)
+
+
+def strike_for_twist(obj: PlanarObject, striker: Striker, pose, vx, vy, omega, check_speed=True):
+    """Find the strike (world frame) giving the object at ``pose`` the body twist (vx, vy, ω).
+
+    Returns an :class:`impulse_ros.mechanics.impact.Strike` (contact [m] on the boundary,
+    heading = yaw of the inward normal [rad], striker velocity [m/s]), the least striker speed
+    among the boundary crossings of the line of action.  Raises InfeasibleStrike with the
+    reason when none lies inside the friction cone or within ``striker.max_speed``.
+    """
+    vx, vy, omega = check_real('vx', vx), check_real('vy', vy), check_real('omega', omega)
+    speed = math.hypot(vx, vy)
+    if speed == 0.0:
+        raise InfeasibleStrike('a strike cannot give spin without translation (the impulse '
+                               'M v would be zero)')
+    p = obj.mass * np.array([vx, vy])
+    ph = p / math.hypot(*p)
+    delta = obj.inertia * omega / (obj.mass * speed)
+    zp = np.array([-ph[1], ph[0]])
+    base = -delta * zp                      # c × P̂ = δ on the line c = s P̂ − δ ẑ × P̂
+    cands = boundary_contacts(obj, base, ph)
+    if not cands:
+        raise InfeasibleStrike(f'the line of action (offset {delta:.4g} m from the centre of '
+                               f'mass) misses the object (bounding radius {obj.radius:.4g} m)')
+    best, reasons = None, []
+    for c, n in cands:
+        t = np.array([-n[1], n[0]])
+        pn, pt = float(p @ n), float(p @ t)
+        if pn <= 0.0:
+            reasons.append('impulse points out of the object')
+            continue
+        if abs(pt) > striker.friction * pn * (1.0 + 1e-12):
+            reasons.append(f'|P_t|/P_n = {abs(pt) / pn:.3g} > μ_s = {striker.friction}')
+            continue
+        vel = _striker_velocity(obj, striker, c, n, p)
+        if vel is None:
+            reasons.append('no striker direction gives that impulse')
+            continue
+        sp = math.hypot(*vel)
+        if best is None or sp < best[0]:
+            best = (sp, c, n, vel)
+    if best is None:
+        raise InfeasibleStrike('no contact on the line of action takes the impulse inside the '
+                               'friction cone: ' + '; '.join(sorted(set(reasons))))
+    sp, c, n, vel = best
+    if check_speed and sp > striker.max_speed * (1.0 + 1e-12):
+        raise InfeasibleStrike(f'the strike needs {sp:.4g} m/s, above striker.max_speed = '
+                               f'{striker.max_speed} m/s')
+    cs, sn = math.cos(pose.theta), math.sin(pose.theta)
+
+    def world(v):
+        return (cs * v[0] - sn * v[1], sn * v[0] + cs * v[1])
+    cw = world(c)
+    return Strike((pose.x + cw[0], pose.y + cw[1]), math.atan2(*world(n)[::-1]), world(vel))
+
+
+@dataclass(frozen=True)
+class PlanarStrikePlan:
+    """One planned strike on a non-symmetric object and its predicted outcome (world frame)."""
+
+    start: object            #: Pose2D before the strike
+    strike: Strike           #: contact, inward-normal heading, striker velocity (world)
+    velocity: tuple          #: (vx, vy) [m/s] of the centre of mass after impact, world frame
+    omega: float             #: [rad/s]
+    predicted: object        #: Pose2D rest pose predicted by the forward slide
+    twist: tuple             #: (vx, vy, ω) in the body frame of ``start``
+    energy: float            #: [J] kinetic energy given to the object
+
+
+def _relative_goal(start, goal):
+    dx, dy = goal.x - start.x, goal.y - start.y
+    c, s = math.cos(start.theta), math.sin(start.theta)
+    return c * dx + s * dy, -s * dx + c * dy, goal.theta - start.theta
+
+
+def _plan_from_twist(obj, striker, start, tw):
+    from . import Pose2D
+    strike = strike_for_twist(obj, striker, start, *tw)
+    x, y, th = obj.slide(*tw)
+    c, s = math.cos(start.theta), math.sin(start.theta)
+    pred = Pose2D(start.x + c * x - s * y, start.y + s * x + c * y, start.theta + th)
+    energy = 0.5 * obj.mass * (tw[0] ** 2 + tw[1] ** 2) + 0.5 * obj.inertia * tw[2] ** 2
+    return PlanarStrikePlan(start, strike, (c * tw[0] - s * tw[1], s * tw[0] + c * tw[1]), tw[2],
+                            pred, tuple(tw), energy)
+
+
+def plan_planar_strike(obj: PlanarObject, striker: Striker, start_pose, goal_pose):
+    """Least-energy single strike sliding the object from ``start_pose`` to rest at ``goal_pose``.
+
+    Poses are world-frame :class:`Pose2D` (x, y [m], θ [rad]); the rotation is taken modulo 2π
+    and both the least-energy branch and the opposite turn are tried.  Raises InfeasibleStrike
+    (with the reasons) when neither can be produced by one strike.
+    """
+    gx, gy, gth = _relative_goal(start_pose, goal_pose)
+    base = math.remainder(gth, 2.0 * math.pi)
+    if gx == 0.0 and gy == 0.0 and base == 0.0:
+        raise InfeasibleStrike('start and goal coincide: nothing to strike')
+    reasons, plans = [], []
+    tries = [(None, True)]
+    if base != 0.0:
+        tries.append((base - math.copysign(2.0 * math.pi, base), False))
+    for alpha, branches in tries:
+        try:
+            tw = obj.solve_inverse(gx, gy, base if alpha is None else alpha, branches=branches)
+            plans.append(_plan_from_twist(obj, striker, start_pose, tw))
+            if alpha is None:
+                break
+        except (InfeasibleStrike, ValueError) as exc:
+            reasons.append(str(exc))
+    if not plans:
+        raise InfeasibleStrike('no single strike reaches the goal: ' + '; '.join(reasons))
+    return min(plans, key=lambda p: p.energy)
+
+
+def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_strikes=4):
+    """Strikes from ``start`` to ``goal`` (world Pose2D), one when one suffices.
+
+    Otherwise two legs through a waypoint on the perpendicular bisector, each turning half the
+    rotation: moving farther sideways gives each leg more translation per rotation, which moves
+    the line of action of the impulse towards the centre of mass (inside the object and the
+    friction cone).  The offset grows until both legs are feasible; legs that exceed the speed
+    limit are split into equal straight sub-legs.  Each leg is solved with
+    :meth:`PlanarObject.solve_inverse` and :func:`strike_for_twist` and starts from the predicted
+    rest of the previous one.  Raises InfeasibleStrike beyond ``max_strikes``.
+    """
+    from . import Pose2D
+    try:
+        return [plan_planar_strike(obj, striker, start, goal)]
+    except InfeasibleStrike as exc:
+        first = str(exc)
+    if max_strikes < 2:
+        raise InfeasibleStrike(f'one strike cannot reach the goal ({first})')
+    d = math.hypot(goal.x - start.x, goal.y - start.y)
+    alpha = math.remainder(goal.theta - start.theta, 2.0 * math.pi)
+    ux, uy = ((goal.x - start.x) / d, (goal.y - start.y) / d) if d > 0 else (1.0, 0.0)
+    mx, my = 0.5 * (start.x + goal.x), 0.5 * (start.y + goal.y)
+    base = max(0.5 * d, 2.0 * obj.radius)
+    for parts in range(1, max_strikes // 2 + 1):
+        for factor in (0.0, 1.0, 2.0, 4.0, 8.0, 16.0):
+            for side in (1.0, -1.0):
+                off = side * factor * base
+                mid = Pose2D(mx - uy * off, my + ux * off, start.theta + 0.5 * alpha)
+                legs, pose = [], start
+                try:
+                    for a, b in ((start, mid), (mid, goal)):
+                        for k in range(parts):
+                            f = (k + 1) / parts
+                            wp = b if k == parts - 1 else Pose2D(
+                                a.x + f * (b.x - a.x), a.y + f * (b.y - a.y),
+                                a.theta + f * math.remainder(b.theta - a.theta, 2 * math.pi))
+                            plan = plan_planar_strike(obj, striker, pose, wp)
+                            legs.append(plan)
+                            pose = plan.predicted
+                except InfeasibleStrike:
+                    continue
+                if len(legs) <= max_strikes:
+                    return legs
+    raise InfeasibleStrike(f'goal not reachable within {max_strikes} strikes ({first})')

@@ -1,0 +1,111 @@
+"""
+One interface over both kinds of object: rotationally symmetric and non-symmetric.
+
+A :class:`SlidingObject` slides straight along its initial velocity (§3); a
+:class:`PlanarObject` (barbell, polygon: the paper's open problem, §5.1)
+curves.  The planner, the sim, the markers and the tools call these
+functions and need not know which kind they hold.  World frame REP-103/105;
+the strike's ``heading`` is the yaw of the inward contact normal.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .errors import Performability
+from .geometry import Pose2D, rotate, slide_path
+from .impact import ImpactResult
+from .planar import PlanarObject
+from .planar_impact import plan_planar_strikes, planar_impact
+from .planning import GoalPlan, plan_goal
+from .strategy import execute_strikes, StrikePlan
+
+__all__ = ['is_planar', 'plan_goal_for', 'planar_outcome', 'execute_for', 'world_path']
+
+PLANAR_VERDICT = ('error-free plan: the error analysis (§5.3) covers rotationally symmetric '
+                  'objects only')
+
+
+def is_planar(obj):
+    """Whether ``obj`` is a non-symmetric :class:`PlanarObject`."""
+    return isinstance(obj, PlanarObject)
+
+
+def _body_twist(plan: StrikePlan):
+    """(vx, vy, ω) of the plan in the body frame of its start pose."""
+    vx, vy = rotate((plan.v0 * math.cos(plan.heading), plan.v0 * math.sin(plan.heading)),
+                    -plan.start.theta)
+    return vx, vy, plan.omega0
+
+
+def _as_strike_plan(obj, leg):
+    """Express a planar leg as a :class:`StrikePlan` (heading = direction of CoM velocity)."""
+    vx, vy = leg.velocity
+    duration = obj.slide_full(*leg.twist).duration
+    return StrikePlan(leg.start, leg.predicted, leg.predicted.theta - leg.start.theta, 0,
+                      math.hypot(vx, vy), leg.omega, math.atan2(vy, vx), leg.strike, leg.energy,
+                      duration)
+
+
+def plan_goal_for(obj, striker, start: Pose2D, goal: Pose2D, model, *, position_tolerance,
+                  angle_tolerance, max_strikes) -> GoalPlan:
+    """
+    Plan like :func:`plan_goal` for either kind of object.
+
+    For a planar object the strikes come from :func:`plan_planar_strikes`;
+    its bounds are None and its verdict says that the plan is error-free.
+    """
+    if not is_planar(obj):
+        return plan_goal(obj, striker, start, goal, model, position_tolerance=position_tolerance,
+                         angle_tolerance=angle_tolerance, max_strikes=max_strikes)
+    plans = [_as_strike_plan(obj, leg)
+             for leg in plan_planar_strikes(obj, striker, start, goal, max_strikes)]
+    single = plans[0] if len(plans) == 1 else None
+    verdict = Performability('yes' if single else 'no', 'yes', len(plans), PLANAR_VERDICT)
+    return GoalPlan(plans, single, '' if single else 'no single strike reaches the goal', None,
+                    verdict)
+
+
+def planar_outcome(obj: PlanarObject, striker, pose: Pose2D, contact, normal_yaw, velocity):
+    """
+    Strike the planar object at rest at ``pose``: (ImpactResult, body twist, rest pose).
+
+    ``contact`` [m], ``normal_yaw`` [rad] (inward normal) and ``velocity``
+    [m/s] are world-frame, and so is the :class:`ImpactResult`; the twist
+    (vx, vy, ω) is in the body frame of ``pose``.  Raises ValueError when the
+    contact is off the boundary or the striker does not approach.
+    """
+    c = rotate((contact[0] - pose.x, contact[1] - pose.y), -pose.theta)
+    n = rotate((math.cos(normal_yaw), math.sin(normal_yaw)), -pose.theta)
+    v = rotate(velocity, -pose.theta)
+    vx, vy, omega, impulse, sticking = planar_impact(obj, striker, c, n, v)
+    x, y, theta = obj.slide(vx, vy, omega)
+    wx, wy = rotate((x, y), pose.theta)
+    hit = ImpactResult(rotate((vx, vy), pose.theta), omega, impulse, sticking)
+    return hit, (vx, vy, omega), Pose2D(pose.x + wx, pose.y + wy, pose.theta + theta)
+
+
+def execute_for(obj, striker, start: Pose2D, plans):
+    """Play ``plans`` through the forward models: the rest pose after each strike."""
+    if not is_planar(obj):
+        return [rest for _, rest in execute_strikes(obj, striker, start, plans)]
+    out, pose = [], start
+    for p in plans:
+        _, _, pose = planar_outcome(obj, striker, pose, p.strike.contact, p.strike.heading,
+                                    p.strike.velocity)
+        out.append(pose)
+    return out
+
+
+def world_path(obj, plan: StrikePlan, n=60):
+    """World (t, x, y, θ) arrays of the plan's predicted slide, from strike to rest."""
+    if not is_planar(obj):
+        path = obj.trajectory(plan.v0, plan.omega0, n=n)
+        x, y, theta = slide_path(plan.start, plan.heading, path.x, path.theta)
+        return path.t, x, y, theta
+    path = obj.trajectory(*_body_twist(plan), n=n)
+    c, s = math.cos(plan.start.theta), math.sin(plan.start.theta)
+    x = plan.start.x + c * np.asarray(path['x']) - s * np.asarray(path['y'])
+    y = plan.start.y + s * np.asarray(path['x']) + c * np.asarray(path['y'])
+    return np.asarray(path['t']), x, y, plan.start.theta + np.asarray(path['theta'])

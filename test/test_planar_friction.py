@@ -1,0 +1,105 @@
+"""Friction wrench of non-symmetric planar supports against independent brute-force sums."""
+import math
+
+import numpy as np
+from planar_brute_force import barbell_support, grid_wrench, rectangle_grid
+import pytest
+
+from impulse_ros.mechanics.planar import PlanarObject
+from impulse_ros.mechanics.planar_friction import (
+    point_wrench, polygon_wrench, polygon_wrench1, WrenchTable)
+
+BOX = [(-0.06, -0.02), (0.06, -0.02), (0.06, 0.02), (-0.06, 0.02)]
+BOX_RECTS = [(-0.06, -0.02, 0.06, 0.02)]
+# L shape: [0, 0.1] × [0, 0.03] ∪ [0, 0.03] × [0.03, 0.08], shifted to its centroid.
+_L = [(0, 0), (0.1, 0), (0.1, 0.03), (0.03, 0.03), (0.03, 0.08), (0, 0.08)]
+_LC = ((0.05 * 0.003 + 0.015 * 0.0015) / 0.0045, (0.015 * 0.003 + 0.055 * 0.0015) / 0.0045)
+L_SHAPE = [(x - _LC[0], y - _LC[1]) for x, y in _L]
+L_RECTS = [(-_LC[0], -_LC[1], 0.1 - _LC[0], 0.03 - _LC[1]),
+           (-_LC[0], 0.03 - _LC[1], 0.03 - _LC[0], 0.08 - _LC[1])]
+TWISTS = [(0.1, 0.05, 3.0), (0.01, 0.0, 1.0), (0.0, 0.0, 2.0), (1.0, 0.3, 2.0),
+          (0.2, -0.1, -4.0), (1.0, 0.0, 0.05), (0.7, 0.7, 0.0), (-0.02, 0.01, 0.8)]
+
+
+@pytest.fixture(scope='module')
+def grids():
+    return {'box': rectangle_grid(BOX_RECTS, 12000), 'L': rectangle_grid(L_RECTS, 8000)}
+
+
+@pytest.mark.parametrize('shape', ['box', 'L'])
+@pytest.mark.parametrize('twist', TWISTS)
+def test_polygon_wrench_matches_dense_grid(grids, shape, twist):
+    # Includes ICRs inside the polygon (spin-dominated twists) and near-pure translation.
+    verts = BOX if shape == 'box' else L_SHAPE
+    pts, w = grids[shape]
+    ours = polygon_wrench(verts, twist)
+    ref = grid_wrench(pts, w, *twist)
+    assert ours[:3] == pytest.approx(ref, abs=5e-6)   # grid error O(h²) at the ICR
+
+
+def test_closed_form_scalar_and_vector_agree():
+    rng = np.random.default_rng(3)
+    obj = PlanarObject.polygon(L_SHAPE, 0.3)
+    tw = rng.normal(size=(200, 3)) * [1.0, 1.0, 30.0]
+    vec = polygon_wrench(obj.vertices, tw)
+    tab = obj.table
+    for t, v in zip(tw, vec):
+        s = polygon_wrench1(tab.edges, tab.area, *t)
+        assert s == pytest.approx(tuple(v), abs=1e-10)
+
+
+def test_wrench_table_far_field_is_accurate():
+    obj = PlanarObject.polygon(BOX, 0.2)
+    tab = obj.table
+    assert isinstance(tab, WrenchTable) and tab.max_error < 1e-9
+    rng = np.random.default_rng(5)
+    d = rng.normal(size=(500, 3))
+    d[:, 2] *= 0.02                 # near pure translation: ICR far outside
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    for di in d:
+        tw = (di[0], di[1], di[2] / obj.rho)
+        ref = polygon_wrench(obj.vertices, tw)
+        got = tab.evaluate1(*di)
+        assert got[:2] == pytest.approx(tuple(ref[:2]), abs=1e-9)
+        assert got[2] * obj.rho == pytest.approx(ref[2], abs=1e-9 * obj.rho)
+        assert got[3] == pytest.approx(ref[3], abs=1e-9)
+
+
+def test_pure_translation_has_no_torque_and_full_force():
+    for verts in (BOX, L_SHAPE):
+        w = polygon_wrench(verts, (0.3, -0.4, 0.0))
+        assert w[:3] == pytest.approx((-0.6, 0.8, 0.0), abs=1e-15)
+
+
+def test_pure_spin_torque_is_mean_radius():
+    # Pure spin about C: |τ| = μ M g ∫|r| dA / A (eq. 28's denominator).
+    pts, w = rectangle_grid(BOX_RECTS, 12000)
+    mean_r = float(np.sum(w * np.hypot(pts[:, 0], pts[:, 1])))
+    got = polygon_wrench(BOX, (0.0, 0.0, 1.0))
+    assert got[2] == pytest.approx(-mean_r, rel=1e-6)
+    assert got[:2] == pytest.approx((0.0, 0.0), abs=1e-14)
+
+
+@pytest.mark.parametrize('q', [0.5, 0.3, 0.8])
+def test_barbell_wrench_matches_point_sum(q):
+    obj = PlanarObject.barbell(0.2, 0.12, q)
+    pts, w = barbell_support(0.12, q)
+    for tw in TWISTS:
+        fx, fy, tz = obj.wrench(*tw)
+        ref = grid_wrench(pts, w, *tw)
+        scale = obj.friction * obj.mass * obj.gravity
+        assert (fx / scale, fy / scale, tz / scale) == pytest.approx(ref, abs=1e-14)
+
+
+def test_point_wrench_stuck_point_contributes_nothing():
+    out = point_wrench([(0.0, 0.0), (0.1, 0.0)], [0.5, 0.5], (0.0, 0.0, 1.0))
+    assert out[:3] == pytest.approx((0.0, -0.5, -0.05))
+    assert out[3] == pytest.approx(0.05)
+
+
+def test_wrench_is_homogeneous_of_degree_zero():
+    obj = PlanarObject.polygon(L_SHAPE, 0.3)
+    a = np.array(obj.wrench(0.2, 0.1, 3.0))
+    b = np.array(obj.wrench(2.0, 1.0, 30.0))
+    assert a == pytest.approx(b, abs=1e-14)
+    assert math.isfinite(float(obj.wrench(0.0, 0.0, 0.0)[2]))

@@ -1,0 +1,192 @@
+"""Forward and inverse slides of non-symmetric planar objects (paper §5.1)."""
+import math
+
+import numpy as np
+from planar_brute_force import barbell_support, brute_slide, rectangle_grid
+import pytest
+from scipy.integrate import solve_ivp
+
+from impulse_ros.mechanics.planar import PlanarObject
+
+BOX = [(-0.06, -0.02), (0.06, -0.02), (0.06, 0.02), (-0.06, 0.02)]
+_LC = ((0.05 * 0.003 + 0.015 * 0.0015) / 0.0045, (0.015 * 0.003 + 0.055 * 0.0015) / 0.0045)
+L_SHAPE = [(x - _LC[0], y - _LC[1])
+           for x, y in [(0, 0), (0.1, 0), (0.1, 0.03), (0.03, 0.03), (0.03, 0.08), (0, 0.08)]]
+
+
+def _wrap(a):
+    return math.remainder(a, 2 * math.pi)
+
+
+def _converged_reference(obj, vx, vy, omega):
+    """DOP853 at rtol 1e-12 in time on the exact wrench (our own converged reference)."""
+    mug = obj.friction * obj.gravity
+
+    def rhs(t, s):
+        fx, fy, tz = obj.wrench(s[3], s[4], s[5])
+        c, sn = math.cos(s[2]), math.sin(s[2])
+        return [c * s[3] - sn * s[4], sn * s[3] + c * s[4], s[5],
+                fx / obj.mass + s[5] * s[4], fy / obj.mass - s[5] * s[3], tz / obj.inertia]
+    lam0 = math.sqrt(vx * vx + vy * vy + (obj.rho * omega) ** 2)
+
+    def rest(t, s):
+        return math.sqrt(s[3] ** 2 + s[4] ** 2 + (obj.rho * s[5]) ** 2) - 1e-10 * lam0
+    rest.terminal = True
+    sol = solve_ivp(rhs, (0, 4 * lam0 / mug), [0, 0, 0, vx, vy, omega], method='DOP853',
+                    rtol=1e-12, atol=1e-15, events=rest)
+    return sol.y[:3, -1]
+
+
+@pytest.mark.parametrize('q', [0.5, 0.3, 0.75])
+@pytest.mark.parametrize('twist', [(1.0, 0.0, 10.0), (0.5, 0.1, -5.0), (0.3, 0.0, 15.0),
+                                   (0.8, -0.3, 1.0)])
+def test_barbell_matches_regularised_brute_force(q, twist):
+    obj = PlanarObject.barbell(0.2, 0.12, q)
+    pts, w = barbell_support(0.12, q)
+    ref = brute_slide(pts, w, obj.mass, obj.inertia, obj.friction, obj.gravity, *twist)
+    got = obj.slide(*twist)
+    scale = math.hypot(ref[0], ref[1])
+    assert got[:2] == pytest.approx(ref[:2], abs=2e-6 * scale)
+    assert got[2] == pytest.approx(ref[2], abs=2e-6 * max(abs(ref[2]), 0.1))
+
+
+def test_equal_barbell_drifts_sideways_like_the_notes():
+    # M 0.2 kg, rod 0.12 m, μ 0.25, v = (1, 0), ω = 10: ~9 mm drift over ~0.24 m.
+    obj = PlanarObject.barbell(0.2, 0.12)
+    x, y, th = obj.slide(1.0, 0.0, 10.0)
+    assert 0.23 < x < 0.25 and 0.008 < y < 0.010
+    lat = obj.lateral_friction(1.0, 0.0, 10.0, n=300)
+    assert lat.drift == pytest.approx(y, rel=1e-9)
+    assert 0.0 < lat.max_ratio <= 1.0 and lat.mean_ratio < lat.max_ratio
+
+
+def test_barbell_ends_pivoting_and_stays_stuck():
+    obj = PlanarObject.barbell(0.2, 0.12, 0.3)
+    r = obj.slide_full(0.3, 0.0, 15.0)
+    assert r.pivot in (0, 1)
+    tr = obj.trajectory(0.3, 0.0, 15.0, n=400)
+    # Once pivoting, the stuck end is fixed in the start frame until rest.
+    px, py = obj.points[r.pivot]
+    wx = tr['x'] + np.cos(tr['theta']) * px - np.sin(tr['theta']) * py
+    wy = tr['y'] + np.sin(tr['theta']) * px + np.cos(tr['theta']) * py
+    assert abs(wx[-1] - wx[-2]) < 1e-9 and abs(wy[-1] - wy[-2]) < 1e-9
+
+
+@pytest.mark.parametrize('shape', ['box', 'L'])
+@pytest.mark.parametrize('twist', [(1.0, 0.2, 3.0), (0.5, 0.0, 20.0), (0.4, -0.2, -8.0)])
+def test_polygon_matches_converged_reference(shape, twist):
+    obj = PlanarObject.polygon(BOX if shape == 'box' else L_SHAPE, 0.2)
+    ref = _converged_reference(obj, *twist)
+    got = obj.slide(*twist)
+    scale = math.hypot(ref[0], ref[1])
+    assert got[:2] == pytest.approx(tuple(ref[:2]), abs=1e-8 * scale)
+    assert got[2] == pytest.approx(ref[2], abs=1e-8 * max(abs(ref[2]), 1.0))
+
+
+def test_box_matches_independent_grid_brute_force():
+    # Midpoint grids converge like h² (the ICR sits inside the box): Richardson on h and h/2.
+    obj = PlanarObject.polygon(BOX, 0.2)
+    refs = []
+    for n in (750, 1500):
+        pts, w = rectangle_grid([(-0.06, -0.02, 0.06, 0.02)], n)
+        refs.append(np.array(brute_slide(pts, w, obj.mass, obj.inertia, obj.friction,
+                                         obj.gravity, 0.6, 0.1, 12.0, reg=1e-7, rtol=1e-8)))
+    ref = refs[1] + (refs[1] - refs[0]) / 3.0
+    got = obj.slide(0.6, 0.1, 12.0)
+    assert got[:2] == pytest.approx(tuple(ref[:2]), abs=5e-6 * math.hypot(*ref[:2]))
+    assert got[2] == pytest.approx(ref[2], rel=5e-6)
+
+
+@pytest.mark.parametrize('obj', [PlanarObject.barbell(0.2, 0.12, 0.3),
+                                 PlanarObject.polygon(L_SHAPE, 0.3)])
+def test_pure_translation_is_straight(obj):
+    v = 0.8
+    x, y, th = obj.slide(v * math.cos(0.4), v * math.sin(0.4), 0.0)
+    d = v * v / (2 * obj.friction * obj.gravity)
+    assert (x, y, th) == pytest.approx((d * math.cos(0.4), d * math.sin(0.4), 0.0), abs=1e-15)
+
+
+def test_slide_is_not_scale_invariant():
+    obj = PlanarObject.barbell(0.2, 0.12, 0.3)
+    a = np.array(obj.slide(0.5, 0.1, 5.0))
+    b = np.array(obj.slide(1.0, 0.2, 10.0))
+    assert not np.allclose(4 * a, b, rtol=1e-3)
+
+
+def test_trajectory_ends_at_the_rest_pose():
+    obj = PlanarObject.polygon(BOX, 0.2)
+    tr = obj.trajectory(0.7, 0.1, 6.0, n=150)
+    assert len(tr['t']) == 150 and np.all(np.diff(tr['t']) > 0)
+    assert (tr['x'][-1], tr['y'][-1], tr['theta'][-1]) == obj.slide(0.7, 0.1, 6.0)
+    assert tr['vx'][0] == pytest.approx(0.7, rel=1e-6) and tr['omega'][0] == pytest.approx(6.0)
+    # Velocities integrate to the path (trapezoid, coarse sampling).
+    assert np.trapezoid(tr['vx'], tr['t']) == pytest.approx(tr['x'][-1], rel=2e-3)
+
+
+GOALS = [(0.3, 0.05, 1.0), (0.2, -0.1, -2.0), (0.05, 0.02, 3.0), (0.4, 0.0, 0.0),
+         (0.15, 0.1, -0.3), (0.0, 0.0, 1.5)]
+
+
+@pytest.mark.parametrize('shape', ['barbell', 'L'])
+@pytest.mark.parametrize('goal', GOALS)
+def test_inverse_round_trip(shape, goal):
+    obj = PlanarObject.barbell(0.2, 0.12, 0.3) if shape == 'barbell' else \
+        PlanarObject.polygon(L_SHAPE, 0.3)
+    tw = obj.solve_inverse(*goal)
+    x, y, th = obj.slide(*tw)
+    assert (x, y) == pytest.approx(goal[:2], abs=1e-9 * max(math.hypot(*goal[:2]), 0.01))
+    assert _wrap(th - goal[2]) == pytest.approx(0.0, abs=1e-9)
+    if goal[2] == 0.0:
+        assert tw[2] == 0.0
+
+
+def test_inverse_picks_least_energy_branch():
+    obj = PlanarObject.barbell(0.2, 0.12, 0.5)
+    tw = obj.solve_inverse(0.1, 0.0, 3.0)
+    e = obj.mass * (tw[0] ** 2 + tw[1] ** 2) + obj.inertia * tw[2] ** 2
+    tw2 = obj.solve_inverse(0.1, 0.0, 3.0 - 2 * math.pi, branches=False)
+    e2 = obj.mass * (tw2[0] ** 2 + tw2[1] ** 2) + obj.inertia * tw2[2] ** 2
+    assert e <= e2 * (1 + 1e-9)
+    assert obj.slide(*tw2)[2] == pytest.approx(3.0 - 2 * math.pi, abs=1e-9)
+
+
+@pytest.mark.parametrize('bad, exc', [(math.nan, ValueError), (math.inf, ValueError),
+                                      (True, TypeError), ('1', TypeError), (None, TypeError)])
+def test_bad_numbers_name_the_argument(bad, exc):
+    obj = PlanarObject.barbell(0.2, 0.12)
+    with pytest.raises(exc, match='omega'):
+        obj.slide(1.0, 0.0, bad)
+    with pytest.raises(exc, match='theta'):
+        obj.solve_inverse(0.1, 0.0, bad)
+    with pytest.raises(exc, match='mass'):
+        PlanarObject.barbell(bad, 0.12)
+
+
+def test_bad_shapes_are_rejected():
+    with pytest.raises(ValueError, match='at least 3'):
+        PlanarObject.polygon([(0, 0), (1, 0)], 1.0)
+    with pytest.raises(ValueError, match='simple'):
+        PlanarObject.polygon([(-1, -1), (1, 1), (1, -1), (-1, 1)], 1.0)
+    with pytest.raises(ValueError, match='centroid'):
+        PlanarObject.polygon([(0, 0), (1, 0), (1, 1), (0, 1)], 1.0)
+    with pytest.raises(ValueError, match='mass_ratio'):
+        PlanarObject.barbell(1.0, 0.1, mass_ratio=1.0)
+    with pytest.raises(ValueError, match='end_radius'):
+        PlanarObject.barbell(1.0, 0.1, end_radius=0.06)
+    cw = PlanarObject.polygon(BOX[::-1], 0.2)
+    ccw = PlanarObject.polygon(BOX, 0.2)
+    assert cw.inertia == pytest.approx(ccw.inertia) == pytest.approx(0.2 * (0.12 ** 2 + 0.04 ** 2)
+                                                                     / 12)
+    assert cw.slide(0.5, 0.1, 3.0) == pytest.approx(ccw.slide(0.5, 0.1, 3.0), abs=1e-12)
+
+
+def test_object_attributes_for_the_nodes():
+    bar = PlanarObject.barbell(0.2, 0.12, 0.3, end_radius=0.02)
+    assert bar.radius == pytest.approx(0.7 * 0.12 + 0.02)
+    assert bar.inertia == pytest.approx(0.2 * 0.3 * 0.7 * 0.12 ** 2)
+    out = bar.outline()
+    assert out[0] == out[-1]
+    assert max(math.hypot(*p) for p in out) == pytest.approx(bar.radius)
+    box = PlanarObject.polygon(BOX, 0.2)
+    assert box.outline()[0] == box.outline()[-1] and len(box.outline()) == 5
+    assert box.radius == pytest.approx(math.hypot(0.06, 0.02))
