@@ -14,7 +14,8 @@ import sys
 
 from . import config
 from .cli import OneLineParser
-from .mechanics import execute_strikes, InfeasibleStrike, plan_goal, Pose2D
+from .mechanics import InfeasibleStrike, Pose2D
+from .mechanics.shapes import execute_for, is_planar, plan_goal_for
 
 
 def _pose(p):
@@ -32,20 +33,10 @@ def build_plan(values, start, goal):
         'goal': _pose(goal),
         'tolerance': {'position': tol_p, 'angle': tol_a},
     }
-    goal_plan = plan_goal(
-        obj,
-        striker,
-        start,
-        goal,
-        model,
-        position_tolerance=tol_p,
-        angle_tolerance=tol_a,
-        max_strikes=values['planner.max_strikes'],
-    )
+    goal_plan = plan_goal_for(obj, striker, start, goal, model, position_tolerance=tol_p,
+                              angle_tolerance=tol_a, max_strikes=values['planner.max_strikes'])
     pose, strikes = start, []
-    for p, (_, pose) in zip(
-        goal_plan.strikes, execute_strikes(obj, striker, start, goal_plan.strikes)
-    ):
+    for p, pose in zip(goal_plan.strikes, execute_for(obj, striker, start, goal_plan.strikes)):
         strikes.append(
             {
                 'rotation': p.rotation,
@@ -76,7 +67,8 @@ def build_plan(values, start, goal):
             'speed': model.speed_error,
             'direction': model.direction_error,
         },
-        error_bounds={
+        object={'support': values['object.support'], 'symmetric': not is_planar(obj)},
+        error_bounds=None if b is None else {
             'position': b.position,
             'angle': b.angle,
             'distance_range': list(b.distance_range),
@@ -117,11 +109,13 @@ def format_plan(plan):
             f"{s['duration']:.3f} s",
         ]
     b, v, m = plan['error_bounds'], plan['performability'], plan['error_model']
+    if b is None:
+        lines.append(f"no error bounds for a {plan['object']['support']} (error-free plan)")
+    else:
+        lines.append(f"error bounds of the first strike (μ ±{m['friction_spread']:.0%}, speed "
+                     f"±{m['speed']:.0%}, direction ±{m['direction']:.3g} rad): "
+                     f"±{b['position'] * 1000:.2f} mm, ±{b['angle']:.4f} rad")
     lines += [
-        f"error bounds of the first strike (μ ±{m['friction_spread']:.0%}, speed "
-        f"±{m['speed']:.0%}, "
-        f"direction ±{m['direction']:.3g} rad): ±{b['position'] * 1000:.2f} mm, "
-        f"±{b['angle']:.4f} rad",
         f"performability for ±{plan['tolerance']['position'] * 1000:g} mm, "
         f"±{plan['tolerance']['angle']:g} rad: "
         f"one strike {v['single']}, several strikes {v['multi']}"

@@ -20,21 +20,11 @@ import numpy as np
 
 from . import config
 from .cli import OneLineParser
-from .mechanics import (
-    cone_limit,
-    error_bounds,
-    ErrorModel,
-    execute_strikes,
-    InfeasibleStrike,
-    monte_carlo,
-    paper_bisection,
-    plan_goal,
-    plan_strike,
-    Pose2D,
-    slide_path,
-    SlidingObject,
-)
+from .mechanics import cone_limit, error_bounds, ErrorModel, InfeasibleStrike, monte_carlo
+from .mechanics import paper_bisection, plan_goal, plan_strike, PlanarObject, Pose2D
+from .mechanics import SlidingObject
 from .mechanics.impact import striker_components
+from .mechanics.shapes import is_planar, plan_goal_for, world_path
 
 SIZE = (8.0, 6.0)  # inches; at DPI this is the stated pixel size
 DPI = 100
@@ -190,62 +180,44 @@ def fig6(out_dir, obj, striker):
 
 
 def trajectory(out_dir, obj, striker, start, goal, model, tol_p, tol_a, max_strikes):
+    """Plan to ``goal`` and draw every strike's predicted world path with orientation marks."""
     plt = _plt()
-    goal_plan = plan_goal(
-        obj,
-        striker,
-        start,
-        goal,
-        model,
-        position_tolerance=tol_p,
-        angle_tolerance=tol_a,
-        max_strikes=max_strikes,
-    )
-    strikes = goal_plan.strikes
+    strikes = plan_goal_for(obj, striker, start, goal, model, position_tolerance=tol_p,
+                            angle_tolerance=tol_a, max_strikes=max_strikes).strikes
     fig, ax = plt.subplots(figsize=SIZE, constrained_layout=True)
-    pose = start
-    for i, (p, (hit, rest)) in enumerate(
-        zip(strikes, execute_strikes(obj, striker, start, strikes)), 1
-    ):
-        path = obj.trajectory(hit.speed, hit.omega, n=200)
-        x, y, theta = slide_path(pose, hit.heading, path.x, path.theta)
-        ax.plot(
-            x,
-            y,
-            '-',
-            lw=1.5,
-            label=f'strike {i}: v0={hit.speed:.3f} m/s, ω0={hit.omega:+.2f} rad/s',
-        )
-        marks = np.searchsorted(path.t, np.linspace(0.0, path.t[-1], 14)).clip(0, len(x) - 1)
-        for k in marks:  # orientation marks (body x axis), evenly spaced in time
-            ax.plot(
-                [x[k], x[k] + obj.radius * math.cos(theta[k])],
-                [y[k], y[k] + obj.radius * math.sin(theta[k])],
-                'k-',
-                lw=0.8,
-            )
-        ax.add_patch(plt.Circle((pose.x, pose.y), obj.radius, fill=False, color='0.5'))
-        ax.annotate(
-            '',
-            xy=p.strike.contact,
-            xytext=(
-                p.strike.contact[0] - 0.1 * p.strike.velocity[0],
-                p.strike.contact[1] - 0.1 * p.strike.velocity[1],
-            ),
-            arrowprops={'arrowstyle': '->', 'color': 'tab:red'},
-        )
-        pose = rest
-    ax.add_patch(plt.Circle((goal.x, goal.y), obj.radius, fill=False, color='tab:green', ls='--'))
+    for i, p in enumerate(strikes, 1):
+        t, x, y, theta = world_path(obj, p, n=200)
+        ax.plot(x, y, '-', lw=1.5,
+                label=f'strike {i}: v0={p.v0:.3f} m/s, ω0={p.omega0:+.2f} rad/s')
+        for k in np.searchsorted(t, np.linspace(0.0, t[-1], 14)).clip(0, len(x) - 1):
+            # orientation marks (body x axis), evenly spaced in time
+            ax.plot([x[k], x[k] + obj.radius * math.cos(theta[k])],
+                    [y[k], y[k] + obj.radius * math.sin(theta[k])], 'k-', lw=0.8)
+        _draw_body(ax, plt, obj, p.start, color='0.5')
+        tail = (p.strike.contact[0] - 0.1 * p.strike.velocity[0],
+                p.strike.contact[1] - 0.1 * p.strike.velocity[1])
+        ax.annotate('', xy=p.strike.contact, xytext=tail,
+                    arrowprops={'arrowstyle': '->', 'color': 'tab:red'})
+    _draw_body(ax, plt, obj, goal, color='tab:green', ls='--')
     ax.plot([], [], 'k-', lw=0.8, label='orientation (body x axis)')
     ax.plot([], [], color='tab:red', label='striker velocity at impact (0.1 s)')
     ax.set_aspect('equal', adjustable='datalim')
     ax.set_xlabel('x [m]')
     ax.set_ylabel('y [m]')
     ax.legend(loc='best', fontsize=8)
-    ax.set_title(
-        f'Strike trajectory to ({goal.x}, {goal.y}, {goal.theta}) in {len(strikes)} strike(s)'
-    )
+    ax.set_title(f'Strike trajectory to ({goal.x}, {goal.y}, {goal.theta}) '
+                 f'in {len(strikes)} strike(s)')
     return _save(fig, out_dir, 'trajectory.png')
+
+
+def _draw_body(ax, plt, obj, pose, **style):
+    """Draw the object at ``pose``: a circle, or a planar object's outline."""
+    if not is_planar(obj):
+        ax.add_patch(plt.Circle((pose.x, pose.y), obj.radius, fill=False, **style))
+        return
+    c, s = math.cos(pose.theta), math.sin(pose.theta)
+    pts = np.array([(pose.x + c * x - s * y, pose.y + s * x + c * y) for x, y in obj.outline()])
+    ax.plot(pts[:, 0], pts[:, 1], lw=1, **style)
 
 
 def monte_carlo_plot(out_dir, obj, striker, start, goal, model, samples=600):
@@ -295,6 +267,46 @@ def monte_carlo_plot(out_dir, obj, striker, start, goal, model, samples=600):
         f'direction ±{model.direction_error:.3g} rad'
     )
     return _save(fig, out_dir, 'monte_carlo.png')
+
+
+def planar_slides(out_dir, friction=0.25):
+    """
+    Draw curved slides of a barbell and a box beside the straight slide of the equivalent disc.
+
+    The paper's §5.1 observation, measured: with spin, friction on a
+    non-symmetric object has a component perpendicular to its velocity, so
+    the path curves.  Left, the centre-of-mass paths from the same (v0, ω0)
+    in the start frame, with the lateral drift at rest; right, |F⊥|/|F|
+    along each slide.
+    """
+    plt = _plt()
+    objects = (('barbell 0.2 kg, 0.12 m',
+                PlanarObject.barbell(0.2, 0.12, 0.5, end_radius=0.02, friction=friction)),
+               ('box 0.12 × 0.04 m, 0.2 kg',
+                PlanarObject.polygon([(-0.06, -0.02), (0.06, -0.02), (0.06, 0.02),
+                                      (-0.06, 0.02)], 0.2, friction=friction)))
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=SIZE, constrained_layout=True,
+                                  gridspec_kw={'width_ratios': [3, 2]})
+    v0, omega0 = 1.0, 10.0
+    for (label, obj), colour in zip(objects, ('tab:blue', 'tab:orange')):
+        path = obj.trajectory(v0, 0.0, omega0, n=300)
+        side = obj.lateral_friction(v0, 0.0, omega0)
+        ax.plot(path['x'], np.asarray(path['y']) * 1e3, color=colour,
+                label=f'{label}: drift {side.drift * 1e3:+.1f} mm, '
+                      f'max |F⊥|/|F| {side.max_ratio:.2f}')
+        ax.plot([0.0, side.symmetric[0]], [0.0, 0.0], color=colour, ls='--', lw=1)
+        ax2.plot(side.time, side.ratio, color=colour, label=f'mean {side.mean_ratio:.3f}')
+    ax.plot([], [], 'k--', lw=1, label='equivalent disc: straight (§3)')
+    ax.set_xlabel('x along the initial velocity [m]')
+    ax.set_ylabel('lateral y [mm]')
+    ax.legend(loc='best', fontsize=7)
+    ax.set_title(f'v0 = {v0} m/s, ω0 = {omega0} rad/s, μ = {friction}')
+    ax2.set_xlabel('t [s]')
+    ax2.set_ylabel('|F⊥| / |F|')
+    ax2.legend(loc='best', fontsize=8)
+    ax2.set_title('friction ⊥ velocity')
+    fig.suptitle('§5.1: non-symmetric objects curve')
+    return _save(fig, out_dir, 'planar_slides.png')
 
 
 def _parser():
@@ -353,24 +365,16 @@ def draw_all(args):
         raise ValueError('--level-goal needs D > 0 and ALPHA > 0; --bisection-tol in (0, 1)')
     os.makedirs(args.out, exist_ok=True)
     disc = paper_disc()
-    return [
-        fig2(args.out, disc),
-        fig3(args.out, disc, d, alpha),
-        fig4(args.out, disc, d, alpha, args.bisection_tol),
-        fig6(args.out, obj, striker),
-        trajectory(
-            args.out,
-            obj,
-            striker,
-            start,
-            goal,
-            planner_model,
-            values['goal.position_tolerance'],
-            values['goal.angle_tolerance'],
-            values['planner.max_strikes'],
-        ),
-        monte_carlo_plot(args.out, obj, striker, start, goal, model),
-    ]
+    paths = [fig2(args.out, disc), fig3(args.out, disc, d, alpha),
+             fig4(args.out, disc, d, alpha, args.bisection_tol),
+             trajectory(args.out, obj, striker, start, goal, planner_model,
+                        values['goal.position_tolerance'], values['goal.angle_tolerance'],
+                        values['planner.max_strikes']),
+             planar_slides(args.out)]
+    if not is_planar(obj):   # the impact cone and the error analysis are the symmetric theory's
+        paths += [fig6(args.out, obj, striker),
+                  monte_carlo_plot(args.out, obj, striker, start, goal, model)]
+    return paths
 
 
 def main(argv=None):

@@ -98,6 +98,7 @@ def test_plot_cli_writes_decodable_pngs(tmp_path):
         'fig6_impact_cone.png',
         'trajectory.png',
         'monte_carlo.png',
+        'planar_slides.png',
     ]
     for name in names:
         path = tmp_path / name
@@ -162,3 +163,18 @@ def test_config_loader_matches_node_defaults():
     values = config.load_yaml(default_config())
     assert values['object.support'] == 'ring' and values['frame_id'] == 'odom'
     assert os.path.basename(default_config()) == 'impulse_ros.yaml'
+
+
+def test_plan_cli_plans_a_box(tmp_path):
+    """impulse-plan takes the non-symmetric objects too; the plan replays to the goal."""
+    box = tmp_path / 'box.yaml'
+    box.write_text('/**:\n  ros__parameters:\n    object:\n      support: polygon\n'
+                   '      mass: 0.2\n')
+    p = run('impulse_ros.plan', '--params-file', str(box), '--goal', '0.3', '0.1', '0.5',
+            '--json')
+    assert p.returncode == 0, p.stderr
+    plan = json.loads(p.stdout)
+    assert plan['object'] == {'support': 'polygon', 'symmetric': False}
+    assert plan['error_bounds'] is None and plan['performability']['multi'] == 'yes'
+    rest = plan['predicted_rest']
+    assert math.hypot(rest['x'] - 0.3, rest['y'] - 0.1) < 1e-6

@@ -4,7 +4,10 @@ ROS-free mechanics of impulsive manipulation (Huang, Krotkov, Mason).
 ``SlidingObject`` solves the forward and inverse sliding problems (§3),
 ``impact`` / ``strike_for`` the impact problem (§4), ``error_bounds`` and
 ``performability`` the error analysis (§5.3–5.4), ``plan_strikes`` the
-multi-strike strategy.  SI units, radians, REP-103 axes.
+multi-strike strategy.  ``PlanarObject`` extends all of it to non-symmetric
+objects (barbells, polygons: the paper's open problem, §5.1), and
+:mod:`.shapes` serves both kinds through one interface.  SI units, radians,
+REP-103 axes.
 """
 
 from .baseline import forward_by_integration, paper_bisection
@@ -19,6 +22,9 @@ from .errors import (
 from .friction import Annulus, Disc, RadialProfile, Ring, ring_factors, SupportDistribution
 from .geometry import Pose2D, pose_after_slide, rotate, slide_path, wrap_angle
 from .impact import cone_limit, impact, ImpactResult, InfeasibleStrike, Strike, strike_for, Striker
+from .planar import PlanarObject
+from .planar_impact import plan_planar_strike, plan_planar_strikes, planar_impact
+from .planar_impact import strike_for_twist
 from .planning import GoalPlan, plan_goal
 from .slide_table import SlideTable
 from .sliding import integrate_slide, SlideResult, SlidingObject, Trajectory
