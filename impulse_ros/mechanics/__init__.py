@@ -69,4 +69,9 @@ __all__ = [
     'paper_bisection',
     'GoalPlan',
     'plan_goal',
+    'PlanarObject',
+    'planar_impact',
+    'plan_planar_strike',
+    'plan_planar_strikes',
+    'strike_for_twist',
 ]
