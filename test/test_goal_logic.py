@@ -48,8 +48,10 @@ def test_a_busy_planner_does_not_blame_the_pose_stream():
     r = Recorder(pose_timeout=1.0)
     task = r.logic.on_goal(0.0, 'a', 0.3, 0.0, 0.0)
     r.logic.tick(1.5)                        # the planner itself stalled for 1.5 s ...
-    assert task.state is GoalState.PLANNING  # ... the queued poses get their chance first
-    r.logic.tick(1.55)
+    for k in range(1, 20):                   # ... the queued poses get pose_timeout again
+        r.logic.tick(1.5 + 0.05 * k)
+        assert task.state is GoalState.PLANNING
+    r.logic.tick(2.55)
     assert task.state is GoalState.FAILED
 
 

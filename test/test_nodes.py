@@ -283,3 +283,21 @@ def test_corrupt_calibration_file_is_one_line_and_the_configured_values(tmp_path
         assert node.logic.estimator.updates == 0
     finally:
         node.destroy_node()
+
+
+PLANAR = {
+    'box': {'object.support': 'polygon', 'object.mass': 0.2},
+    'barbell': {'object.support': 'barbell', 'object.mass': 0.2, 'object.radius': 0.02,
+                'object.length': 0.12},
+}
+
+
+@pytest.mark.parametrize('loop', list(PLANAR.values()), ids=list(PLANAR), indirect=True)
+def test_non_symmetric_objects_reach_goals_over_topics(loop):
+    """§5.1 closed over DDS: the sim plays the planar physics, the planner plans and re-plans."""
+    loop.wait_connected()
+    for goal in ((0.3, 0.1, 0.5), (0.1, -0.2, -1.0)):
+        _check(loop.goal(*goal, timeout=120))
+    odom = loop.sim.puck.pose
+    assert math.hypot(odom.x - 0.1, odom.y + 0.2) <= 0.005   # the sim's truth agrees
+    assert loop.max_command_speed() <= 3.0

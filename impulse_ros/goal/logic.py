@@ -103,7 +103,7 @@ class GoalLogic:
         self.last_pose_time = None
         self.latest_pose = None
         self._experiment = None
-        self._last_step = -math.inf
+        self._last_step = self._resumed = -math.inf
         self.rest = RestDetector()
         self.estimator = None
         self.configure(obj, striker, config, estimator)
@@ -174,15 +174,16 @@ class GoalLogic:
     # -- the machine ---------------------------------------------------------------
     def step(self, t):
         """Move the current goal as far as the observations allow."""
-        awake, self._last_step = self._last_step, t
+        if t - self._last_step > STALL:   # the planner itself was busy: poses are queued
+            self._resumed = t
+        self._last_step = t
         self._finish_experiment(t)
         task = self.task
         if task is None or task.state.terminal:
             return
         cfg = self.config
         silent = self._pose_silence(t)
-        # A planner that was itself busy has poses queued: only an awake planner may blame them.
-        if silent > cfg.pose_timeout and t - awake <= STALL:
+        if silent > cfg.pose_timeout:
             what = ('no pose ever arrived on puck/pose' if self.last_pose_time is None
                     else 'the puck/pose stream fell silent')
             self._set(task, GoalState.FAILED,
@@ -196,9 +197,14 @@ class GoalLogic:
             self._plan_if_ready(t, task)
 
     def _pose_silence(self, t):
-        """Clock seconds without a pose, counted from the goal's arrival at the earliest."""
+        """
+        Clock seconds without a pose, from the goal's arrival at the earliest.
+
+        Counted also from the end of the planner's own last stall: a planner
+        that was busy has poses queued, and only an awake planner may blame them.
+        """
         last = -math.inf if self.last_pose_time is None else self.last_pose_time
-        return t - max(last, self.task.arrival)
+        return t - max(last, self.task.arrival, self._resumed)
 
     def _check_strike(self, t, task):
         if self.rest.motion_seen:
