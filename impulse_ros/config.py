@@ -15,6 +15,7 @@ import os
 import yaml
 
 from .goal import GoalConfig
+from .goal.logic import ANGLE_LIMIT, WORKSPACE_LIMIT
 from .mechanics import ErrorModel, SlidingObject, Striker
 from .mechanics.planar import PlanarObject
 
@@ -79,8 +80,6 @@ class Spec:
         return None
 
 
-WORKSPACE_LIMIT = 1e3   #: [m] largest |x|, |y| of a pose: farther than any table
-ANGLE_LIMIT = 1e3       #: [rad] largest |θ| of a configured start yaw
 KAPPA_RANGE = (1e-2, 1e2)   #: physical M R² / I: I from 1 % to 100× that of a ring
 
 
