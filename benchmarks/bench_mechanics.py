@@ -2,7 +2,11 @@
 Benchmark: our inverse sliding solver vs the paper's bisection, on the same goals.
 
 Prints medians measured in this run, so the ratio does not depend on the machine:
-    python benchmarks/bench_mechanics.py [--baseline-goals N]
+    python benchmarks/bench_mechanics.py [--baseline-goals N] [--profile-samples 4 10 20 40]
+
+It also times the construction of objects on tabulated pressure profiles
+(``support='profile'``), the part of the constructor that depends on the number
+of samples (issue 8: 196 s for 40 samples before the exact per-interval integration).
 """
 
 from __future__ import annotations
@@ -12,6 +16,7 @@ import statistics
 import time
 
 from impulse_ros.mechanics import paper_bisection, SlideTable, SlidingObject
+import numpy as np
 
 
 def _median_us(fn, repeat):
@@ -23,6 +28,22 @@ def _median_us(fn, repeat):
     return statistics.median(times) * 1e6
 
 
+def profile_builds(samples):
+    """Time SlidingObject construction on an n-sample profile (fresh table each time)."""
+    for n in samples:
+        radii = np.linspace(0.0, 0.05, n)
+        pressures = 1.0 + 0.5 * np.sin(100.0 * radii) + 0.3 * (np.arange(n) % 2)
+        SlideTable.for_shape.cache_clear()
+        t0 = time.perf_counter()
+        obj = SlidingObject(0.1, 0.05, support='profile', support_profile=(radii, pressures))
+        build = time.perf_counter() - t0
+        print(
+            f'  profile of {n:3d} samples: built in {build:.3f} s ({obj.table.x.size} nodes, '
+            f'{len(obj.support.kinks)} kinks, interpolation error estimate '
+            f'{obj.table.error_estimate:.1e})'
+        )
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument(
@@ -31,7 +52,16 @@ def main(argv=None):
         default=1,
         help='goals solved by the paper bisection (~1000 forward integrations, ~90 s each)',
     )
+    ap.add_argument(
+        '--profile-samples',
+        type=int,
+        nargs='*',
+        default=[4, 10, 20, 40],
+        help='sample counts of the tabulated pressure profiles to build',
+    )
     args = ap.parse_args(argv)
+    print('tabulated pressure profiles:')
+    profile_builds(args.profile_samples)
     goals = [(0.3, 0.5), (0.6, 1.0), (1.0, 4.0), (0.2, 8.0), (1.5, 0.2)]
     SlideTable.for_shape.cache_clear()
     t0 = time.perf_counter()
@@ -61,6 +91,8 @@ def main(argv=None):
             f'  goal d={d} m α={a} rad: bisection {base_times[-1] * 1e3:.0f} ms over '
             f'{probes} forward integrations'
         )
+    if not base_times:
+        return 0
     base = statistics.median(base_times) * 1e6
     print(
         f'paper bisection median: {base / 1e3:.0f} ms   (relative accuracy: ours '

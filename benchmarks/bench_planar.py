@@ -1,21 +1,28 @@
-"""Benchmark: planar (non-symmetric) slides and inverse slides vs a user's solve_ivp shooting.
+"""
+Benchmark: planar (non-symmetric) slides and inverse slides vs a user's solve_ivp shooting.
 
 Prints medians measured in this run, beside the straightforward approach (scipy solve_ivp on
 the body-frame equations with a regularised friction, and scipy.optimize.root shooting on
-it), with the accuracy of both against a tight reference:
-    python benchmarks/bench_planar.py
+it), with the accuracy of both against a tight reference; then closed-loop multi-strike
+planning over random goals (optional argument: the number of goals, default 30):
+    python benchmarks/bench_planar.py [goals]
 """
 from __future__ import annotations
 
 import math
+import random
 import statistics
+import sys
 import time
 
+from impulse_ros.mechanics import Pose2D
+from impulse_ros.mechanics.impact import InfeasibleStrike, Striker
+from impulse_ros.mechanics.planar import PlanarObject
+from impulse_ros.mechanics.planar_impact import plan_planar_strikes, planar_impact
+from impulse_ros.mechanics.planar_plan import strike_table
 import numpy as np
 from scipy import optimize
 from scipy.integrate import solve_ivp
-
-from impulse_ros.mechanics.planar import PlanarObject
 
 BOX = [(-0.06, -0.02), (0.06, -0.02), (0.06, 0.02), (-0.06, 0.02)]
 TWISTS = [(1.0, 0.2, 3.0), (0.5, 0.0, 20.0), (1.0, 0.0, 0.5), (0.5, 0.1, -5.0), (0.3, 0.0, 15.0)]
@@ -69,6 +76,59 @@ def baseline_inverse(obj, goal, guess):
     return sol.x
 
 
+def _play(obj, striker, pose, strike, scale=1.0):
+    """Forward impact (Routh) and slide of a world strike: the rest pose (Pose2D)."""
+    c, s = math.cos(pose.theta), math.sin(pose.theta)
+    dx, dy = strike.contact[0] - pose.x, strike.contact[1] - pose.y
+    a = strike.heading - pose.theta
+    vx, vy = strike.velocity
+    v = (scale * (c * vx + s * vy), scale * (-s * vx + c * vy))
+    tw = planar_impact(obj, striker, (c * dx + s * dy, -s * dx + c * dy),
+                       (math.cos(a), math.sin(a)), v)[:3]
+    x, y, th = obj.slide(*tw)
+    return Pose2D(pose.x + c * x - s * y, pose.y + s * x + c * y, pose.theta + th)
+
+
+def planning(obj, name, goals=30, noise=0.0, seed=1):
+    """Run a closed loop over random goals 0.1–0.5 m away, any yaw: plan, strike, re-plan."""
+    striker = Striker(0.3, 0.5, 3.0)
+    t0 = time.perf_counter()
+    strike_table(obj, striker.friction).feasible(striker)
+    build = (time.perf_counter() - t0) * 1e3
+    rng = random.Random(seed)
+    ok, first, replan, strikes, legs = 0, [], [], [], []
+    for _ in range(goals):
+        d, h = rng.uniform(0.1, 0.5), rng.uniform(-math.pi, math.pi)
+        pose = Pose2D(0.0, 0.0, rng.uniform(-math.pi, math.pi))
+        goal = Pose2D(d * math.cos(h), d * math.sin(h), rng.uniform(-math.pi, math.pi))
+        used = 0
+        while used < 8:
+            if pose.distance_to(goal) < 2e-3 and \
+                    abs(math.remainder(pose.theta - goal.theta, 2 * math.pi)) < 0.02:
+                break
+            tp = time.perf_counter()
+            try:
+                plans = plan_planar_strikes(obj, striker, pose, goal, max_strikes=4)
+            except InfeasibleStrike:
+                break
+            (replan if used else first).append(time.perf_counter() - tp)
+            if not used:
+                legs.append(len(plans))
+            pose = _play(obj, striker, pose, plans[0].strike,
+                         1.0 + noise * rng.uniform(-1.0, 1.0))
+            used += 1
+        ok += pose.distance_to(goal) < 2e-3 and \
+            abs(math.remainder(pose.theta - goal.theta, 2 * math.pi)) < 0.02
+        strikes.append(used)
+    print(f'{name} closed loop (striker speed error ±{100 * noise:.0f} %): {ok}/{goals} goals '
+          f'within 2 mm / 0.02 rad; planned strikes mean {statistics.mean(legs):.2f} '
+          f'(max {max(legs)}), strikes played mean {statistics.mean(strikes):.2f} '
+          f'(max {max(strikes)}); first plan median {1e3 * statistics.median(first):.0f} ms '
+          f'(max {1e3 * max(first):.0f}), re-plan median '
+          f'{1e3 * statistics.median(replan or [0.0]):.0f} ms; strike table {build:.0f} ms '
+          f'(once per object)')
+
+
 def main():
     t0 = time.perf_counter()
     box = PlanarObject.polygon(BOX, 0.2)
@@ -105,6 +165,9 @@ def main():
         print(f'{name}: solve_inverse median {mi:.1f} ms (max {max(inv):.1f}), round trip '
               f'{rt:.1e} m; root+solve_ivp baseline {tb:.0f} ms (one goal, residual '
               f'{np.max(np.abs(obj.slide(*sol) - np.array(g))):.1e}); ratio {tb / mi:.0f}x')
+    for name, obj in (('barbell 0.3', bar), ('box 0.12x0.04', box)):
+        planning(obj, name, goals=int(sys.argv[1]) if len(sys.argv) > 1 else 30)
+        planning(obj, name, goals=int(sys.argv[1]) if len(sys.argv) > 1 else 30, noise=0.03)
 
 
 if __name__ == '__main__':

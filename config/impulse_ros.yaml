@@ -35,6 +35,7 @@
         friction_spread: 0.0   # relative
         speed: 0.0             # relative
         direction: 0.0         # rad
+        distribution: uniform  # uniform: half-widths | normal: standard deviations
     sim:
       rate: 200.0              # Hz, update rate
       publish_rate: 50.0       # Hz, puck/pose and puck/odom

@@ -121,6 +121,9 @@ PLANNER = (
           0.0, 0.99),
     _spec('planner.error.direction', 0.0,
           "planner's bound on the striker direction error [rad]", 0.0, 1.5),
+    _spec('planner.error.distribution', 'uniform',
+          'the planner.error.* values are half-widths (uniform) or standard deviations '
+          '(normal: several strikes then answer "eventually")', choices=('uniform', 'normal')),
     _spec('planner.rest_speed', 1e-3,
           'physical floor of the rest test: slower than this counts as still [m/s]',
           0.0, 1.0, True),
@@ -266,7 +269,8 @@ def make_object(v):
         v['object.radius'],
         support=v['object.support'],
         inertia=v['object.inertia'] or None,
-        support_inner_radius=v['object.support_inner_radius'],
+        support_inner_radius=(v['object.support_inner_radius']
+                              if v['object.support'] == 'annulus' else 0.0),
         friction=v['surface.friction'],
         gravity=v['surface.gravity'],
     )
@@ -279,7 +283,8 @@ def make_striker(v):
 
 def make_error_model(v, prefix):
     """Build the ErrorModel of the parameters under ``prefix`` (planner.error. or sim.noise.)."""
-    return ErrorModel(v[prefix + 'friction_spread'], v[prefix + 'speed'], v[prefix + 'direction'])
+    return ErrorModel(v[prefix + 'friction_spread'], v[prefix + 'speed'], v[prefix + 'direction'],
+                      distribution=v.get(prefix + 'distribution', 'uniform'))
 
 
 def make_goal_config(v):

@@ -1,4 +1,5 @@
-"""Independent brute-force references for the planar (non-symmetric) mechanics tests.
+"""
+Independent brute-force references for the planar (non-symmetric) mechanics tests.
 
 Nothing here imports impulse_ros: support regions are midpoint grids over axis-aligned
 rectangles, the wrench is a plain sum over grid points, and slides integrate the physical

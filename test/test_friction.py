@@ -124,3 +124,47 @@ def test_profile_validation():
     ):
         with pytest.raises(ValueError, match='support profile'):
             RadialProfile(radii, press)
+
+
+def _profile(n, seed):
+    rng = np.random.default_rng(seed)
+    return np.linspace(0.0, 1.0, n), rng.uniform(0.0, 1.0, n)
+
+
+def _radial_quad(radii, pressures, beta):
+    """Brute force: adaptive quadrature of the ring factors over r, split at every sample."""
+    c, s = math.cos(beta), math.sin(beta)
+    cuts = sorted(set(radii) | ({c / s} if s > 0 and c / s < 1 else set()))
+
+    def w(r):
+        return np.interp(r, radii, pressures) * r
+
+    phi = tau = norm = 0.0
+    for lo, hi in zip(cuts[:-1], cuts[1:]):
+        kw = {'epsabs': 1e-15, 'epsrel': 1e-13, 'limit': 200}
+        phi += integrate.quad(lambda r: w(r) * ring_factors(c, r * s)[0], lo, hi, **kw)[0]
+        tau += integrate.quad(lambda r: w(r) * r * ring_factors(c, r * s)[1], lo, hi, **kw)[0]
+        norm += integrate.quad(w, lo, hi, **kw)[0]
+    return phi / norm, tau / norm
+
+
+@pytest.mark.parametrize('beta', [0.0, 1e-6, 0.3, math.pi / 4, 1.0, 1.4, math.pi / 2 - 1e-7])
+def test_forty_sample_profile_factors_match_brute_force(beta):
+    radii, pressures = _profile(40, 1)
+    prof = RadialProfile(radii, pressures)
+    phi, tau = prof.force_torque(beta)
+    phi_q, tau_q = _radial_quad(radii, pressures, beta)
+    assert phi == pytest.approx(phi_q, abs=1e-12, rel=1e-12)
+    assert tau == pytest.approx(tau_q, abs=1e-12, rel=1e-12)
+
+
+def test_only_genuine_singular_points_are_breakpoints():
+    assert Disc().breakpoints == (math.pi / 4,) and Disc().kinks == ()
+    assert len(Annulus(0.5).breakpoints) == 2
+    # Collinear samples: the middle one is no singular point at all.
+    flat = RadialProfile([0.0, 0.5, 1.0], [2.0, 1.5, 1.0])
+    assert flat.kinks == () and flat.breakpoints == (math.pi / 4,)
+    # A bend is a kink (C², not C³): graded, not a breakpoint; an edge with p = 0 too.
+    bent = RadialProfile([0.2, 0.5, 1.0], [0.0, 1.0, 1.0])
+    assert bent.breakpoints == (math.pi / 4,)
+    assert bent.kinks == pytest.approx((math.atan2(1, 0.2), math.atan2(1, 0.5)))

@@ -1,13 +1,12 @@
 """Friction wrench of non-symmetric planar supports against independent brute-force sums."""
 import math
 
-import numpy as np
-from planar_brute_force import barbell_support, grid_wrench, rectangle_grid
-import pytest
-
 from impulse_ros.mechanics.planar import PlanarObject
 from impulse_ros.mechanics.planar_friction import (
     point_wrench, polygon_wrench, polygon_wrench1, WrenchTable)
+import numpy as np
+from planar_brute_force import barbell_support, grid_wrench, rectangle_grid
+import pytest
 
 BOX = [(-0.06, -0.02), (0.06, -0.02), (0.06, 0.02), (-0.06, 0.02)]
 BOX_RECTS = [(-0.06, -0.02, 0.06, 0.02)]

@@ -1,14 +1,13 @@
 """Impact on non-symmetric planar objects (§4 generalised): Routh's method and its inverse."""
 import math
 
-import numpy as np
-import pytest
-
 from impulse_ros.mechanics import Pose2D
 from impulse_ros.mechanics.impact import InfeasibleStrike, Striker
 from impulse_ros.mechanics.planar import PlanarObject
 from impulse_ros.mechanics.planar_impact import (
     contact_matrix, plan_planar_strike, plan_planar_strikes, planar_impact, strike_for_twist)
+import numpy as np
+import pytest
 
 BOX = [(-0.06, -0.02), (0.06, -0.02), (0.06, 0.02), (-0.06, 0.02)]
 

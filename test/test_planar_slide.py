@@ -1,12 +1,11 @@
 """Forward and inverse slides of non-symmetric planar objects (paper §5.1)."""
 import math
 
+from impulse_ros.mechanics.planar import PlanarObject
 import numpy as np
 from planar_brute_force import barbell_support, brute_slide, rectangle_grid
 import pytest
 from scipy.integrate import solve_ivp
-
-from impulse_ros.mechanics.planar import PlanarObject
 
 BOX = [(-0.06, -0.02), (0.06, -0.02), (0.06, 0.02), (-0.06, 0.02)]
 _LC = ((0.05 * 0.003 + 0.015 * 0.0015) / 0.0045, (0.015 * 0.003 + 0.055 * 0.0015) / 0.0045)

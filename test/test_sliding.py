@@ -3,7 +3,7 @@ import math
 from brute_force import slide_by_points, support_points
 from hypothesis import given, HealthCheck, settings
 from hypothesis import strategies as st
-from impulse_ros.mechanics import integrate_slide, SlidingObject
+from impulse_ros.mechanics import integrate_slide, RadialProfile, SlideTable, SlidingObject
 import numpy as np
 import pytest
 
@@ -97,7 +97,11 @@ def test_monotonicity_eqs_14_to_17(puck, v0, w1, dv, dw):
 
 
 @SLOW
-@given(d=st.floats(1e-4, 5.0), a=st.floats(-30.0, 30.0))
+@given(
+    d=st.floats(1e-4, 5.0),
+    # Subnormal rotations underflow the spin speed and are refused (test_hostile_mechanics).
+    a=st.one_of(st.just(0.0), st.floats(1e-250, 30.0), st.floats(-30.0, -1e-250)),
+)
 def test_inverse_forward_round_trip(obj, d, a):
     v0, w0 = obj.solve_inverse(d, a)
     x, th = obj.slide(v0, w0)
@@ -112,8 +116,8 @@ def test_inverse_forward_round_trip(obj, d, a):
     inertia_factor=st.floats(0.2, 1.5),
     support=st.sampled_from(['disc', 'ring', 'annulus']),
     inner=st.floats(0.05, 0.9),
-    d=st.floats(1e-3, 3.0),
-    a=st.floats(-10.0, 10.0),
+    d=st.floats(1e-3, 3.0, allow_subnormal=False),
+    a=st.floats(-10.0, 10.0, allow_subnormal=False),
 )
 def test_round_trip_random_objects(mass, radius, inertia_factor, support, inner, d, a):
     obj = SlidingObject(
@@ -121,7 +125,7 @@ def test_round_trip_random_objects(mass, radius, inertia_factor, support, inner,
         radius,
         support=support,
         inertia=inertia_factor * mass * radius**2,
-        support_inner_radius=inner * radius,
+        support_inner_radius=inner * radius if support == 'annulus' else 0.0,
         friction=0.4,
     )
     v0, w0 = obj.solve_inverse(d, a)
@@ -199,3 +203,41 @@ def test_paper_bisection_baseline_agrees(puck):
     assert wb < 0  # the sign of α carries over
     x, th = puck.slide(vb, wb)
     assert x == pytest.approx(0.5, rel=1e-3) and th == pytest.approx(-1.0, rel=1e-3)
+
+
+class _EveryKinkABreakpoint(RadialProfile):
+    """Reference: the old construction, every sample a breakpoint graded down to 1e-13."""
+
+    @property
+    def breakpoints(self):
+        return tuple(sorted(set(super().breakpoints) | set(super().kinks)))
+
+    @property
+    def kinks(self):
+        return ()
+
+
+def test_forty_sample_profile_table_is_accurate():
+    radii = np.linspace(0.0, 1.0, 40)
+    smooth = SlidingObject(
+        0.1, 0.05, support='profile', support_profile=(radii * 0.05, 1.2 - radii**2)
+    )
+    assert smooth.table.error_estimate < 1e-9
+    for beta in np.linspace(0.02, math.pi / 2 - 0.02, 7):
+        v0, w0 = 1.3 * math.cos(beta), 1.3 * math.sin(beta) / smooth.radius
+        tr = integrate_slide(smooth, v0, w0, rtol=1e-12, n=4)
+        r = smooth.slide_full(v0, w0)
+        assert r.distance == pytest.approx(tr.x[-1], rel=1e-10)
+        assert r.rotation == pytest.approx(tr.theta[-1], rel=1e-10)
+
+
+def test_random_profile_table_matches_every_sample_a_breakpoint():
+    radii = np.linspace(0.0, 1.0, 12)
+    pressures = np.random.default_rng(3).uniform(0.0, 1.0, 12)
+    fast = SlideTable(RadialProfile(radii, pressures), 2.0)
+    ref = SlideTable(_EveryKinkABreakpoint(radii, pressures), 2.0)
+    assert fast.x.size < 0.5 * ref.x.size
+    beta = np.linspace(0.0, math.pi / 2, 3001)
+    a, b = fast.evaluate(beta), ref.evaluate(beta)
+    scale = np.max(np.abs(b), axis=0)
+    assert np.max(np.abs(a - b) / scale) < 1e-10

@@ -25,7 +25,7 @@ tracker's latency.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import math
 
 import numpy as np
@@ -206,15 +206,18 @@ class TableEstimator:
         gᵀPg; its ±``sigmas``·σ widen the friction spread.  A sticking strike's
         direction moves by sin δ cos δ · d ln(1 + e) ≤ μ_s/(1 + μ_s²) · σ_e;
         ±``sigmas``·σ widen the direction error.  Independent errors add in
-        quadrature.
+        quadrature.  Under a ``normal`` base the values are standard deviations,
+        and so are the widenings.
         """
         sigma_gain = math.sqrt(max(float(GAIN_SENSITIVITY @ self.cov @ GAIN_SENSITIVITY), 0.0))
         _, _, mu_s = self.values()
         slope = mu_s / (1.0 + mu_s * mu_s)
         sigma_dir = slope * math.sqrt(self.cov[1, 1])
+        if base.distribution == 'normal':   # the model's values are σ already
+            sigmas = 1.0
         spread = min(math.hypot(base.friction_spread, sigmas * sigma_gain), 0.9)
         direction = min(math.hypot(base.direction_error, sigmas * sigma_dir), 1.0)
-        return ErrorModel(spread, base.speed_error, direction)
+        return replace(base, friction_spread=spread, direction_error=direction)
 
     # -- learning ------------------------------------------------------------------
     def predict(self, obj, mean, start, strike, max_speed):

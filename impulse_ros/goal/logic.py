@@ -267,7 +267,8 @@ class GoalLogic:
         first = GoalState.REJECTED if task.strikes == 0 else GoalState.FAILED
         # The start pose's error moves the contact on the real rim: the impulse turns by ~σ/R.
         model = self.model
-        turn = self.config.confidence * rest.position_sigma / self.obj.radius
+        sigmas = 1.0 if model.distribution == 'normal' else self.config.confidence
+        turn = sigmas * rest.position_sigma / self.obj.radius
         model = replace(model, direction_error=min(math.hypot(model.direction_error, turn), 1.0))
         try:
             goal_plan = plan_goal_for(self.obj, self.striker, rest.pose, task.goal, model,

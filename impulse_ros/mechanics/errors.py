@@ -1,6 +1,10 @@
 """
 Error analysis and performability (paper §5.3–5.4).
 
+Error models: ``'uniform'`` (bounded: the values are half-widths) or
+``'normal'`` (unbounded: the values are standard deviations; bounds and the
+policy use the ±3σ box, :data:`NORMAL_BOX_SIGMAS`).
+
 Exact scaling makes most of the analysis closed-form: the rest pose scales as
 λ0²/μ, and every impulse is linear in the striker speed, so a relative speed
 error ``s`` and a surface friction μ ∈ [μ̂(1 − f), μ̂(1 + f)] multiply the
@@ -19,58 +23,109 @@ import math
 import numpy as np
 from scipy import optimize
 
+from . import validate as check
 from .geometry import pose_after_slide, rotate
-from .impact import impact
+from .impact import impact, Striker
 from .strategy import StrikePlan
 
-__all__ = ['ErrorModel', 'ErrorBounds', 'error_bounds', 'monte_carlo', 'performability']
+__all__ = [
+    'ErrorModel',
+    'ErrorBounds',
+    'error_bounds',
+    'monte_carlo',
+    'Performability',
+    'performability',
+    'NORMAL_BOX_SIGMAS',
+]
+
+#: Half-width, in standard deviations, of the error box a 'normal' model is bounded by for
+#: :func:`error_bounds`, the single-strike verdict and the re-planning policy.
+NORMAL_BOX_SIGMAS = 3.0
+_DISTRIBUTIONS = ('uniform', 'normal')
 
 
 @dataclass(frozen=True)
 class ErrorModel:
     """
-    Bounds on what is not known exactly.
+    What is not known exactly: surface friction, striker speed and direction.
 
-    friction_spread : relative half-width f of the surface μ (μ ∈ μ̂[1 − f, 1 + f]), in [0, 1).
-    speed_error : relative half-width s of the striker speed, in [0, 1).
-    direction_error : half-width δ of the striker direction [rad], in [0, π/2).
+    friction_spread : relative error f of the surface μ, in [0, 1).
+    speed_error : relative error s of the striker speed, in [0, 1).
+    direction_error : error δ of the striker direction [rad], in [0, π/2).
+    distribution : ``'uniform'`` — the values are half-widths (μ ∈ μ̂[1 − f, 1 + f], …),
+        errors are bounded; ``'normal'`` — the values are standard deviations,
+        errors are unbounded (a friction factor ≤ 0.01 is redrawn: μ stays positive).
+
+    Immutable and cheap to build (the planner makes new ones from learned uncertainties).
     """
 
     friction_spread: float = 0.0
     speed_error: float = 0.0
     direction_error: float = 0.0
+    distribution: str = 'uniform'
 
     def __post_init__(self):
-        for name, hi in (
-            ('friction_spread', 1.0),
-            ('speed_error', 1.0),
-            ('direction_error', math.pi / 2),
+        for name, hi, unit in (
+            ('friction_spread', 1.0, ''),
+            ('speed_error', 1.0, ''),
+            ('direction_error', math.pi / 2, 'rad'),
         ):
-            v = getattr(self, name)
-            if not (math.isfinite(v) and 0.0 <= v < hi):
-                raise ValueError(f'{name} must be in [0, {hi:g}); got {v!r}')
+            v = check.real(name, getattr(self, name), unit, 0.0, hi, high_open=True)
+            object.__setattr__(self, name, v)
+        if not isinstance(self.distribution, str) or self.distribution not in _DISTRIBUTIONS:
+            raise ValueError(
+                f'distribution must be one of {_DISTRIBUTIONS}; got {self.distribution!r}'
+            )
+
+    @property
+    def bounded(self):
+        """Whether every error has a bound (uniform, or exact)."""
+        return self.distribution == 'uniform' or self.is_exact
+
+    def box(self, k=None):
+        """
+        Return the uniform model of half-widths k × (f, s, δ) (default: itself; ±3σ if normal).
+
+        Raises ``ValueError`` when a half-width leaves its range (k too large).
+        """
+        if k is None:
+            if self.distribution == 'uniform':
+                return self
+            k = NORMAL_BOX_SIGMAS
+        k = check.positive('k', k)
+        return ErrorModel(
+            k * self.friction_spread, k * self.speed_error, k * self.direction_error, 'uniform'
+        )
 
     @property
     def scale_range(self):
-        """Range of k = (1 + s)² μ̂/μ."""
-        s, f = self.speed_error, self.friction_spread
+        """Range of k = (1 + s)² μ̂/μ over :meth:`box` (the 3σ box for 'normal')."""
+        b = self.box()
+        s, f = b.speed_error, b.friction_spread
         return (1.0 - s) ** 2 / (1.0 + f), (1.0 + s) ** 2 / (1.0 - f)
 
     def sample(self, rng):
         """
         One draw of the errors: (friction factor μ/μ̂, speed factor, direction offset [rad]).
 
-        Uniform over the model's bounds; ``rng`` is a ``numpy.random.Generator``.
+        From the model's distribution; ``rng`` is a ``numpy.random.Generator``.
         The sim and :func:`monte_carlo` draw from here, so both mean the same.
         """
-        return (
-            1.0 + rng.uniform(-self.friction_spread, self.friction_spread),
-            1.0 + rng.uniform(-self.speed_error, self.speed_error),
-            rng.uniform(-self.direction_error, self.direction_error),
-        )
+        f, s, d = self.friction_spread, self.speed_error, self.direction_error
+        if self.distribution == 'uniform':
+            return (
+                1.0 + rng.uniform(-f, f),
+                1.0 + rng.uniform(-s, s),
+                rng.uniform(-d, d),
+            )
+        friction = 1.0 + f * rng.standard_normal()
+        while friction <= 0.01:
+            friction = 1.0 + f * rng.standard_normal()
+        return friction, 1.0 + s * rng.standard_normal(), d * rng.standard_normal()
 
     @property
     def is_exact(self):
+        """Whether there are no errors at all."""
         return (
             self.friction_spread == 0.0 and self.speed_error == 0.0 and self.direction_error == 0.0
         )
@@ -123,11 +178,31 @@ def _pose_errors(obj, striker, plan, delta, ks):
     return pos, ang, [k * math.hypot(dx, dy) for k in ks], [k * th for k in ks]
 
 
+def _check_common(obj, striker, plan, model):
+    if not hasattr(obj, 'table'):
+        raise TypeError(f'obj must be a SlidingObject; got {type(obj).__name__}')
+    check.instance('striker', striker, Striker)
+    check.instance('plan', plan, StrikePlan)
+    check.instance('model', model, ErrorModel)
+
+
 def error_bounds(obj, striker, plan: StrikePlan, model: ErrorModel, samples=81) -> ErrorBounds:
-    """Bounds on the rest pose of ``plan`` under ``model`` (see module docstring)."""
-    ks = model.scale_range
-    dmax = model.direction_error
-    deltas = np.linspace(-dmax, dmax, samples) if dmax > 0 else np.zeros(1)
+    """
+    Bounds on the rest pose of ``plan`` under ``model`` (see module docstring).
+
+    ``samples`` ≥ 3 is the direction-error grid (both ends and the centre are
+    always on it).  For a 'normal' model the bounds are those of its ±3σ box.
+    """
+    _check_common(obj, striker, plan, model)
+    samples = check.count('samples', samples, low=3)
+    box = model.box()
+    ks = box.scale_range
+    dmax = box.direction_error
+    deltas = (
+        np.unique(np.concatenate([np.linspace(-dmax, dmax, samples), [0.0]]))
+        if dmax > 0
+        else np.zeros(1)
+    )
     sticks = [_outcome(obj, striker, plan, float(x))[3] for x in deltas]
     extra = []
     for i in range(len(deltas) - 1):  # the stick/slip switch is a kink: locate it
@@ -169,7 +244,16 @@ def error_bounds(obj, striker, plan: StrikePlan, model: ErrorModel, samples=81) 
 
 
 def monte_carlo(obj, striker, plan: StrikePlan, model: ErrorModel, n=1000, seed=0):
-    """Sample rest poses (n × 3 array of x, y, θ) with errors drawn from ``model``."""
+    """
+    Sample rest poses (n × 3 array of x [m], y [m], θ [rad]) with errors drawn from ``model``.
+
+    ``n`` ≥ 1 draws by :meth:`ErrorModel.sample` from ``numpy.random.default_rng(seed)``
+    (``seed`` a non-negative integer or None).
+    """
+    _check_common(obj, striker, plan, model)
+    n = check.count('n', n, low=1)
+    if seed is not None:
+        seed = check.count('seed', seed, low=0)
     rng = np.random.default_rng(seed)
     out = np.empty((n, 3))
     for i in range(n):
@@ -186,26 +270,36 @@ def monte_carlo(obj, striker, plan: StrikePlan, model: ErrorModel, n=1000, seed=
 
 @dataclass(frozen=True)
 class Performability:
-    """The paper's answers for one strike and for a sequence of strikes."""
+    """
+    The paper's answers (§5.4) for one strike and for a sequence of strikes.
+
+    ``single`` is 'no' | 'maybe' | 'yes'; for 'maybe', ``single_case`` says which
+    of the paper's cases: 'a' (the error bound exceeds the tolerance) or 'b'
+    (the velocities needed over the model's range straddle what the striker can
+    do).  ``multi`` is 'maybe' | 'eventually' | 'yes': 'yes' with
+    ``strikes_bound``, the worst case over every realisation of bounded errors
+    of the re-planning policy of :func:`.planning.plan_goal`; 'eventually'
+    (unbounded, normal errors) with ``expected_strikes`` and ``strikes_p99``,
+    upper bounds on the mean and on the 99th percentile of the number of
+    strikes (:func:`.policy.strike_count_distribution`).
+    """
 
     single: str  #: 'no' | 'maybe' | 'yes'
-    multi: str  #: 'maybe' | 'yes' (bounded number of strikes)
-    strikes_bound: int  #: strikes that suffice in the worst case (0 when unbounded)
+    multi: str  #: 'maybe' | 'eventually' | 'yes'
+    strikes_bound: int  #: multi 'yes': strikes that suffice in the worst case (else 0)
     reason: str
+    expected_strikes: float = None  #: multi 'eventually': bound on the mean number of strikes
+    strikes_p99: int = None  #: multi 'eventually': bound on the 99th percentile
+    single_case: str = ''  #: single 'maybe': 'a' or 'b'
 
 
-def _rim_error(obj, bounds):
-    """Worst displacement of any rim point [m]: position bound plus angle bound times R."""
-    return max(bounds.position, bounds.angle * obj.radius)
-
-
-def _contraction(obj, plans, bounds):
-    """Largest error-to-size ratio r over ``plans``, and the rim error the last one leaves."""
-    r, last = 0.0, 0.0
-    for p, b in zip(plans, bounds):
-        last = _rim_error(obj, b)
-        r = max(r, last / max(p.distance, abs(p.rotation) * obj.radius, 1e-300))
-    return r, last
+def _speed_range(model, speed):
+    """Striker speeds [m/s] needed over the model's μ and speed errors for a nominal ``speed``."""
+    box = model.box()
+    return (
+        speed * math.sqrt(1.0 - box.friction_spread) / (1.0 + box.speed_error),
+        speed * math.sqrt(1.0 + box.friction_spread) / (1.0 - box.speed_error),
+    )
 
 
 def performability(
@@ -220,56 +314,113 @@ def performability(
     infeasible_reason=None,
     sequence=None,
     sequence_bounds=None,
+    needed_speed=None,
 ):
     """
-    §5.4 verdicts for a goal.
+    §5.4 verdicts for a goal (tolerances: position [m] > 0, angle [rad] > 0).
 
     ``plan`` is its single strike (``None`` if there is none) with its
-    ``bounds``; ``sequence`` the multi-strike plan when one strike does not
-    suffice, with ``sequence_bounds`` (one :class:`ErrorBounds` per strike;
-    computed here when not given).
+    ``bounds``; ``sequence`` the strikes the policy plans (the start and goal of
+    the residual are taken from them); ``needed_speed`` [m/s] the striker speed
+    the single strike would need when the speed limit alone forbids it.
+    ``sequence_bounds`` is accepted for compatibility and not needed.
 
-    Single strike: *no* (unreachable by one strike), *maybe* (error bound above
-    the tolerance, or μ's bounds straddle the speed limit), *yes*.  Several
-    strikes: a strike's worst-case error is at most ``r`` times its size, so
-    re-planning from where the object stops shrinks the remaining error
-    geometrically when ``r < 1``: *yes* with a bounded number of strikes
-    (``len(sequence)`` error-free, plus ``⌈log(tol/e)/log r⌉`` corrections);
-    *maybe* otherwise.
+    Single strike: *no* (unreachable by one strike for every μ in the model),
+    *maybe (a)* (error bound above the tolerance, or errors unbounded),
+    *maybe (b)* (the needed striker speed straddles the speed limit over the
+    model's range of μ and speed), *yes* (bound within tolerance, bounded model).
+    Several strikes: see :class:`Performability` and
+    :func:`.policy.strike_count_distribution` (the proof of the bound).
     """
-    tol = min(position_tolerance, angle_tolerance * obj.radius)
+    from .policy import MAX_COUNT, policy_constants, residual, strike_count_distribution
+
+    if not hasattr(obj, 'table'):
+        raise TypeError(f'obj must be a SlidingObject; got {type(obj).__name__}')
+    check.instance('striker', striker, Striker)
+    check.instance('model', model, ErrorModel)
+    tol_p = check.positive('position_tolerance', position_tolerance, 'm')
+    tol_a = check.positive('angle_tolerance', angle_tolerance, 'rad')
+    if plan is not None:
+        check.instance('plan', plan, StrikePlan)
+    plans = list(sequence or [])
+    for p in plans:
+        check.instance('sequence item', p, StrikePlan)
+    case = ''
     if plan is None:
         single, reason = 'no', infeasible_reason or 'no single strike reaches the goal'
-        plans = list(sequence or [])
-        base = len(plans)
+        if needed_speed is not None:
+            lo, hi = _speed_range(model, check.positive('needed_speed', needed_speed, 'm/s'))
+            if lo <= striker.max_speed:
+                single, case = 'maybe', 'b'
+                reason = (
+                    f'maybe (b): the needed strike speed {lo:.3g}–{hi:.3g} m/s over the model '
+                    f'straddles the striker speed limit {striker.max_speed:g} m/s'
+                )
     else:
         bounds = bounds or error_bounds(obj, striker, plan, model)
-        # μ above the plan needs a faster strike for the same pose: it may pass the speed limit.
-        mu_hi_speed = (
-            plan.strike.speed * math.sqrt(1.0 + model.friction_spread) / (1.0 - model.speed_error)
-        )
-        if bounds.within(position_tolerance, angle_tolerance):
-            return Performability('yes', 'yes', 1, 'error bound within tolerance')
-        if mu_hi_speed > striker.max_speed:
-            single, reason = 'maybe', 'needed strike speed straddles the striker speed limit'
-        else:
-            single, reason = (
-                'maybe',
-                (
-                    f'error bound ({bounds.position:.3g} m, {bounds.angle:.3g} rad) exceeds '
-                    f'tolerance ({position_tolerance:.3g} m, {angle_tolerance:.3g} rad)'
-                ),
+        lo, hi = _speed_range(model, plan.strike.speed)
+        if hi > striker.max_speed:
+            single, case = 'maybe', 'b'
+            reason = (
+                f'maybe (b): the needed strike speed {lo:.3g}–{hi:.3g} m/s over the model '
+                f'straddles the striker speed limit {striker.max_speed:g} m/s'
             )
-        plans, base, sequence_bounds = [plan], 1, [bounds]
+        elif not bounds.within(tol_p, tol_a):
+            single, case = 'maybe', 'a'
+            reason = (
+                f'maybe (a): error bound ({bounds.position:.3g} m, {bounds.angle:.3g} rad) '
+                f'exceeds tolerance ({tol_p:.3g} m, {tol_a:.3g} rad)'
+            )
+        elif not model.bounded:
+            single, case = 'maybe', 'a'
+            reason = (
+                'maybe (a): normal errors are unbounded; the ±3σ error bound is within '
+                'tolerance'
+            )
+        else:
+            single, reason = 'yes', 'error bound within tolerance'
+        if not plans:
+            plans = [plan]
     if not plans:
-        return Performability(single, 'maybe', 0, reason + '; no multi-strike plan either')
-    if sequence_bounds is None:
-        sequence_bounds = [error_bounds(obj, striker, p, model) for p in plans]
-    r, left = _contraction(obj, plans, sequence_bounds)
-    if left <= tol:
-        return Performability(single, 'yes', base, reason)
-    if r < 1.0 and tol > 0.0:
         return Performability(
-            single, 'yes', base + math.ceil(math.log(tol / left) / math.log(r)), reason
+            single, 'maybe', 0, reason + '; no multi-strike plan either', single_case=case
         )
-    return Performability(single, 'maybe', 0, reason + '; errors do not contract')
+    start, goal = plans[0].start, plans[-1].goal
+    if model.is_exact:
+        return Performability(single, 'yes', len(plans), reason, single_case=case)
+    if single == 'yes':  # the policy strikes at the goal and lands within tolerance
+        return Performability(single, 'yes', 1, reason, single_case=case)
+    consts = policy_constants(obj, striker, model)
+    size, ratio = residual(obj, start, goal)
+    dist = strike_count_distribution(
+        consts, size, ratio, tol_p, tol_a, obj.radius, striker.max_speed
+    )
+    reached = np.nonzero(dist >= 0.99)[0]
+    if model.bounded:
+        if dist[-1] >= 1.0:
+            n = int(np.argmax(dist >= 1.0))
+            return Performability(single, 'yes', n, reason, single_case=case)
+        why = (
+            'errors do not contract under re-planning'
+            if consts.margin is None or size <= 1e3 * tol_p
+            else 'the bound is not proved when the strikes reach the speed limit'
+        )
+        return Performability(single, 'maybe', 0, reason + '; ' + why, single_case=case)
+    if dist[-1] >= 0.999 and reached.size:
+        expected = float(np.sum(1.0 - dist[:-1]))
+        return Performability(
+            single,
+            'eventually',
+            0,
+            reason + f'; normal errors: ≤ {expected:.2f} strikes on average',
+            expected_strikes=expected,
+            strikes_p99=int(reached[0]),
+            single_case=case,
+        )
+    return Performability(
+        single,
+        'maybe',
+        0,
+        reason + f'; normal errors: success within {MAX_COUNT} strikes is not assured',
+        single_case=case,
+    )

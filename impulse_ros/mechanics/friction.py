@@ -35,7 +35,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.polynomial import chebyshev as npcheb
 from scipy import special
+
+from . import validate as check
 
 __all__ = [
     'ring_factors',
@@ -89,7 +92,12 @@ def ring_factors(a, b):
         ``f = t = 2/π`` at ``a = b`` and ``f → 0``, ``t → 1`` as ``a/b → 0``.
 
     """
-    a, b = np.broadcast_arrays(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+    a = check.real_array('a', a, low=0.0)
+    b = check.real_array('b', b, low=0.0)
+    try:
+        a, b = np.broadcast_arrays(a, b)
+    except ValueError as exc:
+        raise ValueError(f'a and b must broadcast together: {exc}') from None
     slow = b <= a  # e = b/a ≤ 1
     big = np.where(slow, a, b)
     small = np.where(slow, b, a)
@@ -102,6 +110,179 @@ def ring_factors(a, b):
     f = np.where(slow, e_part, g_part)
     t = np.where(slow, g_part, e_part)
     return f, t
+
+
+# -- exact radial integrals of piecewise-polynomial loads -------------------------------------
+#
+# For a support whose load density is polynomial on ring intervals, φ and τ are sums of
+#   F_j(ρ) = ∫_0^ρ r^j f(r tan β) dr (j = 1, 2) and T_j(ρ) = ∫_0^ρ r^j t(r tan β) dr (j = 2, 3)
+# at the interval ends.  With the local ratio e = r tan β these are, below the singular radius
+# r_c = cot β (e ≤ 1), ρ^(j+1) D(ρ tan β) with D(y) = y^(−j−1) ∫_0^y u^j g(u) du, and above it
+# (e > 1, where f(e) = t(1/e) and t(e) = f(1/e)) z^(j+1) ∫ v^(−j−2) g̃(v) dv in v = z/r, z = cot β.
+# The eight universal functions of one variable on [0, 1] are tabulated once: power series on
+# [0, 1/2] (f = Σ a_n u^2n, t = Σ d_n u^(2n−1)), Chebyshev panels graded geometrically towards
+# the logarithmic singularity at 1.  The divergent terms of the v-integrals (v^k, k ≤ 0, and
+# log v) are integrated in closed form.
+
+_SERIES_TERMS = 28  # |term| < 4^-n / n² < 1e-18 beyond, for arguments ≤ 1/2
+_PANEL_DEGREE = 22  # Chebyshev degree per panel: error ~ (3 + √8)^-22 ≈ 1e-17
+_PANELS = 34  # geometric panels in x = 1 − u down to 2^-34
+
+
+def _series_coefficients(n):
+    """Coefficients of f(u) = Σ a_k u^(2k) (k ≥ 0) and t(u) = Σ d_k u^(2k−1) (k ≥ 1)."""
+    c = np.empty(n + 1)
+    c[0] = 1.0
+    for k in range(1, n + 1):
+        c[k] = c[k - 1] * (2 * k - 1) / (2 * k)
+    c2 = c * c
+    a = c2 / (1.0 - 2.0 * np.arange(n + 1))
+    d = np.zeros(n + 1)
+    d[1:] = a[1:] - c2[1:] + c2[:-1]
+    return a, d
+
+
+def _ring_pair(u, x):
+    """f(u), t(u) for 0 ≤ u ≤ 1 given x = 1 − u exactly (Carlson forms, no cancellation)."""
+    p = x * (2.0 - x)  # 1 − u²
+    rf = special.elliprf(0.0, p, 1.0)
+    rd = special.elliprd(0.0, p, 1.0)
+    return _TWO_OVER_PI * (rf - u * u * rd / 3.0), _TWO_OVER_PI * u * (rf - rd / 3.0)
+
+
+class _RingMoments:
+    """
+    The eight universal radial integrals of the ring factors (built once, ~10 ms).
+
+    Index ``i`` of the four integrands: (ring factor g, power j) = (f, 1), (f, 2), (t, 2),
+    (t, 3); the first two make the force of a load linear in r times r, the last two the torque.
+    """
+
+    POWERS = (1, 2, 2, 3)
+
+    def __init__(self):
+        a, d = _series_coefficients(_SERIES_TERMS + 3)
+        f_series = [(a[k], 2 * k) for k in range(_SERIES_TERMS + 3)]
+        t_series = [(d[k], 2 * k - 1) for k in range(1, _SERIES_TERMS + 3)]
+        self.direct_series, self.mirror_series, self.singular = [], [], []
+        for i, j in enumerate(self.POWERS):
+            g, g_mirror = (f_series, t_series) if i < 2 else (t_series, f_series)
+            # D(y) = Σ c y^e / (e + j + 1): e is even (f) or odd (t): y^e0 · poly(y²).
+            self.direct_series.append(
+                (g[0][1], np.array([c / (e + j + 1) for c, e in g[:_SERIES_TERMS]]))
+            )
+            sing, reg = [], []
+            for c, e in g_mirror:
+                k = e - j - 1  # power of the antiderivative of v^(−j−2) g̃(v)
+                (sing if k <= 0 else reg).append((c, k))
+            self.singular.append(sing)
+            self.mirror_series.append(
+                (reg[0][1], np.array([c / k for c, k in reg[:_SERIES_TERMS]]))
+            )
+        self._build_panels()
+
+    # -- series on [0, 1/2] ---------------------------------------------------------
+    @staticmethod
+    def _horner(series, y):
+        e0, coefs = series
+        y2 = y * y
+        acc = np.full(y.shape, coefs[-1])
+        for c in coefs[-2::-1]:
+            acc = acc * y2 + c
+        return acc * y**e0 if e0 else acc
+
+    def _integrands(self, u, x):
+        """Direct u^j g(u) and regular mirrored v^(−j−2) g̃(v) minus its singular terms."""
+        f, t = _ring_pair(u, x)
+        out = []
+        for i, j in enumerate(self.POWERS):
+            g, g_mirror = (f, t) if i < 2 else (t, f)
+            out.append(u**j * g)
+        for i, j in enumerate(self.POWERS):
+            g_mirror = t if i < 2 else f
+            val = u ** (-j - 2) * g_mirror
+            for c, k in self.singular[i]:
+                val = val - c * u ** (k - 1)
+            out.append(val)
+        return np.stack(out, axis=-1)
+
+    def _build_panels(self):
+        n = _PANEL_DEGREE
+        theta = np.pi * (np.arange(n + 1) + 0.5) / (n + 1)
+        nodes = np.cos(theta)  # Chebyshev points of the first kind on [−1, 1]
+        basis = np.cos(np.outer(np.arange(n + 1), theta))  # T_k(node_i)
+        edges = np.concatenate([[0.0], 0.5 ** np.arange(_PANELS, 0, -1)])  # in x = 1 − u
+        half = np.full(1, 0.5)
+        # Values at u = 1/2 from the series: C(1/2) = (1/2)^(j+1) D(1/2), and Rg(1/2).
+        start = [0.5 ** (j + 1) * self._horner(self.direct_series[i], half)[0]
+                 for i, j in enumerate(self.POWERS)]
+        start += [self._horner(self.mirror_series[i], half)[0] for i in range(4)]
+        value = np.array(start)
+        coefs = np.empty((_PANELS, n + 2, 8))
+        for p in range(_PANELS - 1, -1, -1):  # from x = 1/2 down to x = 0 (u up to 1)
+            lo, hi = edges[p], edges[p + 1]
+            hw = 0.5 * (hi - lo)
+            x = lo + hw * (nodes + 1.0)
+            vals = self._integrands(1.0 - x, x)  # (n+1, 8)
+            cheb = (2.0 / (n + 1)) * basis @ vals
+            cheb[0] *= 0.5
+            # Cumulative in u: ∫_{1/2}^{u} = ∫_x^{1/2} dx' = value(hi) + hw ∫_s^1.
+            anti = -hw * npcheb.chebint(cheb, lbnd=1.0, axis=0)
+            anti[0] += value
+            coefs[p] = anti
+            value = npcheb.chebval(-1.0, anti)
+        self.edges = edges
+        self.coefs = coefs
+        self.at_one = value  # C(1) and Rg(1)
+
+    def _panels(self, u, which):
+        """Clenshaw on the panels for 1/2 < u ≤ 1: columns ``which`` (0:4 or 4:8)."""
+        x = 1.0 - u
+        idx = np.clip(np.searchsorted(self.edges, x, side='right') - 1, 0, _PANELS - 1)
+        lo, hi = self.edges[idx], self.edges[idx + 1]
+        s = (2.0 * (x - lo) / (hi - lo) - 1.0)[:, None]
+        c = self.coefs[:, :, which]
+        b1 = np.zeros((u.size, 4))
+        b2 = np.zeros((u.size, 4))
+        for k in range(c.shape[1] - 1, 0, -1):
+            b1, b2 = 2.0 * s * b1 - b2 + c[idx, k], b1
+        return s * b1 - b2 + c[idx, 0]
+
+    def direct(self, y):
+        """D_i(y) = y^(−j−1) ∫_0^y u^j g(u) du for 0 ≤ y ≤ 1, shape (n, 4)."""
+        out = np.empty((y.size, 4))
+        low = y <= 0.5
+        yl = y[low]
+        for i in range(4):
+            out[low, i] = self._horner(self.direct_series[i], yl)
+        yh = y[~low]
+        if yh.size:
+            pw = np.array(self.POWERS) + 1.0
+            out[~low] = self._panels(yh, slice(0, 4)) / yh[:, None] ** pw
+        return out
+
+    def mirror(self, v):
+        """Regular part Rg_i(v) of the antiderivative of v^(−j−2) g̃(v), 0 ≤ v ≤ 1."""
+        out = np.empty((v.size, 4))
+        low = v <= 0.5
+        vl = v[low]
+        for i in range(4):
+            out[low, i] = self._horner(self.mirror_series[i], vl)
+        vh = v[~low]
+        if vh.size:
+            out[~low] = self._panels(vh, slice(4, 8))
+        return out
+
+
+_MOMENTS = None
+
+
+def _moments():
+    """Return the shared :class:`_RingMoments` (built on first use)."""
+    global _MOMENTS
+    if _MOMENTS is None:
+        _MOMENTS = _RingMoments()
+    return _MOMENTS
 
 
 @dataclass(frozen=True)
@@ -139,8 +320,13 @@ class Ring(SupportDistribution):
 
     radius: float = 1.0
 
+    def __post_init__(self):
+        object.__setattr__(
+            self, 'radius', check.real('ring radius', self.radius, 'R', 0.0, 1.0, low_open=True)
+        )
+
     def force_torque(self, beta):
-        beta = np.asarray(beta, dtype=float)
+        beta = _check_beta(beta)
         f, t = ring_factors(np.cos(beta), self.radius * np.sin(beta))
         return f, self.radius * t
 
@@ -149,7 +335,7 @@ class Ring(SupportDistribution):
         return (float(np.arctan2(1.0, self.radius)),)
 
     def moment(self, k):
-        return self.radius**k
+        return self.radius ** check.count('k', k, low=0, high=8)
 
     @property
     def key(self):
@@ -158,7 +344,20 @@ class Ring(SupportDistribution):
 
 @dataclass(frozen=True)
 class _Segments(SupportDistribution):
-    """Piecewise-linear pressure p(ρ) on segments; load density w = p(ρ) ρ."""
+    """
+    Piecewise-linear pressure p(ρ) on ring intervals; load density w = p(ρ) ρ.
+
+    On each interval w = α ρ + γ ρ² is a polynomial, so φ and τ are exact sums
+    of the universal integrals of :class:`_RingMoments` at the interval ends
+    (no quadrature in ρ).  Smoothness in β: the ring factors carry a
+    (1 − e) log|1 − e| term at e = 1, so φ and τ are analytic except where the
+    singular radius r_c = cot β crosses a point where w is not smooth.  Where
+    w jumps (an edge with p ≠ 0) they are C¹ with a (Δβ)² log|Δβ| term
+    (:attr:`breakpoints`); where only its slope jumps (an interior sample, or
+    an edge with p = 0) they are C² with a (Δβ)³ log|Δβ| term (:attr:`kinks`),
+    which a cubic table resolves to 1e-11 with a mildly graded grid.  A sample
+    where the slope does not change is no singular point at all.
+    """
 
     nodes: tuple = ()
     pressures: tuple = ()
@@ -179,44 +378,85 @@ class _Segments(SupportDistribution):
         return float(np.sum(terms))
 
     def moment(self, k):
-        return self._raw_moment(k) / self._norm
+        return self._raw_moment(check.count('k', k, low=0, high=8)) / self._norm
+
+    def _singular_radii(self):
+        """Radii where w jumps (edges with p > 0) and where only its slope jumps."""
+        r = np.asarray(self.nodes, dtype=float)
+        p = np.asarray(self.pressures, dtype=float)
+        slope = np.diff(p) / np.diff(r)
+        scale = max(float(np.max(np.abs(slope))), float(np.max(p)))
+        jumps, kinks = [], []
+        for i, ri in enumerate(r):
+            if ri <= 0.0:
+                continue  # r_c = 0 is pure spin, a fixed point of every table
+            if i in (0, len(r) - 1):
+                (jumps if p[i] > 0.0 else kinks).append(float(ri))
+            elif abs(slope[i] - slope[i - 1]) > 1e-13 * scale:
+                kinks.append(float(ri))
+        return jumps, kinks
 
     @property
     def breakpoints(self):
-        return tuple(float(np.arctan2(1.0, r)) for r in self.nodes if r > 0.0)
+        return tuple(float(np.arctan2(1.0, r)) for r in self._singular_radii()[0])
+
+    @property
+    def kinks(self):
+        """Velocity angles where φ, τ are C² but not C³ (slope of the load jumps)."""
+        return tuple(float(np.arctan2(1.0, r)) for r in self._singular_radii()[1])
 
     @property
     def key(self):
         return ('segments', self.nodes, self.pressures)
 
     def force_torque(self, beta):
+        beta = _check_beta(beta)
         shape = np.shape(beta)
-        beta = np.atleast_1d(np.asarray(beta, dtype=float)).ravel()
-        c, s = np.cos(beta)[:, None, None], np.sin(beta)[:, None, None]
-        r = np.asarray(self.nodes, dtype=float)
+        beta = np.atleast_1d(beta).ravel()
+        c, s = np.cos(beta)[:, None], np.sin(beta)[:, None]
+        r = np.asarray(self.nodes, dtype=float)[None, :]
         p = np.asarray(self.pressures, dtype=float)
-        r0, r1 = r[:-1][None, :, None], r[1:][None, :, None]
-        p0, p1 = p[:-1][None, :, None], p[1:][None, :, None]
-        # Singular radius where the local ratio e = ρ tan β equals one; grade
-        # the nodes quadratically towards it (or towards the nearer edge).
-        with np.errstate(divide='ignore'):
-            rc = np.where(s > 0.0, c / np.where(s > 0.0, s, 1.0), np.inf)
-        split = np.clip(rc, r0, r1)
-        u = _GL_U[None, None, :]
-        wq = _GL_W[None, None, :]
-        phi = np.zeros(beta.shape)
-        tau = np.zeros(beta.shape)
-        for lo, hi in ((r0, split), (split, r1)):
-            length = hi - lo
-            toward_hi = hi is split
-            rho = hi - length * u * u if toward_hi else lo + length * u * u
-            jac = 2.0 * length * u * wq
-            pres = p0 + (p1 - p0) * (rho - r0) / (r1 - r0)
-            f, t = ring_factors(np.broadcast_to(c, rho.shape), rho * s)
-            load = pres * rho * jac
-            phi += np.sum(load * f, axis=(1, 2))
-            tau += np.sum(load * rho * t, axis=(1, 2))
+        gamma = np.diff(p) / np.diff(r[0])
+        alpha = p[:-1] - gamma * r[0, :-1]
+        mom = _moments()
+        powers = np.array(_RingMoments.POWERS, dtype=float)
+        rs = r * s
+        below = rs <= c  # local ratio e = r tan β ≤ 1
+        shape2 = np.broadcast(rs, c).shape
+        anti = np.empty(shape2 + (4,))  # F_1, F_2, T_2, T_3 at every node
+        rb = np.broadcast_to(r, shape2)
+        cb = np.broadcast_to(c, shape2)
+        sb = np.broadcast_to(s, shape2)
+        y = np.where(cb[below] > 0.0, rs[below] / np.where(cb[below] > 0.0, cb[below], 1.0), 0.0)
+        anti[below] = rb[below][:, None] ** (powers + 1.0) * mom.direct(y)
+        above = ~below
+        if np.any(above):
+            ra, ca, sa = rb[above], cb[above], sb[above]
+            z = ca / sa  # cot β < r ≤ 1 here, so s > 0
+            v = z / ra
+            reg = mom.mirror(v)
+            at_one = mom.at_one[:4] + mom.at_one[4:]  # D(1) + Rg(1)
+            with np.errstate(divide='ignore', invalid='ignore'):
+                logv = np.where(z > 0.0, np.log(np.where(z > 0.0, v, 1.0)), 0.0)
+            for i, j in enumerate(_RingMoments.POWERS):
+                zj = z ** (j + 1)
+                val = zj * (at_one[i] + sum(cc / k for cc, k in mom.singular[i] if k < 0))
+                val = val - zj * reg[:, i]
+                for cc, k in mom.singular[i]:
+                    if k < 0:
+                        val = val - (cc / k) * z ** (j + 1 + k) * ra ** (-k)
+                    else:
+                        val = val - cc * zj * logv
+                anti[above, i] = val
+        delta = np.diff(anti, axis=1)  # (β, interval, 4)
+        phi = delta[..., 0] @ alpha + delta[..., 1] @ gamma
+        tau = delta[..., 2] @ alpha + delta[..., 3] @ gamma
         return (phi / self._norm).reshape(shape), (tau / self._norm).reshape(shape)
+
+
+def _check_beta(beta):
+    """Velocity angles β [rad] in [0, π/2] as a float array."""
+    return check.real_array('beta', beta, low=0.0, high=0.5 * np.pi, unit='rad')
 
 
 def _int_pow(a, b, j):
@@ -228,7 +468,8 @@ class Annulus(_Segments):
     """Uniform pressure between ρ = inner and ρ = 1 (a disc when inner = 0)."""
 
     def __init__(self, inner=0.0):
-        super().__init__(nodes=(float(inner), 1.0), pressures=(1.0, 1.0))
+        inner = check.real('inner', inner, 'R', 0.0, 1.0, high_open=True)
+        super().__init__(nodes=(inner, 1.0), pressures=(1.0, 1.0))
 
     @property
     def inner(self):
@@ -252,8 +493,8 @@ class RadialProfile(_Segments):
     """
 
     def __init__(self, radii, pressures):
-        r = np.asarray(radii, dtype=float)
-        p = np.asarray(pressures, dtype=float)
+        r = _profile_array('radii', radii)
+        p = _profile_array('pressures', pressures)
         if r.ndim != 1 or r.shape != p.shape or r.size < 2:
             raise ValueError(
                 'support profile: radii and pressures must be 1-D of equal length ≥ 2'
@@ -269,10 +510,22 @@ class RadialProfile(_Segments):
         super().__init__(nodes=tuple(r.tolist()), pressures=tuple(p.tolist()))
 
 
+def _profile_array(name, value):
+    """Return a profile column as floats (non-finite entries: the caller's message)."""
+    if isinstance(value, (str, bytes)) or value is None:
+        raise TypeError(f'support profile: {name} must be an array of numbers; got {value!r}')
+    arr = np.asarray(value)
+    if arr.dtype.kind not in 'iuf':
+        raise TypeError(f'support profile: {name} must be an array of numbers; got {value!r}')
+    return arr.astype(float)
+
+
 def make_support(kind, inner_ratio=0.0, profile=None):
     """Support distribution from the public names 'ring', 'disc', 'annulus', 'profile'."""
     if isinstance(kind, SupportDistribution):
         return kind
+    if not isinstance(kind, str):
+        raise TypeError(f'support must be a name or a SupportDistribution; got {kind!r}')
     if kind == 'ring':
         return Ring(1.0)
     if kind == 'disc':

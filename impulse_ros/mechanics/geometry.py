@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 import math
 
-import numpy as np
+from . import validate as check
 
 __all__ = ['Pose2D', 'wrap_angle', 'rotate', 'pose_after_slide', 'slide_path']
 
@@ -19,14 +19,16 @@ TWO_PI = 2.0 * math.pi
 
 def wrap_angle(angle):
     """Angle in (−π, π] [rad]."""
-    wrapped = math.remainder(float(angle), TWO_PI)
+    wrapped = math.remainder(check.real('angle', angle, 'rad'), TWO_PI)
     return math.pi if wrapped == -math.pi else wrapped
 
 
 def rotate(vec, angle):
     """Planar vector ``vec`` rotated counter-clockwise by ``angle`` [rad]."""
+    x, y = check.point('vec', vec, '')
+    angle = check.real('angle', angle, 'rad')
     c, s = math.cos(angle), math.sin(angle)
-    return (c * vec[0] - s * vec[1], s * vec[0] + c * vec[1])
+    return (c * x - s * y, s * x + c * y)
 
 
 @dataclass(frozen=True)
@@ -38,16 +40,19 @@ class Pose2D:
     theta: float = 0.0
 
     def __post_init__(self):
-        for name in ('x', 'y', 'theta'):
-            if not math.isfinite(getattr(self, name)):
-                raise ValueError(f'pose {name} must be finite; got {getattr(self, name)!r}')
+        for name, unit in (('x', 'm'), ('y', 'm'), ('theta', 'rad')):
+            object.__setattr__(
+                self, name, check.real(f'pose {name}', getattr(self, name), unit)
+            )
 
     def distance_to(self, other):
         """Euclidean distance between the positions [m]."""
+        check.instance('other', other, Pose2D)
         return math.hypot(other.x - self.x, other.y - self.y)
 
     def angle_error(self, other):
         """|θ_other − θ| wrapped to [0, π] [rad]."""
+        check.instance('other', other, Pose2D)
         return abs(wrap_angle(other.theta - self.theta))
 
     def toward(self, other, fraction, rotation=None):
@@ -57,7 +62,13 @@ class Pose2D:
         ``rotation`` [rad] defaults to the shortest turn, ``wrap(θ_other − θ)``;
         a plan that turns the long way round passes its own branch.
         """
-        turn = wrap_angle(other.theta - self.theta) if rotation is None else rotation
+        check.instance('other', other, Pose2D)
+        fraction = check.real('fraction', fraction)
+        turn = (
+            wrap_angle(other.theta - self.theta)
+            if rotation is None
+            else check.real('rotation', rotation, 'rad')
+        )
         return Pose2D(
             self.x + fraction * (other.x - self.x),
             self.y + fraction * (other.y - self.y),
@@ -66,6 +77,7 @@ class Pose2D:
 
     def heading_to(self, other):
         """Direction from this position to ``other``'s [rad]."""
+        check.instance('other', other, Pose2D)
         return math.atan2(other.y - self.y, other.x - self.x)
 
 
@@ -77,11 +89,18 @@ def slide_path(start: Pose2D, heading, distance, rotation):
     (paper §3.1), so this is the whole of its world path.  ``distance`` and
     ``rotation`` may be arrays of equal shape (a trajectory); so are the results.
     """
-    distance = np.asarray(distance, dtype=float)
+    check.instance('start', start, Pose2D)
+    heading = check.real('heading', heading, 'rad')
+    distance = check.real_array('distance', distance, unit='m')
+    rotation = check.real_array('rotation', rotation, unit='rad')
+    if distance.shape != rotation.shape:
+        raise ValueError(
+            f'distance and rotation must have equal shapes; got {distance.shape}, {rotation.shape}'
+        )
     return (
         start.x + distance * math.cos(heading),
         start.y + distance * math.sin(heading),
-        start.theta + np.asarray(rotation, dtype=float),
+        start.theta + rotation,
     )
 
 

@@ -24,6 +24,8 @@ import math
 
 import numpy as np
 
+from . import validate as check
+
 __all__ = [
     'Striker',
     'Strike',
@@ -40,14 +42,16 @@ class InfeasibleStrike(ValueError):
     """The requested velocities cannot be produced by one strike."""
 
 
-def _check_range(name, value, low, high, low_open=False):
-    """Reject non-finite values and values outside [low, high] (or (low, high])."""
-    v = float(value)
-    if not math.isfinite(v) or v < low or (low_open and v == low) or v > high:
-        raise ValueError(
-            f"{name} must be in {'(' if low_open else '['}{low}, {high}]; got {value!r}"
+_BODY = ('mass', 'inertia', 'radius')
+
+
+def _body(obj):
+    """Check the object argument: anything with mass [kg], inertia [kg m²] and radius [m]."""
+    if not all(isinstance(getattr(obj, a, None), float) for a in _BODY):
+        raise TypeError(
+            f'obj must be a SlidingObject (mass, inertia, radius); got {type(obj).__name__}'
         )
-    return v
+    return obj
 
 
 @dataclass(frozen=True)
@@ -59,9 +63,15 @@ class Striker:
     max_speed: float = 3.0
 
     def __post_init__(self):
-        _check_range('striker friction', self.friction, 0.0, math.inf)
-        _check_range('striker restitution', self.restitution, 0.0, 1.0)
-        _check_range('striker max_speed', self.max_speed, 0.0, math.inf, low_open=True)
+        object.__setattr__(
+            self, 'friction', check.nonnegative('striker friction', self.friction)
+        )
+        object.__setattr__(
+            self, 'restitution', check.real('striker restitution', self.restitution, '', 0, 1)
+        )
+        object.__setattr__(
+            self, 'max_speed', check.positive('striker max_speed', self.max_speed, 'm/s')
+        )
 
 
 @dataclass(frozen=True)
@@ -115,12 +125,16 @@ def impact(obj, striker: Striker, center, contact, velocity, rim_tolerance=None)
     ``obj`` needs ``mass``, ``inertia`` and ``radius``.  Raises ``ValueError``
     when the contact is off the rim or the striker does not approach (V·n ≤ 0).
     """
+    _body(obj)
+    check.instance('striker', striker, Striker)
+    center = check.point('center', center)
+    contact = check.point('contact', contact)
+    vx, vy = check.point('velocity', velocity, 'm/s')
     m, inertia, r = obj.mass, obj.inertia, obj.radius
-    tol = 1e-3 * r if rim_tolerance is None else rim_tolerance
+    tol = (
+        1e-3 * r if rim_tolerance is None else check.positive('rim_tolerance', rim_tolerance, 'm')
+    )
     n, t = _rim_frame(center, contact, r, tol)
-    vx, vy = float(velocity[0]), float(velocity[1])
-    if not (math.isfinite(vx) and math.isfinite(vy)):
-        raise ValueError('striker velocity must be finite')
     un = vx * n[0] + vy * n[1]
     ut = vx * t[0] + vy * t[1]
     if un <= 0.0:
@@ -130,12 +144,15 @@ def impact(obj, striker: Striker, center, contact, velocity, rim_tolerance=None)
     sticking = abs(pt_stick) <= striker.friction * pn
     pt = pt_stick if sticking else math.copysign(striker.friction * pn, ut)
     px, py = pn * n[0] + pt * t[0], pn * n[1] + pt * t[1]
+    if not all(math.isfinite(c) for c in (px / m, py / m, r * pt / inertia)):
+        raise ValueError(f'velocity {(vx, vy)!r} m/s overflows the impact')
     return ImpactResult((px / m, py / m), -r * pt / inertia, (pn, pt), sticking)
 
 
 def cone_limit(obj, striker: Striker):
     """Largest R|ω0|/v0 one strike can give (eq. 38): κ / √(1 + 1/μ_s²), κ = M R²/I."""
-    mu = striker.friction
+    _body(obj)
+    mu = check.instance('striker', striker, Striker).friction
     if mu == 0.0:
         return 0.0
     return obj.mass * obj.radius**2 / obj.inertia / math.sqrt(1.0 + 1.0 / (mu * mu))
@@ -149,8 +166,11 @@ def striker_components(obj, striker: Striker, v0, omega0):
     ``V·n = P_n / (M (1 + e))``, ``V·t = P_t (1/M + R²/I)``.  Outside the
     friction cone (eq. 38) the components are NaN.  Returns (vn, vt, pn, pt).
     """
+    _body(obj)
+    check.instance('striker', striker, Striker)
     m, inertia, r = obj.mass, obj.inertia, obj.radius
-    v0, omega0 = np.asarray(v0, dtype=float), np.asarray(omega0, dtype=float)
+    v0 = check.real_array('v0', v0, low=0.0, unit='m/s')
+    omega0 = check.real_array('omega0', omega0, unit='rad/s')
     pt = -inertia * omega0 / r
     with np.errstate(invalid='ignore'):
         pn = np.sqrt((m * v0) ** 2 - pt * pt)
@@ -168,8 +188,17 @@ def strike_for(obj, striker: Striker, center, heading, v0, omega0, check_speed=T
     :class:`InfeasibleStrike` outside the friction cone (eq. 38) or above the
     striker's speed limit (when ``check_speed``).
     """
+    _body(obj)
+    check.instance('striker', striker, Striker)
+    center = check.point('center', center)
+    heading = check.real('heading', heading, 'rad')
+    v0 = check.nonnegative('v0', v0, 'm/s')
+    omega0 = check.real('omega0', omega0, 'rad/s')
+    check_speed = check.flag('check_speed', check_speed)
     r = obj.radius
-    if obj.mass * float(v0) <= 0.0:
+    if v0 * v0 + (r * omega0) ** 2 > 1e300:
+        raise ValueError(f'v0 {v0:g} m/s, omega0 {omega0:g} rad/s overflow the strike')
+    if obj.mass * v0 <= 0.0:
         raise InfeasibleStrike(
             'a strike cannot give spin without translation (v0 = 0 lies outside the friction cone)'
         )

@@ -1,4 +1,5 @@
-"""Forward and inverse sliding of non-symmetric planar objects (the open problem of paper §5.1).
+"""
+Forward and inverse sliding of non-symmetric planar objects (the open problem of paper §5.1).
 
 Frames and units: SI, radians.  The body frame (REP-103: x forward, y left, yaw CCW) has its
 origin at the centre of mass C; ``slide`` takes the twist (vx, vy, ω) just after the strike in
@@ -22,23 +23,30 @@ dλ/dt = −μ g ψ(d), ψ = Σ w_i |u_i| / λ > 0 for the direction d = z/λ.  
 The flow is smooth in σ (the direction settles exponentially while the pose increments decay
 like e^{−2σ}), so an adaptive Dormand–Prince 8(5,3) integration on σ ∈ [0, 14] followed by the
 analytic tail ∫ e^{−2σ} dσ with the direction frozen (relative remainder < e^{−28}) is exact to
-the integrator tolerance.  The integrator is written out in Python floats with the wrench
-evaluated per stage: in closed form for point supports and, for polygons, in closed form for
-ICRs within 25 bounding radii and from the far-field table beyond (:class:`WrenchTable`).
+the integrator tolerance.  The integrator (coefficients of Hairer, Nørsett & Wanner, written
+out below) is unrolled into straight-line Python floats with the wrench evaluated per stage: in
+closed form for point supports and, for polygons, in closed form for ICRs within 25 bounding
+radii and from the far-field table beyond (:class:`WrenchTable`).
 
 Sticking (point supports).  A point's slip velocity reaches zero linearly in time while the
-body pivots about it; the step size is capped at 0.9 of the predicted time to stick, the last
-≤ 1e-7 of slip velocity is closed by an Euler step, and then the pivot mode is exact: rotation
-about the stuck point p with I_p dω/dt = −μ M g sign(ω) Σ_{j≠p} w_j |r_j − r_p|,
+body pivots about it; the step size is capped at 0.9 of the predicted time to stick (0.97 once
+the slip is below 0.05 λ), the last ≤ max(1e-7, 100× the direction error the step control
+allows there) of slip velocity is closed by an Euler step, and then the pivot mode is exact:
+rotation about the stuck point p with I_p dω/dt = −μ M g sign(ω) Σ_{j≠p} w_j |r_j − r_p|,
 I_p = I + M |r_p|², while the static force it needs, S = M(−ω̇ ẑ × r_p + ω² r_p) − F',
 stays within μ w_p M g.  |S| is convex in ω², so it is checked at entry and at rest; a re-slip
 point is the root of |S(ω²)| = μ w_p M g, after which sliding resumes with the point slipping
-against S.  For the point-mass barbell S is purely centripetal, so once stuck it stays stuck.
+in the consistent direction (:meth:`PlanarObject._reslip_direction`), integrated in ln|slip|
+until the slip reaches 1e-3 λ.  For the point-mass barbell S is purely centripetal and falls
+with ω, so a point that sticks stays stuck; one whose centripetal demand exceeds its friction
+at the moment it would stick (a strike near the centre of percussion) slips through, and that
+nearly-stuck radial slide is stiff (hundreds of steps; see the benchmark's notes).
 
 The inverse (``solve_inverse``) is a damped Newton/Broyden iteration in (vx, vy, ρω) started
 from the equivalent symmetric disc (same M, I, friction and mean support radius, via
 :class:`SlidingObject`), with goal-scale continuation as a fallback, over the rotation
-branches θ + 2πk that can be cheapest; the least kinetic energy wins.
+branches θ + 2πk that can be cheapest; the least kinetic energy wins.  Its finite-difference
+Jacobians use slides at a loose tolerance (1e-8), its residuals the accurate ones.
 """
 from __future__ import annotations
 
@@ -46,7 +54,6 @@ from dataclasses import dataclass
 import math
 
 import numpy as np
-from scipy.integrate._ivp import dop853_coefficients as _dop
 
 from .planar_friction import (
     _icr_integrals, point_wrench, polygon_area, polygon_centroid, polygon_is_simple,
@@ -59,20 +66,89 @@ _SIGMA_END = 14.0           # e^{−2σ} = 7e-13 of the pose increments are left
 _STICK = 1e-7               # slip speed (in units of λ) below which a point is taken as stuck
 _NUDGE = 1e-9               # slip speed given to a point that must re-slip
 _TOL = 1e-11                # integrator tolerance on the scaled state (all components O(1))
-_NS = _dop.N_STAGES
-_A = [_dop.A[i, :i].tolist() for i in range(_NS)]
-_B = _dop.B.tolist()
-_C = _dop.C[:_NS].tolist()
-_E3 = _dop.E3.tolist()
-_E5 = _dop.E5.tolist()
-_AV = [_dop.A[i, :i].copy() for i in range(_NS)]
-_BV = _dop.B.copy()
-_E3V = _dop.E3.copy()
-_E5V = _dop.E5.copy()
+_LOOSE = 1e-8               # tolerance of the slides behind finite-difference Jacobians
+_GROW_TO = 1e-3             # re-slip: integrate in ln|slip| until the slip speed reaches this
+_NEAR_STICK = 0.05          # stick approach: integrate in −ln|slip| below this slip speed
+
+# Dormand–Prince 8(5,3) (DOP853) coefficients: E. Hairer, S. P. Nørsett, G. Wanner, "Solving
+# Ordinary Differential Equations I", 2nd ed., Springer 1993, §II.10, as in Hairer's dop853.f
+# (stages 1–12; the dense-output stages are not needed).  Rows: {stage j: a_ij}.
+_C = (0.0, 0.05260015195876773, 0.0789002279381516, 0.1183503419072274, 0.2816496580927726,
+      0.3333333333333333, 0.25, 0.3076923076923077, 0.6512820512820513, 0.6,
+      0.8571428571428571, 1.0)
+_A = (
+    {},
+    {0: 0.05260015195876773},
+    {0: 0.0197250569845379, 1: 0.0591751709536137},
+    {0: 0.02958758547680685, 2: 0.08876275643042054},
+    {0: 0.2413651341592667, 2: -0.8845494793282861, 3: 0.924834003261792},
+    {0: 0.037037037037037035, 3: 0.17082860872947386, 4: 0.12546768756682242},
+    {0: 0.037109375, 3: 0.17025221101954405, 4: 0.06021653898045596, 5: -0.017578125},
+    {0: 0.03709200011850479, 3: 0.17038392571223998, 4: 0.10726203044637328,
+     5: -0.015319437748624402, 6: 0.008273789163814023},
+    {0: 0.6241109587160757, 3: -3.3608926294469414, 4: -0.868219346841726,
+     5: 27.59209969944671, 6: 20.154067550477894, 7: -43.48988418106996},
+    {0: 0.47766253643826434, 3: -2.4881146199716677, 4: -0.590290826836843,
+     5: 21.230051448181193, 6: 15.279233632882423, 7: -33.28821096898486,
+     8: -0.020331201708508627},
+    {0: -0.9371424300859873, 3: 5.186372428844064, 4: 1.0914373489967295,
+     5: -8.149787010746927, 6: -18.52006565999696, 7: 22.739487099350505,
+     8: 2.4936055526796523, 9: -3.0467644718982196},
+    {0: 2.273310147516538, 3: -10.53449546673725, 4: -2.0008720582248625,
+     5: -17.9589318631188, 6: 27.94888452941996, 7: -2.8589982771350235,
+     8: -8.87285693353063, 9: 12.360567175794303, 10: 0.6433927460157636},
+)
+_B = {0: 0.054293734116568765, 5: 4.450312892752409, 6: 1.8915178993145003,
+      7: -5.801203960010585, 8: 0.3111643669578199, 9: -0.1521609496625161,
+      10: 0.20136540080403034, 11: 0.04471061572777259}
+#: 5th-order and 3rd-order error estimators (dop853.f ER and BHH terms, as E5/E3).
+_E5 = {0: 0.01312004499419488, 5: -1.2251564463762044, 6: -0.4957589496572502,
+       7: 1.6643771824549864, 8: -0.35032884874997366, 9: 0.3341791187130175,
+       10: 0.08192320648511571, 11: -0.022355307863886294}
+_E3 = {0: -0.18980075407240762, 5: 4.450312892752409, 6: 1.8915178993145003,
+       7: -5.801203960010585, 8: -0.4226823213237919, 9: -0.1521609496625161,
+       10: 0.20136540080403034, 11: 0.02265179219836082}
+_STEPS = {}
+
+
+def _dop853_step(n):
+    """
+    One DOP853 step for n components, unrolled into straight-line Python (built once per n).
+
+    ``step(rhs, t, y, k0, h)`` returns (y1, f(t + h, y1), ε5, ε3) with ε = Σ_j E_j k_j per
+    component (the caller scales them into the error norm of Hairer's dop853).  Unrolled
+    float arithmetic avoids ~40 µs of small-array overhead per step.
+    """
+    fn = _STEPS.get(n)
+    if fn is not None:
+        return fn
+    comp = range(n)
+
+    def comb(coef, m):
+        return ' + '.join(f'{c!r} * k{j}_{m}' for j, c in coef.items())
+    lines = ['def step(rhs, t, y, k0, h):',
+             f'    {", ".join(f"y_{m}" for m in comp)}, = y',
+             f'    {", ".join(f"k0_{m}" for m in comp)}, = k0']
+    for i in range(1, 12):
+        args = ', '.join(f'y_{m} + h * ({comb(_A[i], m)})' for m in comp)
+        lines.append(f'    {", ".join(f"k{i}_{m}" for m in comp)}, = '
+                     f'rhs(t + {_C[i]!r} * h, [{args}])')
+    lines.append(f'    y1 = [{", ".join(f"y_{m} + h * ({comb(_B, m)})" for m in comp)}]')
+    lines.append('    return (y1, rhs(t + h, y1), '
+                 f'[{", ".join(comb(_E5, m) for m in comp)}], '
+                 f'[{", ".join(comb(_E3, m) for m in comp)}])')
+    scope = {}
+    exec(compile('\n'.join(lines), '<dop853>', 'exec'), scope)  # noqa: S102 - fixed source
+    fn = _STEPS[n] = scope['step']
+    return fn
+
+
+class _EtaBreak(Exception):
+    """The slip speed of the tracked point stopped being monotonic (leave the ln-slip mode)."""
 
 
 def check_real(name, value):
-    """Return a finite real as float; TypeError for non-numbers and bools, ValueError if NaN/inf."""
+    """Return a finite real as float; TypeError for non-numbers/bools, ValueError if NaN/inf."""
     real = (int, float, np.integer, np.floating)
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, real):
         raise TypeError(f'{name} must be a real number; got {value!r} ({type(value).__name__})')
@@ -108,7 +184,8 @@ class PlanarSlide:
 
 @dataclass(frozen=True)
 class LateralFriction:
-    """How much the friction pushes sideways during a slide (what the symmetric model ignores).
+    """
+    How much the friction pushes sideways during a slide (what the symmetric model ignores).
 
     Frames: the body frame of the start pose.  ``drift`` is the signed offset [m] of the rest
     position from the line of the initial velocity (positive to its left); ``symmetric`` is
@@ -127,7 +204,8 @@ class LateralFriction:
 
 
 class PlanarObject:
-    """A rigid planar object sliding on a table with Coulomb friction μ (paper §5.1).
+    """
+    A rigid planar object sliding on a table with Coulomb friction μ (paper §5.1).
 
     Build with :meth:`barbell` or :meth:`polygon`.  Attributes (SI): ``mass`` [kg],
     ``inertia`` [kg m²] about the centre of mass, ``friction`` μ, ``gravity`` [m/s²],
@@ -167,7 +245,8 @@ class PlanarObject:
     @classmethod
     def barbell(cls, mass, length, mass_ratio=0.5, end_radius=0.02, friction=0.25,
                 gravity=9.81):
-        """Two point masses on a massless rod along body x (the paper's §5.1 barbell).
+        """
+        Two point masses on a massless rod along body x (the paper's §5.1 barbell).
 
         ``mass_ratio · mass`` [kg] sits at the +x end, at x = (1 − mass_ratio)·length [m], the
         rest at x = −mass_ratio·length, so the centre of mass is the origin.  The normal force
@@ -193,7 +272,8 @@ class PlanarObject:
 
     @classmethod
     def polygon(cls, vertices, mass, friction=0.25, inertia=None, gravity=9.81):
-        """Build a uniform-pressure simple polygon, convex or not, from body-frame vertices [m].
+        """
+        Build a uniform-pressure simple polygon, convex or not, from body-frame vertices [m].
 
         The area centroid must be the origin (the centre of mass).  ``inertia=None`` [kg m²]
         means a uniform lamina, I = (M/A) ∫ |r|² dA (closed form).  Either vertex orientation
@@ -240,7 +320,8 @@ class PlanarObject:
 
     # -- geometry ---------------------------------------------------------------------------
     def outline(self, n=32):
-        """Return a closed list of body-frame boundary points [m] for drawing.
+        """
+        Return a closed list of body-frame boundary points [m] for drawing.
 
         Polygon: its vertices, first repeated.  Barbell: the +x end circle, the rod, the −x end
         circle and back along the rod, as one polyline of ``n`` points per circle.
@@ -259,6 +340,74 @@ class PlanarObject:
             out.append((x1 + r * math.cos(a), r * math.sin(a)))
         out.append(out[0])
         return out
+
+    def inward_normal(self, pose, contact, tolerance):
+        """
+        Yaw [rad] of the inward boundary normal at a world contact point, or None off it.
+
+        ``pose``: world pose (x [m], y [m], θ [rad]) of the object (a :class:`Pose2D` or a
+        3-sequence); ``contact``: world point (x, y) [m]; ``tolerance`` [m]: the largest
+        distance from the boundary accepted.  The normal is that of the nearest boundary
+        point: an edge's inward normal (the bisector of the two edge normals at a vertex) or,
+        for a barbell, the direction from the contact to the centre of the nearest end disc.
+        World frame, yaw CCW from +x.
+        """
+        if hasattr(pose, 'theta'):
+            px, py, th = pose.x, pose.y, pose.theta
+        else:
+            px, py, th = pose
+        px, py, th = check_real('pose x', px), check_real('pose y', py), \
+            check_real('pose theta', th)
+        cx, cy = check_real('contact x', contact[0]), check_real('contact y', contact[1])
+        tol = check_real('tolerance', tolerance)
+        if tol < 0.0:
+            raise ValueError(f'tolerance must be ≥ 0; got {tolerance!r}')
+        c, s = math.cos(th), math.sin(th)
+        dx, dy = cx - px, cy - py
+        bx, by = c * dx + s * dy, -s * dx + c * dy          # contact in the body frame
+        if self.kind == 'polygon':
+            v = self.vertices
+            best, normal, corner = math.inf, None, None
+            n_v = len(v)
+            for k in range(n_v):
+                ax, ay = v[k]
+                ex, ey = v[(k + 1) % n_v][0] - ax, v[(k + 1) % n_v][1] - ay
+                ln2 = ex * ex + ey * ey
+                t = min(max(((bx - ax) * ex + (by - ay) * ey) / ln2, 0.0), 1.0)
+                dist = math.hypot(ax + t * ex - bx, ay + t * ey - by)
+                ln = math.sqrt(ln2)
+                nk = (-ey / ln, ex / ln)                     # CCW: the left normal is inward
+                if dist < best - 1e-15 * self.radius:
+                    best, normal = dist, nk
+                    end = 1e-9 * self.radius / math.sqrt(ln2)   # a vertex within 1e-9 R
+                    corner = None if end < t < 1.0 - end else (k if t <= end else (k + 1) % n_v)
+            if corner is not None:
+                # At a vertex: the bisector of the inward normals of its two edges.
+                k0, k1 = (corner - 1) % n_v, corner
+                nsum = [0.0, 0.0]
+                for k in (k0, k1):
+                    ex, ey = v[(k + 1) % n_v][0] - v[k][0], v[(k + 1) % n_v][1] - v[k][1]
+                    ln = math.hypot(ex, ey)
+                    nsum[0] -= ey / ln
+                    nsum[1] += ex / ln
+                if math.hypot(*nsum) > 1e-12:
+                    normal = tuple(nsum)
+            if best > tol:
+                return None
+            nx, ny = normal
+        else:
+            r = self.end_radius
+            best, normal = math.inf, None
+            for qx, qy in self.points.tolist():
+                ux, uy = qx - bx, qy - by
+                dist = math.hypot(ux, uy)
+                gap = abs(dist - r)
+                if gap < best and dist > 0.0:
+                    best, normal = gap, (ux, uy)
+            if normal is None or best > tol:
+                return None
+            nx, ny = normal
+        return math.atan2(s * nx + c * ny, c * nx - s * ny)
 
     # -- friction -----------------------------------------------------------------------------
     @property
@@ -307,7 +456,10 @@ class PlanarObject:
         return check_real('vx', vx), check_real('vy', vy), check_real('omega', omega)
 
     def slide(self, vx, vy, omega):
-        """Rest pose (x [m], y [m], θ [rad]) after leaving with body twist (vx, vy [m/s], ω [rad/s]).
+        """
+        Return the rest pose (x, y [m], θ [rad]) after a start with body twist (vx, vy, ω).
+
+        The twist is in m/s and rad/s.
 
         Frames: the body frame of the start pose, origin at the centre of mass.
         """
@@ -319,7 +471,7 @@ class PlanarObject:
         vx, vy, omega = self._twist(vx, vy, omega)
         return self._slide(vx, vy, omega, None)
 
-    def _slide(self, vx, vy, omega, record):
+    def _slide(self, vx, vy, omega, record, tol=_TOL):
         mg = self._mu_g
         if omega == 0.0:
             speed2 = vx * vx + vy * vy
@@ -341,7 +493,7 @@ class PlanarObject:
             if lam == 0.0:
                 break
             d = [tw[0] / lam, tw[1] / lam, self.rho * tw[2] / lam]
-            res = self._slip_phase(accel, d, lam, record, ignore)
+            res = self._slip_phase(accel, d, lam, record, ignore, tol)
             steps += res[5]
             c, s = math.cos(th), math.sin(th)
             x, y = x + c * res[0] - s * res[1], y + s * res[0] + c * res[1]
@@ -352,7 +504,7 @@ class PlanarObject:
                 pivot = -1
                 break
             i, d_end, lam_end = stuck
-            out = self._pivot_phase(i, d_end, lam_end, record)
+            out = self._pivot_phase(i, d_end, lam_end, record, tol)
             c, s = math.cos(th), math.sin(th)
             x, y = x + c * out[0] - s * out[1], y + s * out[0] + c * out[1]
             th += out[2]
@@ -366,19 +518,24 @@ class PlanarObject:
             raise RuntimeError('slide did not settle within 64 slip/stick phases')
         return PlanarSlide(x, y, th, t, pivot, steps)
 
-    def _slip_phase(self, accel, d, lam0, record, ignore=-1):
-        """Integrate the slip dynamics in σ from direction d and energy speed λ0.
+    def _slip_phase(self, accel, d, lam0, record, ignore=-1, tol=_TOL):
+        """
+        Integrate the slip dynamics in σ from direction d and energy speed λ0.
 
         Returns (x, y, θ, t, stuck, steps) in the frame of the phase start, where stuck is
         None (slid to rest) or (point index, direction, λ) at the moment a point stuck.
-        Point ``ignore`` (just nudged off a pivot) is not checked until it slips at 100× the
-        stick threshold.
+
+        Near a zero of a support point's slip speed q (in units of λ) Coulomb friction is stiff
+        in σ (the slip direction turns on the scale q), so there the independent variable is
+        changed to η = ∓ln q with σ carried as an extra state, dσ/dη = ∓1 / (d ln q/dσ): the
+        approach to a stick (q → 0 linearly) and the start of a re-slip from a pivot (point
+        ``ignore``, nudged to q = 1e-9) then take a few smooth steps instead of dozens.
         """
-        skip = [ignore]
         mg, rho = self._mu_g, self.rho
         eps0 = lam0 * lam0 / (mg * rho)
-        exp, cos, sin, sqrt = math.exp, math.cos, math.sin, math.sqrt
+        exp, cos, sin, sqrt, log = math.exp, math.cos, math.sin, math.sqrt, math.log
         pts = self._pts if self.kind != 'polygon' else ()
+        step7, step8 = _dop853_step(7), _dop853_step(8)
 
         def rhs(sg, y):
             d1, d2, d3 = y[0], y[1], y[2]
@@ -396,26 +553,32 @@ class PlanarObject:
                     d3 + a3 * inv, g * (c * d1 - s * d2), g * (s * d1 + c * d2), g * d3,
                     e1 * inv]
 
-        def stick_check(y, f):
-            """(index of a stuck point or −1, largest step before any point could stick)."""
-            hmax = math.inf
-            for i, (xr, yr, _) in enumerate(pts):
-                qx, qy = y[0] - y[2] * yr, y[1] + y[2] * xr
-                qn = sqrt(qx * qx + qy * qy)
-                if i == skip[0]:
-                    if qn < 100.0 * _STICK:
-                        continue
-                    skip[0] = -1
-                rate = (qx * (f[0] - f[2] * yr) + qy * (f[1] + f[2] * xr)) / qn if qn else -1.0
-                if qn < _STICK:
-                    return i, rate
-                if rate < 0.0:
-                    hmax = min(hmax, 0.9 * qn / -rate)
-            return -1, hmax
+        def slip(y, f, i):
+            """Slip speed q of point i and dq/dσ."""
+            xr, yr, _ = pts[i]
+            qx, qy = y[0] - y[2] * yr, y[1] + y[2] * xr
+            qn = sqrt(qx * qx + qy * qy)
+            if qn == 0.0:
+                return 0.0, -1.0
+            return qn, (qx * (f[0] - f[2] * yr) + qy * (f[1] + f[2] * xr)) / qn
 
-        def crossed(y0, y1):
+        def eta_rhs(i, sgn):
+            xr, yr, _ = pts[i]
+
+            def fun(eta, z):
+                f = rhs(z[7], z)
+                qx, qy = z[0] - z[2] * yr, z[1] + z[2] * xr
+                dl = (qx * (f[0] - f[2] * yr) + qy * (f[1] + f[2] * xr)) / (qx * qx + qy * qy)
+                g = sgn / dl
+                if not 0.0 < g < 1e3:
+                    raise _EtaBreak
+                f.append(1.0)
+                return [v * g for v in f]
+            return fun
+
+        def crossed(y0, y1, skip):
             for i, (xr, yr, _) in enumerate(pts):
-                if i == skip[0]:
+                if i == skip:
                     continue
                 q0x, q0y = y0[0] - y0[2] * yr, y0[1] + y0[2] * xr
                 q1x, q1y = y1[0] - y1[2] * yr, y1[1] + y1[2] * xr
@@ -423,67 +586,125 @@ class PlanarObject:
                     return True
             return False
 
-        y = d + [0.0, 0.0, 0.0, 0.0]
+        def error(y0, y1, e5, e3, h, sg):
+            # Errors in the direction (and in σ, the η modes' extra state) matter only through
+            # later pose increments ∝ e^{−2σ}.
+            wd = tol * min(exp(2.0 * sg), 1e6)
+            wt = tol * min(exp(sg), 1e6)
+            s5 = s3 = 0.0
+            for m in range(len(y0)):
+                w = wd if m < 3 or m == 7 else (wt if m == 6 else tol)
+                sc = (max(abs(y0[m]), abs(y1[m])) + 1.0) * w
+                s5 += (e5[m] / sc) ** 2
+                s3 += (e3[m] / sc) ** 2
+            return 0.0 if s5 == 0.0 else h * s5 / sqrt((s5 + 0.01 * s3) * len(y0))
+
+        y = list(d) + [0.0, 0.0, 0.0, 0.0]
         sg = 0.0
         f = rhs(sg, y)
-        idx, hmax = stick_check(y, f) if pts else (-1, math.inf)
         steps = 0
-        h = min(0.05, hmax)
+        h = 0.05
         if record is not None:
             rec = ('slip', lam0, eps0, [sg], [list(y)], [list(f)])
             record.append(rec)
-        kk = np.empty((_NS + 1, 7))
-        yv = np.array(y)
-        while idx < 0 and sg < _SIGMA_END:
+        stuck_idx = -1
+        mode = None                 # None: σ; else (point, +1 grow / −1 approach, η target)
+        if pts and ignore >= 0 and slip(y, f, ignore)[0] < _GROW_TO:
+            mode = (ignore, 1.0, log(_GROW_TO))
+        skip = ignore
+        h_eta = 1.0
+        while sg < _SIGMA_END:
+            if mode is not None:
+                i, sgn, target = mode
+                fun = eta_rhs(i, sgn)
+                z = y + [sg]
+                eta = sgn * log(slip(y, f, i)[0])
+                try:
+                    fz = fun(eta, z)
+                except _EtaBreak:
+                    mode, skip = None, -1     # the slip no longer grows: may stick again
+                    continue
+                done = False
+                while True:
+                    hh = min(h_eta, target - eta)
+                    try:
+                        z1, fz1, e5, e3 = step8(fun, eta, z, fz, hh)
+                        err = error(z, z1, e5, e3, hh, z[7])
+                        bad = crossed(z, z1, i) or z1[7] < z[7]
+                    except _EtaBreak:
+                        err, bad = math.inf, True
+                    if (err <= 1.0 and not bad) or hh < 1e-6:
+                        break
+                    h_eta = hh * (0.5 if bad else max(0.2, 0.9 * err ** (-1.0 / 8.0)))
+                if not (err <= 1.0 and not bad):
+                    mode, skip = None, -1   # the slip is not monotonic here: back to σ
+                    continue
+                steps += 1
+                h_eta = hh * (min(10.0, 0.9 * err ** (-1.0 / 8.0)) if err > 0.0 else 10.0)
+                y, sg = z1[:7], z1[7]
+                f = [v / fz1[7] for v in fz1[:7]]
+                done = hh >= target - eta
+                if record is not None:
+                    rec[3].append(sg)
+                    rec[4].append(list(y))
+                    rec[5].append(list(f))
+                if done:
+                    mode = None
+                    if sgn < 0.0:
+                        stuck_idx = i
+                        break
+                    skip = -1
+                continue
+            # σ mode: cap the step before any point could stick; near a stick switch to η.
+            hmax = math.inf
+            for i in range(len(pts)):
+                qn, rate = slip(y, f, i)
+                # Stuck below _STICK, or below 100x the error the step control allows in the
+                # direction there (else a loose tolerance chatters around the threshold).
+                stick = max(_STICK, 100.0 * tol * min(exp(2.0 * sg), 1e6))
+                if i == skip:
+                    if qn < 100.0 * stick:
+                        continue
+                    skip = -1
+                if qn < stick:
+                    stuck_idx = i
+                    break
+                if rate < 0.0:
+                    # Far from a stick keep 10 % short of the linear prediction; near it aim
+                    # at the predicted stick itself: the flow is analytic up to it, and the
+                    # miss is second order in the slip, so q falls quadratically per step.
+                    hmax = min(hmax, (0.97 if qn < _NEAR_STICK else 0.9) * qn / -rate)
+            if stuck_idx >= 0:
+                break
             h = min(h, hmax, _SIGMA_END - sg)
-            # Errors in the direction matter only through later pose increments ∝ e^{−2σ}.
-            wd = _TOL * min(math.exp(2.0 * sg), 1e6)
-            wt = _TOL * min(math.exp(sg), 1e6)
             while True:
-                kk[0] = f
-                for i in range(1, _NS):
-                    yi = yv + (h * _AV[i]) @ kk[:i]
-                    kk[i] = rhs(sg + _C[i] * h, yi.tolist())
-                y1v = yv + (h * _BV) @ kk[:_NS]
-                y1 = y1v.tolist()
-                f1 = rhs(sg + h, y1)
-                kk[_NS] = f1
-                sc = np.maximum(np.abs(yv), np.abs(y1v)) + 1.0
-                sc[:3] *= wd
-                sc[3:6] *= _TOL
-                sc[6] *= wt
-                e5 = _E5V @ kk / sc
-                e3 = _E3V @ kk / sc
-                e5, e3 = float(e5 @ e5), float(e3 @ e3)
-                err = 0.0 if e5 == 0.0 else h * e5 / math.sqrt((e5 + 0.01 * e3) * 7.0)
-                bad = bool(pts) and crossed(y, y1)
+                y1, f1, e5, e3 = step7(rhs, sg, y, f, h)
+                err = error(y, y1, e5, e3, h, sg)
+                bad = bool(pts) and crossed(y, y1, skip)
                 if (err <= 1.0 and not bad) or h < 1e-13:
                     break
                 h *= 0.5 if bad else max(0.2, 0.9 * err ** (-1.0 / 8.0))
             steps += 1
             sg += h
-            y, f, yv = y1, f1, y1v
+            y, f = y1, f1
             if record is not None:
                 rec[3].append(sg)
                 rec[4].append(list(y))
                 rec[5].append(list(f))
             h *= min(10.0, 0.9 * err ** (-1.0 / 8.0)) if err > 0.0 else 10.0
-            if pts:
-                idx, hmax = stick_check(y, f)
         l0 = lam0 * lam0 / mg
         stuck = None
-        if idx >= 0:
+        if stuck_idx >= 0:
             # Close the last ≤ _STICK of slip velocity by one Euler step, then pin the point.
-            xr, yr, _ = pts[idx]
-            rate = hmax
-            qn = sqrt((y[0] - y[2] * yr) ** 2 + (y[1] + y[2] * xr) ** 2)
+            xr, yr, _ = pts[stuck_idx]
+            qn, rate = slip(y, f, stuck_idx)
             dsg = 0.0 if rate >= 0.0 else qn / -rate
             y = [y[m] + dsg * f[m] for m in range(7)]
             sg += dsg
             qx, qy = y[0] - y[2] * yr, y[1] + y[2] * xr
             dvec = [y[0] - qx, y[1] - qy, y[2]]
             n = math.sqrt(sum(v * v for v in dvec))
-            stuck = (idx, [v / n for v in dvec], lam0 * math.exp(-sg))
+            stuck = (stuck_idx, [v / n for v in dvec], lam0 * math.exp(-sg))
             tail = 0.0
         else:
             tail = 1.0
@@ -517,8 +738,9 @@ class PlanarObject:
         s0 = s * alpha * zr + s * np.sum(w[:, None] * zd, axis=0)
         return alpha, s0, rp
 
-    def _pivot_phase(self, i, d, lam, record):
-        """Exact rotation about the stuck point i; re-slip when its static force saturates.
+    def _pivot_phase(self, i, d, lam, record, tol=_TOL):
+        """
+        Exact rotation about the stuck point i; re-slip when its static force saturates.
 
         Returns (x, y, θ, t, twist) in the frame of the phase start; twist is None when the
         object comes to rest pivoting, else the body twist at re-slip (nudged to slip).
@@ -552,18 +774,66 @@ class PlanarObject:
             record.append(('pivot', i, omega, alpha, x_end, dth, dt))
         if x_end > 0.0:
             om = s * math.sqrt(x_end * mg)
-            sdir = force(x_end)
-            sdir = sdir / max(np.hypot(*sdir), 1e-300)
+            udir = self._reslip_direction(i, om)
             lam2 = math.sqrt((om * rp[1]) ** 2 + (om * rp[0]) ** 2 + (self.rho * om) ** 2)
-            # Body twist pivoting about r_p, plus a slip of the point against its static force.
-            vx = om * rp[1] - _NUDGE * lam2 * sdir[0]
-            vy = -om * rp[0] - _NUDGE * lam2 * sdir[1]
+            # Body twist pivoting about r_p, plus a slip of the point in its consistent direction.
+            # The nudge is at least 10x what the step control resolves (a loose tolerance
+            # cannot follow a slip below its own error; the nudge costs O(nudge) in the pose).
+            nudge = max(_NUDGE, 10.0 * tol)
+            vx = om * rp[1] + nudge * lam2 * udir[0]
+            vy = -om * rp[0] + nudge * lam2 * udir[1]
             twist = (vx, vy, om)
         return xf, yf, dth, dt, twist
 
+    def _reslip_direction(self, i, om):
+        """
+        Direction û in which the pinned point i starts to slip when its static force saturates.
+
+        With the point at rest, its slip acceleration is du/dt = b − c K û (body frame), where
+        b = F_o/M − ω² r_p + (τ_o/I) ẑ × r_p holds the kinetic friction (F_o, τ_o) of the other
+        points and the centripetal term, c = μ w_p M g and K the contact inverse-inertia matrix
+        of r_p.  Friction opposes the slip, so a consistent start has du/dt = k û with k > 0:
+        û = (k 𝟙 + c K)⁻¹ b, |û| = 1 (one root in k, as |(k 𝟙 + c K)⁻¹ b| falls from |S|/c > 1
+        to 0).  Starting along that û keeps the slip direction smooth from the first step (any
+        other start turns it on the time scale |u|/k, which costs hundreds of tiny steps).
+        """
+        mug = self._mu_g
+        rp = self.points[i]
+        fo = np.zeros(2)
+        to = 0.0
+        sg = 1.0 if om > 0.0 else -1.0
+        for j, (r, w) in enumerate(zip(self.points, self.weights)):
+            if j == i:
+                continue
+            d = r - rp
+            u = sg * np.array([-d[1], d[0]]) / math.hypot(*d)
+            fo -= mug * w * u
+            to -= mug * w * (r[0] * u[1] - r[1] * u[0])
+        zr = np.array([-rp[1], rp[0]])
+        b = fo - om * om * rp + (to / self.rho ** 2) * zr
+        ck = mug * float(self.weights[i]) * (np.eye(2) + np.outer(zr, zr) / self.rho ** 2)
+        nb = math.hypot(*b)
+        if nb == 0.0:
+            return np.array([1.0, 0.0])
+
+        def excess(k):
+            return math.hypot(*np.linalg.solve(k * np.eye(2) + ck, b)) - 1.0
+        lo, hi = 0.0, nb
+        if excess(lo) <= 0.0:
+            return b / nb
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            if excess(mid) > 0.0:
+                lo = mid
+            else:
+                hi = mid
+        u = np.linalg.solve(hi * np.eye(2) + ck, b)
+        return u / math.hypot(*u)
+
     # -- trajectory ---------------------------------------------------------------------------
     def trajectory(self, vx, vy, omega, n=200):
-        """Sample the slide from strike to rest: dict of arrays, body frame of the start pose.
+        """
+        Sample the slide from strike to rest: dict of arrays, body frame of the start pose.
 
         Keys ``t`` [s], ``x``, ``y`` [m] (centre of mass), ``theta`` [rad], ``vx``, ``vy``
         [m/s] (CoM velocity, start frame) and ``omega`` [rad/s]; ``n`` samples uniform in time,
@@ -660,7 +930,8 @@ class PlanarObject:
         return [a[order] for a in arr]
 
     def lateral_friction(self, vx, vy, omega, n=400) -> LateralFriction:
-        """Quantify the sideways friction of a slide (start body frame; for figures, §5.1).
+        """
+        Quantify the sideways friction of a slide (start body frame; for figures, §5.1).
 
         Along the slide, the ratio |F⊥|/|F| of the friction component perpendicular to the
         CoM velocity; at rest, the lateral drift from the initial velocity line, beside the
@@ -691,7 +962,8 @@ class PlanarObject:
 
     # -- inverse ------------------------------------------------------------------------------
     def equivalent_disc(self):
-        """Return the symmetric disc with this mass, inertia, friction and mean support radius.
+        """
+        Return the symmetric disc with this mass, inertia, friction and mean support radius.
 
         Disc support of radius R = 1.5 r̄ (so ∫|r| dm matches: same pure spin, eq. 28; pure
         slides agree for every object).  Built lazily (a table of ~0.3 s, cached per κ).
@@ -712,8 +984,8 @@ class PlanarObject:
                                          * abs(alpha) / self.inertia), alpha)
         return [v0 * math.cos(heading), v0 * math.sin(heading), self.rho * w0]
 
-    def _residual(self, u, goal):
-        r = self._slide(u[0], u[1], u[2] / self.rho, None)
+    def _residual(self, u, goal, tol=_TOL):
+        r = self._slide(u[0], u[1], u[2] / self.rho, None, tol)
         return [r.x - goal[0], r.y - goal[1], self.rho * (r.theta - goal[2])]
 
     def _newton(self, u, goal, tol, max_iter=40):
@@ -725,12 +997,15 @@ class PlanarObject:
             if nr <= tol:
                 return u, nr
             if jac is None:
+                # Forward differences on slides at a loose tolerance (base included, so they
+                # are consistent): 1e-4 relative Jacobian error, ~2.5x cheaper slides.
                 jac = np.empty((3, 3))
+                base = np.array(self._residual(u, goal, _LOOSE))
                 for k in range(3):
-                    hk = 1e-7 * max(math.sqrt(sum(v * v for v in u)), 1e-6)
+                    hk = 1e-4 * max(math.sqrt(sum(v * v for v in u)), 1e-6)
                     up = list(u)
                     up[k] += hk
-                    jac[:, k] = (np.array(self._residual(up, goal)) - r) / hk
+                    jac[:, k] = (np.array(self._residual(up, goal, _LOOSE)) - base) / hk
                 fresh = True
             else:
                 fresh = False
@@ -779,7 +1054,8 @@ class PlanarObject:
         return [u[0], u[1], u[2] / self.rho]
 
     def solve_inverse(self, x, y, theta, branches=True):
-        """Least-energy body twist (vx, vy [m/s], ω [rad/s]) that slides the object to (x, y, θ).
+        """
+        Least-energy body twist (vx, vy [m/s], ω [rad/s]) that slides the object to (x, y, θ).
 
         Goal in the body frame of the start pose [m, rad].  With ``branches`` the rotation is
         taken modulo 2π and the branches θ + 2πk that can be cheapest (the nearest turn each

@@ -1,4 +1,5 @@
-"""Coulomb friction wrench of a planar rigid body on a table (paper §5.1, non-symmetric objects).
+"""
+Coulomb friction wrench of a planar rigid body on a table (paper §5.1, non-symmetric objects).
 
 Frames and units: body frame of the object (REP-103: x forward, y left, yaw counter-clockwise),
 origin at the centre of mass; SI units, radians.  A body twist (vx, vy, ω) moves the support
@@ -57,7 +58,8 @@ def _twist_array(twist):
 
 
 def point_wrench(points, weights, twist):
-    """Friction wrench per unit μMg of weighted support points, eq. (i) (vectorised).
+    """
+    Friction wrench per unit μMg of weighted support points, eq. (i) (vectorised).
 
     ``points``: (n, 2) body-frame positions [m]; ``weights``: (n,) load fractions summing to 1;
     ``twist``: (..., 3) body twists (vx [m/s], vy [m/s], ω [rad/s]).  Returns (..., 4):
@@ -165,7 +167,8 @@ def _icr_integrals(vertices, c):
 
 
 def triangle_rule(vertices, order=FAR_ORDER):
-    """Gauss points (m, 2) and signed weights (m,) [m²] over triangles fanned from the origin.
+    """
+    Gauss points (m, 2) and signed weights (m,) [m²] over triangles fanned from the origin.
 
     Collapsed-square (Duffy) Gauss–Legendre rule: exact for polynomials of degree
     2·order − 2 on each triangle (0, a, b); the signed weights integrate over any polygon.
@@ -185,7 +188,8 @@ def triangle_rule(vertices, order=FAR_ORDER):
 
 
 def polygon_wrench_quadrature(rule, area, twist):
-    """Wrench per unit μMg of a uniform polygon by a quadrature ``rule`` (points, weights).
+    """
+    Wrench per unit μMg of a uniform polygon by a quadrature ``rule`` (points, weights).
 
     Accurate when the slip field is smooth over the polygon (ICR well outside it).
     """
@@ -206,7 +210,8 @@ def polygon_wrench_quadrature(rule, area, twist):
 
 
 def polygon_wrench_exact(vertices, area, twist):
-    """Closed-form wrench per unit μMg of a uniform CCW polygon for twists with ω ≠ 0.
+    """
+    Closed-form wrench per unit μMg of a uniform CCW polygon for twists with ω ≠ 0.
 
     Returns (..., 4) like :func:`point_wrench`.  Exact for any ICR; loses ~2 log10(|c|/R)
     digits to cancellation when the ICR c is far away (use :func:`polygon_wrench` there).
@@ -226,7 +231,8 @@ def polygon_wrench_exact(vertices, area, twist):
 
 
 def polygon_wrench(vertices, twist, rule=None, radius=None):
-    """Friction wrench per unit μMg of a uniform-pressure polygon (vectorised, any ICR).
+    """
+    Friction wrench per unit μMg of a uniform-pressure polygon (vectorised, any ICR).
 
     ``vertices``: (n, 2) body-frame polygon [m] (either orientation); ``twist``: (..., 3).
     Closed form when the ICR is within ``FAR_ICR`` bounding radii of the centroid-origin,
@@ -270,7 +276,8 @@ def polygon_edges(vertices):
 
 
 def polygon_wrench1(edges, area, vx, vy, omega):
-    """Scalar closed-form wrench per unit μMg of a uniform polygon, ω ≠ 0 (pure Python, fast).
+    """
+    Scalar closed-form wrench per unit μMg of a uniform polygon, ω ≠ 0 (pure Python, fast).
 
     Same formulas as :func:`polygon_wrench_exact`; ``edges`` from :func:`polygon_edges`.
     Returns (fx, fy, τ [m], power [m/s]).
@@ -298,7 +305,8 @@ def polygon_wrench1(edges, area, vx, vy, omega):
 
 
 class WrenchTable:
-    """Far-field limit surface of a uniform polygon: the wrench for ICRs far outside it.
+    """
+    Far-field limit surface of a uniform polygon: the wrench for ICRs far outside it.
 
     Directions d = (vx, vy, ρ ω)/|·| (ρ the radius of gyration [m]) are parametrised as
     d = (sin β cos γ, sin β sin γ, cos β), ω < 0 by the antipodal symmetry a(−d) = −a(d).

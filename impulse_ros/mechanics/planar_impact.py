@@ -1,4 +1,5 @@
-"""The impact problem (paper §4) for a non-symmetric planar object and a general contact.
+"""
+The impact problem (paper §4) for a non-symmetric planar object and a general contact.
 
 Frames and units: SI, radians.  Body frame of the object (REP-103, origin at the centre of mass
 C) unless a function says world; world poses are :class:`Pose2D` (x, y, yaw CCW).
@@ -7,7 +8,7 @@ An infinite-mass striker moving at V hits the object, at rest, at the boundary p
 inward normal n (t = ẑ × n).  An impulse P on the object changes its contact-point velocity by
 K P, with the contact inverse-inertia matrix::
 
-    K = (1/M) 𝟙 + (1/I) (ẑ × c)(ẑ × c)ᵀ,                                          (generalises 30–31)
+    K = (1/M) 𝟙 + (1/I) (ẑ × c)(ẑ × c)ᵀ,                                      (generalises 30–31)
 
 which couples normal and tangent whenever the normal misses C.  Routh's method follows the
 impulse along P_n: the striker's velocity relative to the contact point is g = V − K P; while
@@ -36,7 +37,7 @@ from .impact import InfeasibleStrike, Strike, Striker
 from .planar import check_real, PlanarObject
 
 __all__ = ['planar_impact', 'contact_matrix', 'strike_for_twist', 'boundary_contacts',
-           'PlanarStrikePlan', 'plan_planar_strike', 'plan_planar_strikes']
+           'approach_blocked', 'PlanarStrikePlan', 'plan_planar_strike', 'plan_planar_strikes']
 
 
 def contact_matrix(obj, contact):
@@ -129,7 +130,8 @@ def _routh(k_matrix, n, t, vel, mu, e):
 
 
 def planar_impact(obj: PlanarObject, striker: Striker, contact, normal, velocity):
-    """Twist just after a strike on the object at rest (body frame).
+    """
+    Twist just after a strike on the object at rest (body frame).
 
     ``contact`` [m] on the boundary, ``normal`` the inward unit normal there, ``velocity``
     the striker velocity [m/s].  Returns (vx, vy [m/s], ω [rad/s], impulse (P_n, P_t) [N s],
@@ -188,6 +190,42 @@ def boundary_contacts(obj, point, direction):
     return out
 
 
+def approach_blocked(obj, contact, normal):
+    """
+    Whether the object itself blocks a striker approaching ``contact`` along ``normal``.
+
+    Body frame.  The striker comes in along the inward normal n, so it sweeps the ray
+    c − s n (s > 0); the ray must not cross the object elsewhere: the other end disc of a
+    barbell (its inner faces are shadowed), or another edge of a non-convex polygon.
+    """
+    c = np.asarray(contact, dtype=float)
+    d = -np.asarray(normal, dtype=float)
+    tiny = 1e-9 * obj.radius
+    if obj.kind == 'polygon':
+        v = obj.vertices
+        for a, b in zip(v, np.roll(v, -1, axis=0)):
+            e = b - a
+            den = d[0] * e[1] - d[1] * e[0]
+            if den == 0.0:
+                continue
+            w = a - c
+            s = (w[0] * e[1] - w[1] * e[0]) / den
+            r = (w[0] * d[1] - w[1] * d[0]) / den
+            if s > tiny and -1e-12 <= r <= 1.0 + 1e-12:
+                return True
+        return False
+    rad = obj.end_radius
+    for ctr in obj.points:
+        w = c - ctr
+        cc = float(w @ w) - rad * rad
+        if cc <= tiny * rad:
+            continue                    # the contact's own disc: the ray leaves it
+        b = float(w @ d)
+        if b < 0.0 and b * b > cc:
+            return True
+    return False
+
+
 def _striker_velocity(obj, striker, c, n, p_target):
     """Least-speed striker velocity V (body frame) whose Routh impulse at (c, n) is p_target."""
     t = np.array([-n[1], n[0]])
@@ -216,7 +254,8 @@ def _striker_velocity(obj, striker, c, n, p_target):
 
 
 def strike_for_twist(obj: PlanarObject, striker: Striker, pose, vx, vy, omega, check_speed=True):
-    """Find the strike (world frame) giving the object at ``pose`` the body twist (vx, vy, ω).
+    """
+    Find the strike (world frame) giving the object at ``pose`` the body twist (vx, vy, ω).
 
     Returns an :class:`impulse_ros.mechanics.impact.Strike` (contact [m] on the boundary,
     heading = yaw of the inward normal [rad], striker velocity [m/s]), the least striker speed
@@ -243,6 +282,9 @@ def strike_for_twist(obj: PlanarObject, striker: Striker, pose, vx, vy, omega, c
         pn, pt = float(p @ n), float(p @ t)
         if pn <= 0.0:
             reasons.append('impulse points out of the object')
+            continue
+        if approach_blocked(obj, c, n):
+            reasons.append('the object blocks the approach to the contact')
             continue
         if abs(pt) > striker.friction * pn * (1.0 + 1e-12):
             reasons.append(f'|P_t|/P_n = {abs(pt) / pn:.3g} > μ_s = {striker.friction}')
@@ -280,6 +322,8 @@ class PlanarStrikePlan:
     predicted: object        #: Pose2D rest pose predicted by the forward slide
     twist: tuple             #: (vx, vy, ω) in the body frame of ``start``
     energy: float            #: [J] kinetic energy given to the object
+    duration: float = math.nan   #: [s] predicted time from the strike to rest
+    distance: float = math.nan   #: [m] straight-line travel of the centre of mass
 
 
 def _relative_goal(start, goal):
@@ -291,16 +335,19 @@ def _relative_goal(start, goal):
 def _plan_from_twist(obj, striker, start, tw):
     from . import Pose2D
     strike = strike_for_twist(obj, striker, start, *tw)
-    x, y, th = obj.slide(*tw)
+    rest = obj.slide_full(*tw)
+    x, y, th = rest.x, rest.y, rest.theta
     c, s = math.cos(start.theta), math.sin(start.theta)
     pred = Pose2D(start.x + c * x - s * y, start.y + s * x + c * y, start.theta + th)
     energy = 0.5 * obj.mass * (tw[0] ** 2 + tw[1] ** 2) + 0.5 * obj.inertia * tw[2] ** 2
     return PlanarStrikePlan(start, strike, (c * tw[0] - s * tw[1], s * tw[0] + c * tw[1]), tw[2],
-                            pred, tuple(tw), energy)
+                            pred, tuple(float(v) for v in tw), energy, rest.duration,
+                            math.hypot(x, y))
 
 
 def plan_planar_strike(obj: PlanarObject, striker: Striker, start_pose, goal_pose):
-    """Least-energy single strike sliding the object from ``start_pose`` to rest at ``goal_pose``.
+    """
+    Least-energy single strike sliding the object from ``start_pose`` to rest at ``goal_pose``.
 
     Poses are world-frame :class:`Pose2D` (x, y [m], θ [rad]); the rotation is taken modulo 2π
     and both the least-energy branch and the opposite turn are tried.  Raises InfeasibleStrike
@@ -327,47 +374,100 @@ def plan_planar_strike(obj: PlanarObject, striker: Striker, start_pose, goal_pos
     return min(plans, key=lambda p: p.energy)
 
 
-def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_strikes=4):
-    """Strikes from ``start`` to ``goal`` (world Pose2D), one when one suffices.
+_RECENT = []        # warm starts: (object, striker, goal, [(pose, features, parameters)])
 
-    Otherwise two legs through a waypoint on the perpendicular bisector, each turning half the
-    rotation: moving farther sideways gives each leg more translation per rotation, which moves
-    the line of action of the impulse towards the centre of mass (inside the object and the
-    friction cone).  The offset grows until both legs are feasible; legs that exceed the speed
-    limit are split into equal straight sub-legs.  Each leg is solved with
-    :meth:`PlanarObject.solve_inverse` and :func:`strike_for_twist` and starts from the predicted
-    rest of the previous one.  Raises InfeasibleStrike beyond ``max_strikes``.
+
+def _warm_seeds(obj, striker, start, goal, max_strikes):
+    """Seeds from an earlier plan to the same goal whose remaining legs start near ``start``."""
+    out = []
+    for o, st, g, legs in _RECENT:
+        if o is not obj or st != striker or (g.x, g.y, g.theta) != (goal.x, goal.y, goal.theta):
+            continue
+        for k, (pose, feats, us) in enumerate(legs):
+            if len(feats) <= max_strikes and pose.distance_to(start) < 0.5 * obj.radius + 0.05 \
+                    and abs(math.remainder(pose.theta - start.theta, 2 * math.pi)) < 0.5:
+                out.append((feats, us))
+    return out
+
+
+def _remember(obj, striker, goal, plans, feats, us):
+    legs = [(p.start, feats[k:], us[k:]) for k, p in enumerate(plans)]
+    _RECENT[:] = [e for e in _RECENT if not (e[0] is obj and e[1] == striker and e[2] == goal)]
+    _RECENT.insert(0, (obj, striker, goal, legs))
+    del _RECENT[8:]
+
+
+def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_strikes=4):
     """
-    from . import Pose2D
+    Strikes from ``start`` to ``goal`` (world Pose2D), the fewest that reach it.
+
+    One strike when :func:`plan_planar_strike` finds one (least energy, exact).  Otherwise
+    chains of 1, 2, … ``max_strikes`` strikes that are feasible by construction (contact on
+    an end disc or edge, impulse inside the striker's friction cone with a margin, approach
+    not blocked, within ``striker.max_speed``): seeded from the object's table of strike rest
+    poses and their pair compositions and refined by Gauss–Newton (see
+    :mod:`impulse_ros.mechanics.planar_plan`); the least total energy among the converged
+    chains with the fewest strikes wins.  Re-planning to the same goal from the predicted
+    (or a nearby, perturbed) intermediate pose starts from the remaining legs of the earlier
+    plan.  Raises InfeasibleStrike, with the reason, when no chain within ``max_strikes``
+    reaches the goal.
+    """
+    from .planar_plan import solve_legs, strike_table
+    max_strikes = int(max_strikes)
+    if max_strikes < 1:
+        raise ValueError(f'max_strikes must be ≥ 1; got {max_strikes}')
     try:
         return [plan_planar_strike(obj, striker, start, goal)]
     except InfeasibleStrike as exc:
         first = str(exc)
-    if max_strikes < 2:
-        raise InfeasibleStrike(f'one strike cannot reach the goal ({first})')
-    d = math.hypot(goal.x - start.x, goal.y - start.y)
-    alpha = math.remainder(goal.theta - start.theta, 2.0 * math.pi)
-    ux, uy = ((goal.x - start.x) / d, (goal.y - start.y) / d) if d > 0 else (1.0, 0.0)
-    mx, my = 0.5 * (start.x + goal.x), 0.5 * (start.y + goal.y)
-    base = max(0.5 * d, 2.0 * obj.radius)
-    for parts in range(1, max_strikes // 2 + 1):
-        for factor in (0.0, 1.0, 2.0, 4.0, 8.0, 16.0):
-            for side in (1.0, -1.0):
-                off = side * factor * base
-                mid = Pose2D(mx - uy * off, my + ux * off, start.theta + 0.5 * alpha)
-                legs, pose = [], start
-                try:
-                    for a, b in ((start, mid), (mid, goal)):
-                        for k in range(parts):
-                            f = (k + 1) / parts
-                            wp = b if k == parts - 1 else Pose2D(
-                                a.x + f * (b.x - a.x), a.y + f * (b.y - a.y),
-                                a.theta + f * math.remainder(b.theta - a.theta, 2 * math.pi))
-                            plan = plan_planar_strike(obj, striker, pose, wp)
-                            legs.append(plan)
-                            pose = plan.predicted
-                except InfeasibleStrike:
-                    continue
-                if len(legs) <= max_strikes:
-                    return legs
-    raise InfeasibleStrike(f'goal not reachable within {max_strikes} strikes ({first})')
+        if 'coincide' in first:
+            raise
+    table = strike_table(obj, striker.friction)
+    rel = _relative_goal(start, goal)
+
+    def build(tws):
+        plans, pose = [], start
+        for tw in tws:
+            plan = _plan_from_twist(obj, striker, pose, tw)
+            plans.append(plan)
+            pose = plan.predicted
+        return plans
+
+    def attempt(feats, seed):
+        got = solve_legs(obj, table, feats, seed, rel)
+        if got is None:
+            return None
+        us, tws = got
+        try:
+            plans = build(tws)
+        except (InfeasibleStrike, ValueError):
+            return None         # over the speed limit, or the contact choice changed
+        end = plans[-1].predicted
+        if math.hypot(end.x - goal.x, end.y - goal.y) > 1e-8 * max(1.0, start.distance_to(goal)) \
+                or abs(math.remainder(end.theta - goal.theta, 2 * math.pi)) > 1e-8:
+            return None
+        return plans, feats, us
+
+    best = None
+    for feats, seed in _warm_seeds(obj, striker, start, goal, max_strikes):
+        got = attempt(feats, seed)
+        if got is not None:
+            best = got
+            break
+    legs = 2                # one strike: plan_planar_strike above, or a warm start
+    while best is None and legs <= max_strikes and legs <= 3:
+        found = []
+        for feats, seed in table.seeds(rel, legs, striker, 8):
+            got = attempt(feats, seed)
+            if got is not None:
+                found.append(got)
+                break           # the nearest converging seed (more would double the cost)
+        if found:
+            best = min(found, key=lambda f: sum(p.energy for p in f[0]))
+        legs += 1
+    if best is None:
+        raise InfeasibleStrike(f'goal not reachable within {max_strikes} strikes: no feasible '
+                               f'chain of strikes converged (single strike: {first})')
+    plans, feats, us = best
+    _remember(obj, striker, goal, plans, feats, us)
+    return plans

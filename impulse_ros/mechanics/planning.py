@@ -9,9 +9,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from . import validate as check
 from .errors import error_bounds, ErrorBounds, ErrorModel, Performability, performability
 from .geometry import Pose2D
 from .impact import InfeasibleStrike, Striker
+from .policy import APPROACH_FRACTION, policy_constants, residual
 from .strategy import plan_strike, plan_strikes, StrikePlan
 
 __all__ = ['GoalPlan', 'plan_goal']
@@ -42,24 +44,50 @@ def plan_goal(
     """
     Plan from ``start`` to ``goal``; raises :class:`InfeasibleStrike` when unreachable.
 
-    When the single strike's error bound exceeds the tolerance, the plan ends
-    with a short approach strike sized so that its own bound fits (errors scale
-    with the energy transferred, §5.3).  Each strike's error bounds are
+    The re-planning policy whose strike count :class:`Performability` bounds
+    (:func:`.policy.strike_count_distribution` has the proof): strike at the
+    goal when the single strike's own error bound fits the tolerances
+    (position [m], angle [rad], both > 0); otherwise, when one strike reaches
+    the goal, end with a short approach strike whose residual has size
+    ``APPROACH_FRACTION × e_s`` (e_s: the size every shape reaches within
+    tolerance; errors scale with the energy transferred, §5.3); when none
+    does, two strikes over the bisector with legs at the policy's margin.
+    ``max_strikes`` ≥ 1 caps the plan.  Each strike's error bounds are
     computed once and shared by the approach sizing and the verdict.
     """
+    check.instance('striker', striker, Striker)
+    check.instance('start', start, Pose2D)
+    check.instance('goal', goal, Pose2D)
+    check.instance('model', model, ErrorModel)
+    tol_p = check.positive('position_tolerance', position_tolerance, 'm')
+    tol_a = check.positive('angle_tolerance', angle_tolerance, 'rad')
+    max_strikes = check.count('max_strikes', max_strikes, low=1)
+    needed_speed = None
     try:
         single, reason = plan_strike(obj, striker, start, goal), ''
     except InfeasibleStrike as exc:
         single, reason = None, str(exc)
+        if 'max_speed' in reason:
+            try:
+                needed_speed = plan_strike(
+                    obj, striker, start, goal, check_speed=False
+                ).strike.speed
+            except InfeasibleStrike:
+                needed_speed = None
     single_bounds = error_bounds(obj, striker, single, model) if single is not None else None
-    final_distance = None
-    if single_bounds is not None and not single_bounds.within(position_tolerance, angle_tolerance):
-        shrink = min(
-            position_tolerance / max(single_bounds.position, 1e-300),
-            angle_tolerance / max(single_bounds.angle, 1e-300),
-        )
-        final_distance = 0.5 * shrink * single.distance
-    strikes = plan_strikes(obj, striker, start, goal, max_strikes, final_distance)
+    margin, final_distance = 1.02, None
+    if not model.is_exact:
+        consts = policy_constants(obj, striker, model)
+        margin = consts.margin or margin
+        if single is not None and not single_bounds.within(tol_p, tol_a):
+            size, _ = residual(obj, start, goal)
+            tail = APPROACH_FRACTION * consts.success_size(tol_p, tol_a, obj.radius)
+            fraction = tail / size if tail < size else 0.5
+            final_distance = fraction * single.distance
+    if single is not None and single_bounds.within(tol_p, tol_a):
+        strikes = [single]
+    else:
+        strikes = plan_strikes(obj, striker, start, goal, max_strikes, final_distance, margin)
     if strikes == [single]:
         sequence_bounds = [single_bounds]
     else:
@@ -69,11 +97,12 @@ def plan_goal(
         striker,
         single,
         model,
-        position_tolerance=position_tolerance,
-        angle_tolerance=angle_tolerance,
+        position_tolerance=tol_p,
+        angle_tolerance=tol_a,
         bounds=single_bounds,
         infeasible_reason=reason or None,
         sequence=strikes,
-        sequence_bounds=sequence_bounds,
+        needed_speed=needed_speed,
     )
-    return GoalPlan(strikes, single, reason, sequence_bounds[0], verdict)
+    return GoalPlan(strikes, single, reason, sequence_bounds[0] if sequence_bounds else None,
+                    verdict)

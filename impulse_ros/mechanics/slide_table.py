@@ -24,7 +24,10 @@ spin) always are; a stable interior zero β* means spin and slide die with the
 fixed ratio tan β* (the uniform disc: v/Rω → 0.653).  Where B > 0 throughout
 (a hockey puck: solid-cylinder inertia on a ring) every motion ends as pure
 slide, the spin dying first in ratio; where B < 0 throughout it ends as pure
-spin.  Integrating each equation away from the attractor is stable; Radau IIA
+spin.  On a thin ring of radius r_s, B ≈ (κ ρ_s − 1/(2 ρ_s)) (π/2 − β) next to pure
+spin (ρ_s = r_s/R), so pure spin attracts exactly when I ≥ 2 M r_s² (a flywheel on
+its rim: I ≥ 2 M R²; at I = 1.5 M R² the motion ends at v/Rω = 0.776 instead).
+Integrating each equation away from the attractor is stable; Radau IIA
 collocation (L-stable, for the stiffness next to the fixed points) on a grid
 graded towards fixed points and support breakpoints makes the tables exact to
 ~1e-10, and the spline through them is checked by halving.
@@ -39,6 +42,7 @@ import math
 import numpy as np
 from scipy import integrate, interpolate, optimize
 
+from . import validate as check
 from .friction import SupportDistribution
 
 __all__ = ['SlideTable', 'HALF_PI']
@@ -68,14 +72,19 @@ class SlideTable:
     """
 
     def __init__(self, support: SupportDistribution, kappa: float, max_step=2.5e-3):
-        self.support = support
-        self.kappa = float(kappa)
+        self.support = check.instance('support', support, SupportDistribution)
+        self.kappa = check.real('kappa', kappa, '', 1e-3 * (1 - 1e-12), 1e3 * (1 + 1e-12))
+        max_step = check.real('max_step', max_step, 'rad', 1e-5, 0.1)
         self.mean_radius = support.moment(1)
         self._build(max_step)
 
     # -- flow -------------------------------------------------------------
     def coefficients(self, beta):
-        """A(β), B(β) of the module docstring (vectorised)."""
+        """A(β), B(β) of the module docstring (vectorised, β in [0, π/2] rad)."""
+        return self._coefficients(check.real_array('beta', beta, 0.0, HALF_PI, 'rad'))
+
+    def _coefficients(self, beta):
+        """:meth:`coefficients` without the argument check (internal callers)."""
         beta = np.asarray(beta, dtype=float)
         phi, tau = self.support.force_torque(beta)
         c, s = np.cos(beta), np.sin(beta)
@@ -92,12 +101,12 @@ class SlideTable:
     def fixed_points(self):
         """Zeros of B in [0, π/2] with the flow direction between them."""
         grid = np.linspace(0.0, HALF_PI, 2049)[1:-1]
-        _, b = self.coefficients(grid)
+        _, b = self._coefficients(grid)
         roots = [0.0]
         for i in np.nonzero(np.sign(b[:-1]) * np.sign(b[1:]) < 0)[0]:
             roots.append(
                 optimize.brentq(
-                    lambda x: float(self.coefficients(x)[1]),
+                    lambda x: float(self._coefficients(x)[1]),
                     grid[i],
                     grid[i + 1],
                     xtol=1e-15,
@@ -108,32 +117,43 @@ class SlideTable:
         signs = []
         for lo, hi in zip(roots[:-1], roots[1:]):
             mid = grid[(grid > lo) & (grid < hi)]
-            signs.append(float(np.sign(np.median(self.coefficients(mid)[1]))))
+            signs.append(float(np.sign(np.median(self._coefficients(mid)[1]))))
         return roots, signs
 
     # -- construction ------------------------------------------------------
     _K = np.array([2.0, 2.0, 1.0])
 
     @staticmethod
-    def _graded(c0, c1, g0, g1, h_max, ratio=1.03):
+    def _graded(c0, c1, g0, g1, h_max, ratio=1.03, kinks=(False, False)):
         """
         Nodes from c0 to c1 whose steps grow with the distance to the nearest singular point.
 
         The singular points lie ``g0`` before c0 and ``g1`` beyond c1 (a fixed
         point next to a reliable start, or 0 at a breakpoint); steps are capped
-        at ``h_max``.
+        at ``h_max``.  Next to a breakpoint the steps start at 1e-13 and grow
+        geometrically (a C⁰ or C¹ point of the coefficients).  At a *kink*
+        (``kinks[0]`` / ``kinks[1]`` for the ends c0 / c1: A and B are C² with a
+        (Δβ)³ log|Δβ| term) a cubic on a step h at distance x errs by about
+        h⁴/(64 x), so the steps are h = min(h_max, c x^¼) with h = h_max at
+        x = 0.05: an error ≲ 1e-11 everywhere for ~15 extra nodes a side.
         """
         length = abs(c1 - c0)
+        c_kink = h_max / 0.8**0.25
 
-        def side(g):
+        def side(g, kink):
             out, x = [0.0], 0.0
             while x < 0.5 * length:
-                x += min(h_max, max((g + x) * (ratio - 1.0), 1e-13))
+                if kink:
+                    x += min(h_max, c_kink * max(x, c_kink ** (4.0 / 3.0)) ** 0.25)
+                else:
+                    x += min(h_max, max((g + x) * (ratio - 1.0), 1e-13))
                 out.append(x)
             out = np.array(out)
             return out[out < 0.5 * length]
 
-        t = np.unique(np.concatenate([side(g0), length - side(g1)[::-1], [length]]))
+        t = np.unique(
+            np.concatenate([side(g0, kinks[0]), length - side(g1, kinks[1])[::-1], [length]])
+        )
         return c0 + math.copysign(1.0, c1 - c0) * t
 
     def _collocate(self, nodes, y0):
@@ -146,7 +166,7 @@ class SlideTable:
         """
         step = np.diff(nodes)
         beta = nodes[:-1, None] + _RADAU_C[None, :] * step[:, None]
-        a, b = self.coefficients(beta)
+        a, b = self._coefficients(beta)
         h = np.stack([np.cos(beta), np.sin(beta), np.ones_like(beta)])  # (component, step, stage)
         q = self._K[:, None, None] * a[None] / b[None]
         p = h / b[None]
@@ -166,7 +186,7 @@ class SlideTable:
         return ys
 
     def _value_at_fixed_point(self, p):
-        a, _ = self.coefficients(p)
+        a, _ = self._coefficients(p)
         return np.array([math.cos(p), math.sin(p), 1.0]) / (self._K * float(a))
 
     def _build(self, max_step):
@@ -177,6 +197,10 @@ class SlideTable:
             if (i > 0 and signs[i - 1] < 0) or (i < len(signs) and signs[i] > 0)
         ]
         breaks = sorted({b for b in self.support.breakpoints if 0.0 < b < HALF_PI})
+        kinks = sorted(
+            {b for b in getattr(self.support, 'kinks', ()) if 0.0 < b < HALF_PI} - set(breaks)
+        )
+        singular = sorted(breaks + kinks)
         pieces = []  # (beta nodes increasing, values (n, 3))
         for (lo, hi), sign in zip(zip(roots[:-1], roots[1:]), signs):
             # B > 0: β decreases along the flow, so lo attracts; integrate lo → hi.
@@ -188,7 +212,7 @@ class SlideTable:
                 [b0]
                 + [
                     x
-                    for x in (breaks if direction > 0 else breaks[::-1])
+                    for x in (singular if direction > 0 else singular[::-1])
                     if min(b0, b1) < x < max(b0, b1)
                 ]
                 + [b1]
@@ -203,6 +227,7 @@ class SlideTable:
                     abs(b0 - start) if i == 0 else 0.0,
                     abs(end - b1) if i == len(cuts) - 2 else 0.0,
                     max_step,
+                    kinks=(c0 in kinks, c1 in kinks),
                 )
                 ys = self._collocate(grid, y)
                 nodes += list(grid if i == 0 else grid[1:])
@@ -241,7 +266,7 @@ class SlideTable:
         """
 
         def rhs(_, y):
-            a, b = self.coefficients(min(max(y[0], 0.0), HALF_PI))
+            a, b = self._coefficients(min(max(y[0], 0.0), HALF_PI))
             return [-float(b) / float(a)]
 
         flows = []
@@ -278,7 +303,7 @@ class SlideTable:
                 b_inc, s_inc = b_all, s_all
             keep = np.concatenate([[True], np.diff(b_inc) > 0])
             uniq = np.concatenate([[True], np.diff(s_all) > 0])
-            a, b = self.coefficients(b_all[uniq])
+            a, b = self._coefficients(b_all[uniq])
             path = interpolate.CubicHermiteSpline(
                 s_all[uniq], b_all[uniq], -b / a, extrapolate=False
             )
@@ -286,8 +311,9 @@ class SlideTable:
         return flows
 
     def angle_path(self, beta0, sigma):
-        """Velocity angle after log-speed drop σ (array, ≥ 0) from β0."""
-        sigma = np.asarray(sigma, dtype=float)
+        """Velocity angle after log-speed drop σ (array, ≥ 0) from β0 [rad]."""
+        beta0 = check.real('beta0', beta0, 'rad', 0.0, HALF_PI)
+        sigma = check.real_array('sigma', sigma, low=0.0)
         for lo, hi, path, b_inc, s_inc in self.warm_up()._flows:
             if lo < beta0 < hi:
                 s0 = float(np.interp(beta0, b_inc, s_inc))
@@ -320,7 +346,7 @@ class SlideTable:
         sits on its own e = 1 singularity) and homogeneous errors would hardly
         decay.
         """
-        a, b = (float(z) for z in self.coefficients(x))
+        a, b = (float(z) for z in self._coefficients(x))
         h = np.array([math.cos(x), math.sin(x), 1.0])
         r = b / (x - p)
         return (h + r * y_p) / (self._K * a + r)
@@ -353,7 +379,7 @@ class SlideTable:
         self._cl = [
             self.c[:, i, :].T.tolist() for i in range(self.c.shape[1])
         ]  # per interval: 3 × 4
-        vals = self.evaluate(self.x)
+        vals = self.evaluate(np.clip(self.x, 0.0, HALF_PI))
         x_n, th_n = vals[:, 0], vals[:, 1]
         with np.errstate(divide='ignore'):
             q = np.where(x_n > 0, th_n / np.where(x_n > 0, x_n, 1.0), np.inf)
@@ -365,15 +391,19 @@ class SlideTable:
 
     # -- evaluation --------------------------------------------------------
     def evaluate(self, beta):
-        """X, Θ, T at β (array) as an (..., 3) array."""
-        beta = np.clip(np.asarray(beta, dtype=float), 0.0, HALF_PI)
+        """X, Θ, T at β (array, [0, π/2] rad) as an (..., 3) array."""
+        beta = check.real_array('beta', beta, 0.0, HALF_PI, 'rad')
         i = np.clip(np.searchsorted(self.x, beta, side='right') - 1, 0, self.c.shape[1] - 1)
         s = (beta - self.x[i])[..., None]
         c = self.c[:, i, :]
         return ((c[0] * s + c[1]) * s + c[2]) * s + c[3]
 
     def evaluate_scalar(self, beta):
-        """Scalar X, Θ, T at one β (pure Python, ~µs)."""
+        """Scalar X, Θ, T at one β in [0, π/2] rad (pure Python, ~µs)."""
+        return self._scalar(check.real('beta', beta, 'rad', 0.0, HALF_PI))
+
+    def _scalar(self, beta):
+        """:meth:`evaluate_scalar` without the argument check (internal callers)."""
         beta = min(max(beta, 0.0), HALF_PI)
         i = min(max(bisect.bisect_right(self._xl, beta) - 1, 0), len(self._cl) - 1)
         s = beta - self._xl[i]
@@ -381,6 +411,13 @@ class SlideTable:
 
     def angle_for_ratio(self, q):
         """β with Θ(β)/X(β) = q ≥ 0 (q = ∞ gives π/2)."""
+        q = check._as_float('q', q)
+        if not q >= 0.0:
+            raise ValueError(f'q must be ≥ 0 (or inf); got {q!r}')
+        return self._angle(q)
+
+    def _angle(self, q):
+        """:meth:`angle_for_ratio` without the argument check."""
         if q <= 0.0:
             return 0.0
         if math.isinf(q):

@@ -13,20 +13,25 @@ import math
 import numpy as np
 from scipy import integrate
 
-from .friction import make_support
+from . import validate as check
+from .friction import make_support, SupportDistribution
 from .slide_table import HALF_PI, SlideTable
 
 __all__ = ['SlidingObject', 'SlideResult', 'Trajectory', 'integrate_slide']
 
 
-def _check_positive(name, value):
-    if not (
-        isinstance(value, (int, float, np.floating, np.integer))
-        and math.isfinite(value)
-        and value > 0
-    ):
-        raise ValueError(f'{name} must be a finite number > 0; got {value!r}')
-    return float(value)
+#: Largest |α| R / d the inverse solves to its documented accuracy (1e-9 relative, checked
+#: by test_hostile_mechanics): beyond it the velocity angle lies within ~1e-6 rad of pure spin
+#: and cos β loses its digits (3e-10 relative at 1e7, 1e-7 at 1e9, 1e-6 at 1e10).
+MAX_SPIN_RATIO = 1e6
+#: Range of κ = M R²/I over which the tables are built and checked.
+KAPPA_RANGE = (1e-3, 1e3)
+_SUPPORTS = ('disc', 'ring', 'annulus', 'profile')
+
+
+def _mu_g(friction, gravity):
+    """μ g [m/s²], refusing a product outside the normal float range."""
+    return check.finite_result('friction', friction, '', friction * gravity, 'μ g')
 
 
 @dataclass(frozen=True)
@@ -85,29 +90,64 @@ class SlidingObject:
         gravity=9.81,
         support_profile=None,
     ):
-        self.mass = _check_positive('mass', mass)
-        self.radius = _check_positive('radius', radius)
-        self.friction = _check_positive('friction', friction)
-        self.gravity = _check_positive('gravity', gravity)
+        self.mass = check.positive('mass', mass, 'kg')
+        self.radius = check.positive('radius', radius, 'm')
+        self.friction = check.positive('friction', friction)
+        self.gravity = check.positive('gravity', gravity, 'm/s²')
+        self._mu_g = _mu_g(self.friction, self.gravity)
         if inertia is None:
-            inertia = 0.5 * self.mass * self.radius**2
-        self.inertia = _check_positive('inertia', inertia)
-        inner = support_inner_radius
-        if not (isinstance(inner, (int, float, np.floating, np.integer)) and math.isfinite(inner)):
-            raise ValueError(f'support_inner_radius must be a finite number; got {inner!r}')
-        if support == 'annulus' and not (0.0 <= inner < self.radius):
+            inertia = check.finite_result(
+                'radius', self.radius, 'm', 0.5 * self.mass * self.radius**2, 'the inertia M R²/2'
+            )
+        self.inertia = check.positive('inertia', inertia, 'kg m²')
+        kappa = check.finite_result(
+            'inertia', self.inertia, 'kg m²', self.mass * self.radius**2 / self.inertia,
+            'κ = M R²/I',
+        )
+        if not KAPPA_RANGE[0] * (1 - 1e-12) <= kappa <= KAPPA_RANGE[1] * (1 + 1e-12):
             raise ValueError(
-                f'support_inner_radius must be in [0, radius={self.radius}) for an annulus; '
-                f'got {inner!r}'
+                f'inertia {self.inertia:g} kg m² gives κ = M R²/I = {kappa:.3g}, outside the '
+                f'range [{KAPPA_RANGE[0]:g}, {KAPPA_RANGE[1]:g}] the slide tables are built for'
+            )
+        if not isinstance(support, SupportDistribution):
+            if not isinstance(support, str):
+                raise TypeError(
+                    f'support must be one of {_SUPPORTS} or a SupportDistribution; '
+                    f'got {support!r}'
+                )
+            if support not in _SUPPORTS:
+                raise ValueError(f'support must be one of {_SUPPORTS}; got {support!r}')
+        inner = check.nonnegative('support_inner_radius', support_inner_radius, 'm')
+        if support == 'annulus':
+            if not inner < self.radius:
+                raise ValueError(
+                    f'support_inner_radius must be in [0, radius={self.radius}) for an annulus; '
+                    f'got {inner!r}'
+                )
+        elif inner != 0.0:
+            raise ValueError(
+                f"support_inner_radius applies only to support='annulus'; got {inner!r} with "
+                f'support={support!r}'
             )
         profile = None
         if support_profile is not None:
-            radii, pressures = support_profile
-            profile = (np.asarray(radii, dtype=float) / self.radius, pressures)
-        self.support = make_support(support, float(inner) / self.radius, profile)
-        self.kappa = self.mass * self.radius**2 / self.inertia
+            if support != 'profile':
+                raise ValueError(
+                    f"support_profile applies only to support='profile'; got support={support!r}"
+                )
+            if isinstance(support_profile, (str, bytes)) or len(support_profile) != 2:
+                raise TypeError(
+                    'support_profile must be a pair (radii [m], pressures); '
+                    f'got {support_profile!r}'
+                )
+            radii = check.real_array('support_profile radii', support_profile[0], unit='m')
+            pressures = check.real_array('support_profile pressures', support_profile[1])
+            profile = (radii / self.radius, pressures)
+        elif support == 'profile':
+            raise ValueError("support='profile' needs support_profile=(radii [m], pressures)")
+        self.support = make_support(support, inner / self.radius, profile)
+        self.kappa = kappa
         self.table = SlideTable.for_shape(self.support, self.kappa)
-        self._mu_g = self.friction * self.gravity
 
     def __repr__(self):
         return (
@@ -119,22 +159,22 @@ class SlidingObject:
         """Return the same object on a surface of another μ (sharing the table)."""
         clone = object.__new__(SlidingObject)
         clone.__dict__.update(self.__dict__)
-        clone.friction = _check_positive('friction', friction)
-        clone._mu_g = clone.friction * clone.gravity
+        clone.friction = check.positive('friction', friction)
+        clone._mu_g = _mu_g(clone.friction, clone.gravity)
         return clone
 
     # -- forward -----------------------------------------------------------
     def _velocity_angle(self, v0, omega0):
-        v0 = float(v0)
-        omega0 = float(omega0)
-        if not (math.isfinite(v0) and math.isfinite(omega0)):
-            raise ValueError(f'v0 and omega0 must be finite; got {v0!r}, {omega0!r}')
-        if v0 < 0.0:
-            raise ValueError(
-                f'v0 is a speed along the initial velocity and must be ≥ 0; got {v0!r}'
-            )
+        """Velocity angle β and λ² = v0² + (R ω0)², refusing what would overflow or underflow."""
+        v0 = check.nonnegative('v0', v0, 'm/s')
+        omega0 = check.real('omega0', omega0, 'rad/s')
         w = self.radius * abs(omega0)
-        return math.atan2(w, v0), v0 * v0 + w * w
+        lam2 = v0 * v0 + w * w
+        name, value, unit = ('v0', v0, 'm/s') if v0 >= w else ('omega0', omega0, 'rad/s')
+        check.finite_result(name, value, unit, lam2 / self._mu_g, 'the slide', zero_ok=True)
+        if lam2 == 0.0 and (v0 != 0.0 or w != 0.0):
+            raise ValueError(f'{name} {value:g} {unit} underflows the slide (λ² = 0)')
+        return math.atan2(w, v0), lam2
 
     def slide_full(self, v0, omega0) -> SlideResult:
         """Rest distance [m], signed rotation [rad] and duration [s] for (v0 [m/s], ω0 [rad/s])."""
@@ -146,17 +186,15 @@ class SlidingObject:
             return SlideResult(lam2 / (2.0 * self._mu_g), 0.0, math.sqrt(lam2) / self._mu_g)
         if v0 == 0.0:  # pure spin, eq. 28: A(π/2) = κ ρ̄
             k_rho = self.kappa * self.table.mean_radius
-            return SlideResult(
-                0.0,
-                sign * lam2 / (2.0 * k_rho * self._mu_g * self.radius),
-                math.sqrt(lam2) / (k_rho * self._mu_g),
-            )
-        xs, ts, tt = self.table.evaluate_scalar(beta)
-        return SlideResult(
-            lam2 * xs / self._mu_g,
-            sign * lam2 * ts / (self._mu_g * self.radius),
-            math.sqrt(lam2) * tt / self._mu_g,
-        )
+            rotation = sign * lam2 / (2.0 * k_rho * self._mu_g * self.radius)
+            if not math.isfinite(rotation):
+                raise ValueError(f'omega0 {omega0:g} rad/s overflows the slide (rotation)')
+            return SlideResult(0.0, rotation, math.sqrt(lam2) / (k_rho * self._mu_g))
+        xs, ts, tt = self.table._scalar(beta)
+        rotation = sign * lam2 * ts / (self._mu_g * self.radius)
+        if not math.isfinite(rotation):
+            raise ValueError(f'omega0 {omega0:g} rad/s overflows the slide (rotation)')
+        return SlideResult(lam2 * xs / self._mu_g, rotation, math.sqrt(lam2) * tt / self._mu_g)
 
     def slide(self, v0, omega0):
         """Rest (x_f [m] along the initial velocity, signed θ_f [rad]) for (v0 [m/s], ω0)."""
@@ -165,14 +203,20 @@ class SlidingObject:
 
     def slide_array(self, v0, omega0):
         """Vectorised :meth:`slide` over arrays (v0 ≥ 0): arrays x_f [m], θ_f [rad]."""
-        v0, omega0 = np.broadcast_arrays(
-            np.asarray(v0, dtype=float), np.asarray(omega0, dtype=float)
-        )
-        if np.any(~np.isfinite(v0)) or np.any(~np.isfinite(omega0)) or np.any(v0 < 0):
-            raise ValueError('v0 must be finite and ≥ 0, omega0 finite')
+        v0 = check.real_array('v0', v0, low=0.0, unit='m/s')
+        omega0 = check.real_array('omega0', omega0, unit='rad/s')
+        try:
+            v0, omega0 = np.broadcast_arrays(v0, omega0)
+        except ValueError as exc:
+            raise ValueError(f'v0 and omega0 must broadcast together: {exc}') from None
         w = self.radius * np.abs(omega0)
-        lam2 = v0 * v0 + w * w
-        vals = self.table.evaluate(np.arctan2(w, v0))
+        with np.errstate(over='ignore'):
+            lam2 = v0 * v0 + w * w
+        if not np.all(np.isfinite(lam2 / self._mu_g)):
+            raise ValueError('v0 or omega0 overflows the slide (λ² beyond the float range)')
+        if np.any((lam2 < check.FLOAT_MIN) & ((v0 != 0.0) | (w != 0.0))):
+            raise ValueError('v0 or omega0 underflows the slide (λ² below 2.2e-308)')
+        vals = self.table.evaluate(np.clip(np.arctan2(w, v0), 0.0, HALF_PI))
         x = np.where(omega0 == 0.0, lam2 / (2.0 * self._mu_g), lam2 * vals[..., 0] / self._mu_g)
         x = np.where(v0 == 0.0, 0.0, x)
         th = np.sign(omega0) * lam2 * vals[..., 1] / (self._mu_g * self.radius)
@@ -186,14 +230,21 @@ class SlidingObject:
         The ratio θ_f/x_f depends on the velocity angle alone and is monotone
         in it: one root find on the table, then the quadratic scaling.
         """
-        d = float(distance)
-        a = float(rotation)
-        if not (math.isfinite(d) and math.isfinite(a)):
-            raise ValueError(
-                f'distance and rotation must be finite; got {distance!r}, {rotation!r}'
+        d = check.nonnegative('distance', distance, 'm')
+        a = check.real('rotation', rotation, 'rad')
+        if d > 0.0:
+            check.finite_result('distance', d, 'm', 2.0 * self._mu_g * d, 'the slide speed')
+        if a != 0.0:
+            check.finite_result(
+                'rotation', a, 'rad', abs(a) * self._mu_g * self.radius, 'the spin speed'
             )
-        if d < 0.0:
-            raise ValueError(f'distance must be ≥ 0; got {distance!r}')
+        if d > 0.0 and abs(a) * self.radius > MAX_SPIN_RATIO * d * (1.0 + 1e-9):
+            raise ValueError(
+                f'rotation {a:g} rad over distance {d:g} m: |α| R / d = '
+                f'{abs(a) * self.radius / d:.3g} exceeds {MAX_SPIN_RATIO:g}, where the strike '
+                'is pure spin to within 1e-6 rad and the inverse loses its accuracy; '
+                'plan the rotation as a pure spin (distance 0)'
+            )
         if a == 0.0:  # pure slide, eq. 27
             return math.sqrt(2.0 * self._mu_g * d), 0.0
         if d == 0.0:  # pure spin, eq. 28
@@ -201,8 +252,8 @@ class SlidingObject:
                 2.0 * self.kappa * self.table.mean_radius * abs(a) * self._mu_g * self.radius
             )
             return 0.0, math.copysign(lam / self.radius, a)
-        beta = self.table.angle_for_ratio(abs(a) * self.radius / d)
-        xs = self.table.evaluate_scalar(beta)[0]
+        beta = self.table._angle(abs(a) * self.radius / d)
+        xs = self.table._scalar(beta)[0]
         lam = math.sqrt(d * self._mu_g / xs)
         return lam * math.cos(beta), math.copysign(lam * math.sin(beta) / self.radius, a)
 
@@ -214,8 +265,11 @@ class SlidingObject:
         A state with speed λ and angle β still has λ² X(β)/μg to slide, so the
         path is the rest pose minus what remains, along the master flow of β
         (:meth:`SlideTable.angle_path`); no ODE is solved per call.  The
-        :class:`Trajectory` has ``n + 1`` samples, the last one at rest.
+        :class:`Trajectory` has ``n + 1`` samples, the last one at rest; ``n`` ≥ 4,
+        ``sigma_end`` in (6, 700] is the log-speed drop of the last sample before rest.
         """
+        n = check.count('n', n, low=4)
+        sigma_end = check.real('sigma_end', sigma_end, '', 6.0, 700.0, low_open=True)
         beta0, lam2 = self._velocity_angle(v0, omega0)
         rest = self.slide_full(v0, omega0)
         if lam2 == 0.0:
@@ -226,8 +280,8 @@ class SlidingObject:
         )
         beta = self.table.angle_path(beta0, sigma)
         lam = math.sqrt(lam2) * np.exp(-sigma)
-        left = self.table.evaluate(beta)
-        left[0] = self.table.evaluate_scalar(beta0)  # exactly the rest pose at σ = 0
+        left = self.table.evaluate(np.clip(beta, 0.0, HALF_PI))
+        left[0] = self.table._scalar(beta0)  # exactly the rest pose at σ = 0
         mu_g, radius = self._mu_g, self.radius
         t = rest.duration - lam * left[:, 2] / mu_g
         x = rest.distance - lam * lam * left[:, 0] / mu_g
@@ -262,8 +316,13 @@ def integrate_slide(obj: SlidingObject, v0, omega0, n=400, rtol=1e-11, s_end=40.
     Independent forward integration of eqs. 6–9 in the log-speed variable σ.
 
     Used for trajectories, the paper's bisection baseline and to check the
-    tables.  σ = −ln(λ/λ0) runs over [0, 40], after which λ ≤ 4e-18 λ0.
+    tables.  σ = −ln(λ/λ0) runs over [0, s_end] (default 40, after which
+    λ ≤ 4e-18 λ0); ``n`` ≥ 4 samples, ``rtol`` in (0, 0.1].
     """
+    check.instance('obj', obj, SlidingObject)
+    n = check.count('n', n, low=4)
+    rtol = check.real('rtol', rtol, '', 0.0, 0.1, low_open=True)
+    s_end = check.real('s_end', s_end, '', 0.0, 700.0, low_open=True)
     beta0, lam2 = obj._velocity_angle(v0, omega0)
     sign = 1.0 if omega0 >= 0.0 else -1.0
     if lam2 == 0.0:
@@ -274,7 +333,7 @@ def integrate_slide(obj: SlidingObject, v0, omega0, n=400, rtol=1e-11, s_end=40.
 
     def rhs(s, y):
         beta = min(max(y[0], 0.0), HALF_PI)
-        a, b = tab.coefficients(beta)
+        a, b = tab._coefficients(beta)
         a, b = float(a), float(b)
         e1, e2 = math.exp(-s), math.exp(-2.0 * s)
         return [-b / a, e1 / a, e2 * math.cos(beta) / a, e2 * math.sin(beta) / a]

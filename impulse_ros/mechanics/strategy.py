@@ -13,8 +13,9 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 import math
 
+from . import validate as check
 from .geometry import Pose2D, pose_after_slide, TWO_PI, wrap_angle
-from .impact import cone_limit, impact, InfeasibleStrike, Strike, strike_for, Striker
+from .impact import _body, cone_limit, impact, InfeasibleStrike, Strike, strike_for, Striker
 
 __all__ = ['StrikePlan', 'plan_strike', 'plan_strikes', 'rest_pose', 'execute_strikes']
 
@@ -40,12 +41,18 @@ class StrikePlan:
 
 
 def rest_pose(obj, start: Pose2D, heading, v0, omega0):
-    """Rest pose after leaving ``start`` with speed v0 along ``heading`` and spin ω0."""
+    """Rest pose after leaving ``start`` at v0 [m/s] along ``heading`` [rad], spinning at ω0."""
+    check.instance('start', start, Pose2D)
     return pose_after_slide(start, heading, *obj.slide(v0, omega0))
 
 
 def execute_strikes(obj, striker, start: Pose2D, plans):
     """Play ``plans`` through the forward impact and sliding models: [(impact, rest pose)]."""
+    _body(obj)
+    check.instance('start', start, Pose2D)
+    plans = list(plans)
+    for p in plans:
+        check.instance('plans item', p, StrikePlan)
     out, pose = [], start
     for p in plans:
         hit = impact(obj, striker, (pose.x, pose.y), p.strike.contact, p.strike.velocity)
@@ -60,15 +67,36 @@ def _candidates(delta, max_turns):
     return [(k, base + TWO_PI * k) for k in ks]
 
 
-def plan_strike(obj, striker: Striker, start: Pose2D, goal: Pose2D, max_turns=2, rotation=None):
+def _check_plan_args(obj, striker, start, goal):
+    _body(obj)
+    check.instance('striker', striker, Striker)
+    check.instance('start', start, Pose2D)
+    check.instance('goal', goal, Pose2D)
+
+
+def plan_strike(
+    obj,
+    striker: Striker,
+    start: Pose2D,
+    goal: Pose2D,
+    max_turns=2,
+    rotation=None,
+    check_speed=True,
+):
     """
     Least-energy feasible single strike from ``start`` to rest at ``goal``.
 
-    Tries the rotations α = wrap(θ_goal − θ_start) + 2πk, |k| ≤ max_turns (both
-    directions of spin) unless ``rotation`` fixes α.  Raises
+    Tries the rotations α = wrap(θ_goal − θ_start) + 2πk, |k| ≤ max_turns (0–8;
+    both directions of spin) unless ``rotation`` [rad] fixes α.  Raises
     :class:`InfeasibleStrike` (with every branch's reason) when none is inside
-    the friction cone and the speed limit.
+    the friction cone and (``check_speed``) the speed limit.  Branches whose
+    |α| R / d lies beyond the cone are refused before the inverse is solved.
     """
+    _check_plan_args(obj, striker, start, goal)
+    max_turns = check.count('max_turns', max_turns, low=0, high=8)
+    if rotation is not None:
+        rotation = check.real('rotation', rotation, 'rad')
+    check_speed = check.flag('check_speed', check_speed)
     d = start.distance_to(goal)
     if not math.isfinite(d):
         raise InfeasibleStrike(f'the goal is too far away to plan for (distance {d} m)')
@@ -79,12 +107,21 @@ def plan_strike(obj, striker: Striker, start: Pose2D, goal: Pose2D, max_turns=2,
         else _candidates(goal.theta - start.theta, max_turns)
     )
     best, reasons = None, []
+    q_max = _ratio_limit(obj, striker)
     for k, alpha in options:
         if d == 0.0 and alpha == 0.0:
             raise InfeasibleStrike('start and goal coincide: nothing to strike')
+        if d > 0.0 and abs(alpha) * obj.radius > q_max * d * (1.0 + 1e-6):
+            reasons.append(
+                f'α={alpha:+.3f} rad: |α| R / d = {abs(alpha) * obj.radius / d:.4g} is beyond '
+                f'the friction cone ({q_max:.4g})'
+            )
+            continue
         v0, omega0 = obj.solve_inverse(d, alpha)
         try:
-            strike = strike_for(obj, striker, (start.x, start.y), heading, v0, omega0)
+            strike = strike_for(
+                obj, striker, (start.x, start.y), heading, v0, omega0, check_speed=check_speed
+            )
         except InfeasibleStrike as exc:
             reasons.append(f'α={alpha:+.3f} rad: {exc}')
             continue
@@ -100,7 +137,7 @@ def plan_strike(obj, striker: Striker, start: Pose2D, goal: Pose2D, max_turns=2,
 def _ratio_limit(obj, striker):
     """Largest |α| R / d one strike can produce (cone edge mapped through Θ/X)."""
     beta = math.atan(cone_limit(obj, striker))
-    x, th, _ = obj.table.evaluate_scalar(beta)
+    x, th, _ = obj.table._scalar(beta)
     return th / x
 
 
@@ -146,10 +183,17 @@ def plan_strikes(
     when the speed limit allows (§5.4): out to a point on the bisector far
     enough that each leg, turning α/2, lies inside the friction cone, then in.
     Legs beyond the speed limit are split evenly (same α/d, so same cone).
-    ``final_distance`` [m] asks for a last approach strike no longer than that
-    (errors scale with the energy transferred, §5.3).  Raises
-    :class:`InfeasibleStrike` when more than ``max_strikes`` would be needed.
+    ``final_distance`` [m] > 0 asks for a last approach strike no longer than
+    that (errors scale with the energy transferred, §5.3); ``margin`` ≥ 1 keeps
+    the legs of the two-strike plan that far inside the cone (ratio q/margin).
+    Raises :class:`InfeasibleStrike` when more than ``max_strikes`` (≥ 1) would
+    be needed.
     """
+    _check_plan_args(obj, striker, start, goal)
+    max_strikes = check.count('max_strikes', max_strikes, low=1)
+    if final_distance is not None:
+        final_distance = check.positive('final_distance', final_distance, 'm')
+    margin = check.real('margin', margin, '', 1.0, 100.0)
     if start.distance_to(goal) == 0.0 and start.angle_error(goal) == 0.0:
         return []
     if final_distance is not None and start.distance_to(goal) > final_distance:
@@ -157,7 +201,11 @@ def plan_strikes(
         d = start.distance_to(goal)
         f = 1.0 - final_distance / d
         waypoint = start.toward(goal, f)
+        if max_strikes < 2:
+            raise InfeasibleStrike('an approach strike needs max_strikes ≥ 2')
         head = plan_strikes(obj, striker, start, waypoint, max_strikes - 1, None, margin)
+        if len(head) >= max_strikes:
+            raise InfeasibleStrike(f'goal not reachable within {max_strikes} strikes')
         tail = plan_strikes(obj, striker, waypoint, goal, max_strikes - len(head), None, margin)
         return head + tail
     try:

@@ -1,0 +1,375 @@
+"""
+Multi-strike planning for non-symmetric planar objects (paper §5.1, §5.4 generalised).
+
+Frames and units: SI, radians.  Strikes are parametrised in the body frame of the object at
+rest (origin at the centre of mass C); plans are world-frame :class:`Pose2D` chains.
+
+Why one strike is often not enough.  A strike gives P = M v with its line of action at
+I ω / (M |v|) from C, and the contact must lie where that line enters the object with P
+inside the striker's friction cone.  For a barbell the line must pass within r sin(atan μ_s)
+of an end-disc centre (r the disc radius), so one strike reaches only a thin sheet of the
+3-D pose space; for a polygon, lines far from the edge normals are out of the cone.
+
+Strike parametrisation (feasible by construction).  A *feature* is a barbell end disc or a
+polygon edge.  A strike on it is u = (u1, u2, s): the contact (disc angle β = u1, or edge
+position t = ½ + ½ (1 − 2ε) sin u1), the impulse direction P̂ = cos φ n + sin φ (ẑ × n) at
+φ = φ_max sin u2 from the inward normal n, φ_max = 0.7 atan μ_s (a margin inside the cone so
+that re-planning after a perturbed strike stays feasible), and the centre-of-mass speed s, so
+v = s P̂ and ω = M s (c × P̂) / I.  Approaches blocked by the object itself (the inner faces of
+the discs, the far side of a notch) are excluded.  For a barbell the u2 = 0 strikes are pure
+pushes through a disc centre (no tangential impulse at all).
+
+Reachable set and seeds.  :class:`StrikeTable` tabulates, once per object and striker
+friction, the rest poses T_e of a grid of such strikes (features × contact × φ × energy; the
+grid is in the energy speed λ = √(2E/M), not in s, so that spinning strikes are not
+over-sampled with slides of many turns).  Rest
+poses compose in SE(2): k strikes reach T_e1 ∘ … ∘ T_ek from the identity, so the two-strike
+reachable set is the table of all pair compositions, held in a k-d tree over the embedding
+(x, y, R cos θ, R sin θ) (R the bounding radius; chord distance on the angle, no wrap).  A
+goal is looked up directly for two strikes; for three, each first strike e is tried with the
+pair nearest to T_e⁻¹ ∘ goal.
+
+Refinement.  The nearest combinations seed a Gauss–Newton iteration on the 3k strike
+parameters with minimum-norm Levenberg–Marquardt steps (3 equations, 3k unknowns).  The
+Jacobian is exact in structure: the goal residual of F = A_i ∘ T_i ∘ B_i depends on strike i
+only through T_i, so each strike costs one slide and three finite-difference slides per
+Jacobian (not 3k), and the Jacobian is kept while the residual falls ten-fold per step (chord
+iterations).  Converged chains are checked against the striker speed limit and the least total
+energy wins.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ['StrikeTable', 'features', 'leg_twist', 'solve_legs', 'strike_table']
+
+MARGIN = 0.7                #: fraction of the friction-cone angle planned strikes may use
+EDGE_END = 0.04             #: edge strikes stay this fraction of the edge length off vertices
+#: Table energy speeds λ = |(v, ρ ω)| = √(2E/M) [m/s] (the slide's scale is λ²/μg).
+SPEEDS = (0.3, 0.5, 0.75, 1.05, 1.45)
+_N_BETA = 24                #: contact angles per barbell disc in the table
+_S_MIN = 0.02               #: smallest centre-of-mass speed a refined strike may take [m/s]
+
+
+def features(obj):
+    """Strike features of the object: ('disc', centre) or ('edge', a, b, inward normal)."""
+    if obj.kind == 'polygon':
+        v = obj.vertices
+        out = []
+        for a, b in zip(v, np.roll(v, -1, axis=0)):
+            e = b - a
+            out.append(('edge', a.copy(), b.copy(), np.array([-e[1], e[0]]) / math.hypot(*e)))
+        return out
+    return [('disc', p.copy()) for p in obj.points]
+
+
+def leg_geometry(obj, feat, u1):
+    """Contact c [m] and inward unit normal n of feature ``feat`` at parameter ``u1``."""
+    if feat[0] == 'disc':
+        ca, sa = math.cos(u1), math.sin(u1)
+        r = obj.end_radius
+        return (feat[1][0] + r * ca, feat[1][1] + r * sa), (-ca, -sa)
+    t = 0.5 + 0.5 * (1.0 - 2.0 * EDGE_END) * math.sin(u1)
+    a, b, n = feat[1], feat[2], feat[3]
+    return (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])), (n[0], n[1])
+
+
+def leg_twist(obj, feat, u, phi_max):
+    """Body twist (vx, vy [m/s], ω [rad/s]) of strike parameters u on ``feat``."""
+    (cx, cy), (nx, ny) = leg_geometry(obj, feat, u[0])
+    phi = phi_max * math.sin(u[1])
+    cp, sp = math.cos(phi), math.sin(phi)
+    px, py = cp * nx - sp * ny, cp * ny + sp * nx
+    s = u[2]
+    return s * px, s * py, obj.mass * s * (cx * py - cy * px) / obj.inertia
+
+
+def _rest(obj, tw, tol=None):
+    if tol is None:
+        r = obj._slide(tw[0], tw[1], tw[2], None)
+    else:
+        r = obj._slide(tw[0], tw[1], tw[2], None, tol)
+    return r.x, r.y, r.theta
+
+
+def compose(a, b):
+    """SE(2) composition a ∘ b of poses (x, y, θ): b expressed in the frame of a."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return (a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], a[2] + b[2])
+
+
+def inverse(a):
+    """SE(2) inverse of the pose a = (x, y, θ)."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return (-c * a[0] - s * a[1], s * a[0] - c * a[1], -a[2])
+
+
+class StrikeTable:
+    """
+    Rest poses of a grid of feasible strikes and of all their pairs (see module docstring).
+
+    ``friction`` is the striker's μ_s (it sets the cone, hence the grid).  Attributes: ``feat``
+    (feature index per entry), ``u`` (n, 3) strike parameters, ``twist`` (n, 3), ``pose``
+    (n, 3) body-frame rest poses, ``tree`` the k-d tree of the pair compositions.
+    """
+
+    def __init__(self, obj, friction):
+        from scipy.spatial import cKDTree
+
+        from .planar_impact import approach_blocked
+        self.obj, self.friction = obj, float(friction)
+        self.phi_max = MARGIN * math.atan(self.friction)
+        self.features = features(obj)
+        self.weight = obj.radius
+        feat, us = [], []
+        for k, f in enumerate(self.features):
+            if f[0] == 'disc':
+                combos = [(2.0 * math.pi * (j + 0.5) / _N_BETA, 0.0) for j in range(_N_BETA)]
+            else:
+                combos = [(math.asin((2.0 * t - 1.0) / (1.0 - 2.0 * EDGE_END)), math.asin(g))
+                          for t in (0.2, 0.5, 0.8) for g in (-0.6, 0.0, 0.6)]
+            for u1, u2 in combos:
+                c, n = leg_geometry(obj, f, u1)
+                if approach_blocked(obj, c, n):
+                    continue
+                unit = leg_twist(obj, f, (u1, u2, 1.0), self.phi_max)
+                lam1 = math.sqrt(unit[0] ** 2 + unit[1] ** 2 + (obj.rho * unit[2]) ** 2)
+                for lam in SPEEDS:
+                    feat.append(k)
+                    us.append((u1, u2, lam / lam1))
+        self.feat = np.array(feat)
+        self.u = np.array(us)
+        self.twist = np.array([leg_twist(obj, self.features[k], u, self.phi_max)
+                               for k, u in zip(feat, us)])
+        self.pose = np.array([_rest(obj, tw) for tw in self.twist.tolist()])
+        p = self.pose
+        c, s = np.cos(p[:, 2])[:, None], np.sin(p[:, 2])[:, None]
+        px = p[:, 0][:, None] + c * p[:, 0][None, :] - s * p[:, 1][None, :]
+        py = p[:, 1][:, None] + s * p[:, 0][None, :] + c * p[:, 1][None, :]
+        pt = p[:, 2][:, None] + p[:, 2][None, :]
+        self.n = len(p)
+        self.tree = cKDTree(np.column_stack([px.ravel(), py.ravel(),
+                                             self.weight * np.cos(pt.ravel()),
+                                             self.weight * np.sin(pt.ravel())]))
+        self._unit_speed = {}
+
+    def embed(self, pose):
+        """Embed a pose as (x, y, R cos θ, R sin θ), the k-d tree's coordinates."""
+        return (pose[0], pose[1], self.weight * math.cos(pose[2]),
+                self.weight * math.sin(pose[2]))
+
+    def feasible(self, striker):
+        """Boolean mask of the entries within ``striker.max_speed`` (striker speed ∝ s)."""
+        key = float(striker.restitution)
+        unit = self._unit_speed.get(key)
+        if unit is None:
+            from .planar_impact import _striker_velocity
+            cache, unit = {}, np.empty(self.n)
+            for i in range(self.n):
+                k, (u1, u2, _) = int(self.feat[i]), self.u[i]
+                val = cache.get((k, u1, u2))
+                if val is None:
+                    tw = leg_twist(self.obj, self.features[k], (u1, u2, 1.0), self.phi_max)
+                    c, n = leg_geometry(self.obj, self.features[k], u1)
+                    vel = _striker_velocity(self.obj, striker, np.array(c), np.array(n),
+                                            self.obj.mass * np.array(tw[:2]))
+                    val = cache[(k, u1, u2)] = math.inf if vel is None else math.hypot(*vel)
+                unit[i] = val
+            self._unit_speed[key] = unit
+        return unit * self.u[:, 2] <= striker.max_speed
+
+    def seeds(self, goal, legs, striker, count):
+        """Up to ``count`` seeds [(features, parameters)] of ``legs`` strikes nearest ``goal``."""
+        ok = self.feasible(striker)
+        g = np.array(self.embed(goal))
+        out = []
+        if legs == 1:
+            p = self.pose
+            emb = np.column_stack([p[:, 0], p[:, 1], self.weight * np.cos(p[:, 2]),
+                                   self.weight * np.sin(p[:, 2])])
+            order = np.argsort(np.sum((emb - g) ** 2, axis=1))
+            out = [(i,) for i in order if ok[i]][:count]
+        elif legs == 2:
+            _, idx = self.tree.query(g, k=min(8 * count, self.n * self.n))
+            for m in np.atleast_1d(idx):
+                i, j = divmod(int(m), self.n)
+                if ok[i] and ok[j]:
+                    out.append((i, j))
+        else:
+            firsts = [i for i in range(self.n) if ok[i]]
+            rel = [self.embed(compose(inverse(tuple(self.pose[i])), goal)) for i in firsts]
+            dist, idx = self.tree.query(np.array(rel), k=4)
+            cands = []
+            for a, i in enumerate(firsts):
+                for d, m in zip(dist[a], idx[a]):
+                    j, k = divmod(int(m), self.n)
+                    if ok[j] and ok[k]:
+                        cands.append((d, (i, j, k)))
+                        break
+            out = [c for _, c in sorted(cands)]
+        # Diversity: skip near-duplicates of seeds already kept (same features, close grid).
+        kept = []
+        for combo in out:
+            uu = self.u[list(combo)]
+            if any(all(self.feat[a] == self.feat[b] for a, b in zip(combo, other))
+                   and np.max(np.abs(uu - self.u[list(other)])) < 0.6 for other in kept):
+                continue
+            kept.append(combo)
+            if len(kept) == count:
+                break
+        return [([int(self.feat[i]) for i in combo], [self.u[i].tolist() for i in combo])
+                for combo in kept]
+
+
+def strike_table(obj, friction):
+    """Return the object's :class:`StrikeTable` for striker friction μ_s (built once, cached)."""
+    cache = obj.__dict__.setdefault('_strike_tables', {})
+    key = float(friction)
+    if key not in cache:
+        cache[key] = StrikeTable(obj, key)
+    return cache[key]
+
+
+def _twist_jacobian(obj, feat, u, phi_max):
+    """∂twist/∂u (3×3) by central differences of the closed form (no slides)."""
+    jac = np.empty((3, 3))
+    for k in range(3):
+        h = 1e-6 * (1.0 if k < 2 else max(u[2], 0.1))
+        up, um = list(u), list(u)
+        up[k] += h
+        um[k] -= h
+        jac[:, k] = (np.array(leg_twist(obj, feat, up, phi_max))
+                     - np.array(leg_twist(obj, feat, um, phi_max))) / (2.0 * h)
+    return jac
+
+
+def solve_legs(obj, table, feats, u0, goal, max_iter=30):
+    """
+    Refine the strike parameters of a chain (see module docstring) to reach ``goal``.
+
+    ``feats``: feature index per strike; ``u0``: their starting parameters; ``goal``: the body
+    frame pose (x, y, θ) to reach (θ modulo 2π).  Returns (parameters, twists) or None.
+
+    Two phases: Gauss–Newton on slides at a loose integrator tolerance (1e-8; the Jacobian's
+    differences reuse the residual's slides as their base) down to 1e-7 of the goal scale,
+    then chord iterations on accurate slides (the default tolerance) to 1e-10 of it.
+    """
+    fs = [table.features[k] for k in feats]
+    phi = table.phi_max
+    u = [list(v) for v in u0]
+    nl = len(u)
+    w = table.weight
+    scale = max(math.hypot(goal[0], goal[1]), 0.05)
+    loose, tol = 1e-8, 1e-10 * scale
+
+    def evaluate(uu, itol):
+        tws = [leg_twist(obj, f, v, phi) for f, v in zip(fs, uu)]
+        try:
+            poses = [_rest(obj, tw, itol) for tw in tws]
+        except (RuntimeError, ValueError, ZeroDivisionError, OverflowError):
+            return None
+        pre = [(0.0, 0.0, 0.0)]
+        for p in poses:
+            pre.append(compose(pre[-1], p))
+        f = pre[-1]
+        r = np.array([f[0] - goal[0], f[1] - goal[1],
+                      w * math.remainder(f[2] - goal[2], 2.0 * math.pi)])
+        return r, tws, poses, pre
+
+    def jacobian(uu, cur, itol):
+        _, tws, poses, pre = cur
+        blocks = []
+        suf = (0.0, 0.0, 0.0)
+        sufs = [None] * nl
+        for i in range(nl - 1, -1, -1):
+            sufs[i] = suf
+            suf = compose(poses[i], suf)
+        for i in range(nl):
+            a, t, b = pre[i], poses[i], sufs[i]
+            ca, sa = math.cos(a[2]), math.sin(a[2])
+            ct, st = math.cos(t[2]), math.sin(t[2])
+            qx, qy = ct * b[0] - st * b[1], st * b[0] + ct * b[1]
+            dft = np.array([[ca, -sa, ca * -qy - sa * qx],
+                            [sa, ca, sa * -qy + ca * qx],
+                            [0.0, 0.0, w]])
+            tw = tws[i]
+            lam = math.sqrt(tw[0] ** 2 + tw[1] ** 2 + (obj.rho * tw[2]) ** 2)
+            js = np.empty((3, 3))
+            for k in range(3):
+                h = 1e-4 * lam / (obj.rho if k == 2 else 1.0)
+                tp = list(tw)
+                tp[k] += h
+                js[:, k] = (np.array(_rest(obj, tp, itol)) - np.array(t)) / h
+            blocks.append(dft @ js @ _twist_jacobian(obj, fs[i], uu[i], phi))
+        return np.hstack(blocks)
+
+    itol = loose
+    cur = evaluate(u, itol)
+    if cur is None:
+        return None
+    nr = float(np.linalg.norm(cur[0]))
+    jac, lm, start_nr = None, 0.0, nr
+    for it in range(max_iter):
+        if itol == loose and nr <= 1e-7 * scale:
+            itol = None                 # polish on accurate slides, keeping the Jacobian
+            cur = evaluate(u, itol)
+            if cur is None:
+                return None
+            nr = float(np.linalg.norm(cur[0]))
+        if itol is None and nr <= tol:
+            return u, cur[1]
+        if it == 5 and nr > 0.05 * start_nr:
+            return None             # not converging from this seed: let the next one try
+        fresh = jac is None
+        if fresh:
+            try:
+                jac = jacobian(u, cur, loose if itol is None else itol) if itol else \
+                    jacobian(u, evaluate(u, loose), loose)
+            except (RuntimeError, ValueError, ZeroDivisionError, OverflowError, TypeError):
+                return None
+        r = cur[0]
+        jj = jac @ jac.T
+        accepted = False
+        for _ in range(8):
+            try:
+                y = np.linalg.solve(jj + lm * np.trace(jj) * np.eye(3), r)
+            except np.linalg.LinAlgError:
+                lm = max(10.0 * lm, 1e-8)
+                continue
+            step = -(jac.T @ y)
+            big = float(np.max(np.abs(step)))
+            if big > 1.0:               # trust region: ≤ 1 rad or 1 m/s per step
+                step *= 1.0 / big
+            un = [[u[i][k] + step[3 * i + k] for k in range(3)] for i in range(nl)]
+            for v in un:
+                v[2] = max(v[2], _S_MIN)
+            new = evaluate(un, itol)
+            if new is not None and float(np.linalg.norm(new[0])) < nr:
+                accepted = True
+                break
+            if not fresh:
+                break
+            lm = max(10.0 * lm, 1e-8)
+        if not accepted:
+            if fresh:
+                # No descent even on a fresh Jacobian: the noise floor of this tolerance.
+                if itol is None and nr <= 100.0 * tol:
+                    return u, cur[1]
+                if itol == loose and nr <= 1e-5 * scale:
+                    itol = None
+                    cur = evaluate(u, itol)
+                    if cur is None:
+                        return None
+                    nr = float(np.linalg.norm(cur[0]))
+                    continue
+                return None
+            jac = None
+            continue
+        nn = float(np.linalg.norm(new[0]))
+        if nn > 0.1 * nr:
+            jac = None              # slow progress: refresh the Jacobian
+        lm *= 0.3
+        u, cur, nr = un, new, nn
+    return (u, cur[1]) if itol is None and nr <= 100.0 * tol else None

@@ -1,0 +1,184 @@
+"""Multi-strike planning, inward normals and re-slip of non-symmetric planar objects."""
+import math
+
+from impulse_ros.mechanics import Pose2D
+from impulse_ros.mechanics.impact import InfeasibleStrike, Striker
+from impulse_ros.mechanics.planar import _dop853_step, PlanarObject
+from impulse_ros.mechanics.planar_impact import (
+    approach_blocked, plan_planar_strike, plan_planar_strikes, planar_impact, strike_for_twist)
+import numpy as np
+from planar_brute_force import brute_slide
+import pytest
+
+BOX = [(-0.06, -0.02), (0.06, -0.02), (0.06, 0.02), (-0.06, 0.02)]
+STRIKER = Striker(0.3, 0.5, 3.0)
+
+
+@pytest.fixture(scope='module')
+def bar():
+    return PlanarObject.barbell(0.2, 0.12, 0.3)
+
+
+@pytest.fixture(scope='module')
+def box():
+    return PlanarObject.polygon(BOX, 0.2)
+
+
+def _body(pose, strike):
+    c, s = math.cos(pose.theta), math.sin(pose.theta)
+    dx, dy = strike.contact[0] - pose.x, strike.contact[1] - pose.y
+    vx, vy = strike.velocity
+    a = strike.heading - pose.theta
+    return ((c * dx + s * dy, -s * dx + c * dy), (math.cos(a), math.sin(a)),
+            (c * vx + s * vy, -s * vx + c * vy))
+
+
+def _play(obj, pose, strike, scale=1.0):
+    """Forward impact and slide of a world strike on the object at rest at ``pose``."""
+    c, n, v = _body(pose, strike)
+    tw = planar_impact(obj, STRIKER, c, n, (scale * v[0], scale * v[1]))[:3]
+    x, y, th = obj.slide(*tw)
+    cs, sn = math.cos(pose.theta), math.sin(pose.theta)
+    return Pose2D(pose.x + cs * x - sn * y, pose.y + sn * x + cs * y, pose.theta + th)
+
+
+def _reached(pose, goal, tol_xy, tol_th):
+    return (math.hypot(pose.x - goal.x, pose.y - goal.y) <= tol_xy
+            and abs(math.remainder(pose.theta - goal.theta, 2 * math.pi)) <= tol_th)
+
+
+# -- inward normal (the sim's command gate) ---------------------------------------------------
+def test_inward_normal_of_a_box_edge_vertex_and_off_boundary(box):
+    pose = Pose2D(0.3, -0.1, 0.5)
+    c, s = math.cos(pose.theta), math.sin(pose.theta)
+
+    def world(p):
+        return (pose.x + c * p[0] - s * p[1], pose.y + s * p[0] + c * p[1])
+    # Bottom edge y = −0.02: inward normal +y in the body frame, i.e. yaw θ + π/2.
+    assert box.inward_normal(pose, world((0.01, -0.02)), 1e-3) == \
+        pytest.approx(math.remainder(pose.theta + math.pi / 2, 2 * math.pi), abs=1e-12)
+    # Slightly outside the −x edge, within the tolerance: normal +x (yaw θ).
+    assert box.inward_normal(pose, world((-0.0605, 0.0)), 1e-3) == pytest.approx(0.5)
+    # At the (+x, +y) vertex: the bisector of −x and −y, yaw θ − 3π/4.
+    got = box.inward_normal(pose, world((0.06, 0.02)), 1e-3)
+    assert math.remainder(got - (pose.theta - 0.75 * math.pi), 2 * math.pi) == \
+        pytest.approx(0.0, abs=1e-12)
+    assert box.inward_normal(pose, world((0.0, 0.0)), 1e-3) is None         # the centre
+    assert box.inward_normal(pose, world((-0.07, 0.0)), 1e-3) is None        # 1 cm off
+    assert box.inward_normal((pose.x, pose.y, pose.theta), world((0.01, -0.02)), 1e-3) == \
+        box.inward_normal(pose, world((0.01, -0.02)), 1e-3)
+    with pytest.raises(ValueError, match='tolerance'):
+        box.inward_normal(pose, (0.0, 0.0), -1.0)
+
+
+def test_inward_normal_of_a_barbell_points_at_the_disc_centre(bar):
+    pose = Pose2D(-0.2, 0.4, -1.0)
+    c, s = math.cos(pose.theta), math.sin(pose.theta)
+    ctr = bar.points[1]
+    for a in (0.0, 1.0, 2.5, -2.0):
+        p = (ctr[0] + bar.end_radius * math.cos(a), ctr[1] + bar.end_radius * math.sin(a))
+        w = (pose.x + c * p[0] - s * p[1], pose.y + s * p[0] + c * p[1])
+        got = bar.inward_normal(pose, w, 1e-4)
+        assert math.remainder(got - (pose.theta + a + math.pi), 2 * math.pi) == \
+            pytest.approx(0.0, abs=1e-12)
+    # The massless rod between the discs is no contact surface.
+    assert bar.inward_normal(pose, (pose.x, pose.y), 1e-3) is None
+
+
+# -- strike feasibility -------------------------------------------------------------------------
+def test_the_inner_faces_of_a_barbell_are_not_struck(bar):
+    # Axial push along +x: both the outer face of the −x disc and the inner face of the +x
+    # disc lie on the line of action; the striker cannot reach the inner face.
+    inner = (bar.points[1][0] - bar.end_radius, 0.0)
+    assert approach_blocked(bar, inner, (1.0, 0.0))
+    outer = (bar.points[0][0] - bar.end_radius, 0.0)
+    assert not approach_blocked(bar, outer, (1.0, 0.0))
+    strike = strike_for_twist(bar, STRIKER, Pose2D(0.0, 0.0, 0.0), 0.5, 0.0, 0.0)
+    assert strike.contact == pytest.approx(outer)
+
+
+# -- multi-strike planning ----------------------------------------------------------------------
+BAR_GOALS = [Pose2D(0.25, 0.1, 2.0), Pose2D(-0.1, 0.3, -2.5)]
+
+
+@pytest.mark.parametrize('goal', BAR_GOALS)
+def test_barbell_multi_strike_plan_reaches_the_goal(bar, goal):
+    start = Pose2D(0.0, 0.0, 0.3)
+    plans = plan_planar_strikes(bar, STRIKER, start, goal, max_strikes=4)
+    assert 1 <= len(plans) <= 4
+    assert _reached(plans[-1].predicted, goal, 1e-8, 1e-8)
+    pose = start
+    for p in plans:            # replayed through the forward impact and slide
+        assert p.start == pose or _reached(p.start, pose, 1e-12, 1e-12)
+        assert p.strike.speed <= STRIKER.max_speed * (1 + 1e-9)
+        assert p.duration > 0.0
+        assert p.distance == pytest.approx(math.hypot(p.predicted.x - p.start.x,
+                                                      p.predicted.y - p.start.y))
+        pose = _play(bar, pose, p.strike)
+        assert _reached(pose, p.predicted, 1e-8, 1e-8)
+    assert _reached(pose, goal, 1e-8, 1e-8)
+
+
+def test_closed_loop_with_a_perturbed_striker_reaches_goals(bar, box):
+    # Each strike is played 2 % too fast; the loop re-plans from the pose it observes.
+    rng = np.random.default_rng(7)
+    for obj in (bar, box):
+        for _ in range(1):
+            d, h = rng.uniform(0.1, 0.5), rng.uniform(-math.pi, math.pi)
+            start = Pose2D(0.0, 0.0, rng.uniform(-math.pi, math.pi))
+            goal = Pose2D(d * math.cos(h), d * math.sin(h), rng.uniform(-math.pi, math.pi))
+            pose = start
+            for _ in range(8):
+                if _reached(pose, goal, 5e-3, 0.05):
+                    break
+                plan = plan_planar_strikes(obj, STRIKER, pose, goal, max_strikes=4)
+                pose = _play(obj, pose, plan[0].strike, scale=1.02)
+            assert _reached(pose, goal, 5e-3, 0.05), (obj.kind, goal)
+
+
+def test_single_strike_limit_raises_with_a_reason(bar):
+    start, goal = Pose2D(0.0, 0.0, 0.0), Pose2D(0.25, 0.1, 2.0)
+    with pytest.raises(InfeasibleStrike):
+        plan_planar_strike(bar, STRIKER, start, goal)
+    with pytest.raises(InfeasibleStrike, match='within 1 strikes'):
+        plan_planar_strikes(bar, STRIKER, start, goal, max_strikes=1)
+    with pytest.raises(InfeasibleStrike, match='coincide'):
+        plan_planar_strikes(bar, STRIKER, start, start)
+
+
+# -- integrator and re-slip -----------------------------------------------------------------
+def test_written_out_dop853_is_eighth_order():
+    step = _dop853_step(2)
+
+    def rhs(t, y):
+        return [-y[1], y[0]]
+
+    def err(n):
+        y, f, h = [1.0, 0.0], [0.0, 1.0], 2.0 / n
+        for k in range(n):
+            y, f, _, _ = step(rhs, k * h, y, f, h)
+        return math.hypot(y[0] - math.cos(2.0), y[1] - math.sin(2.0))
+    assert 2 ** 7.5 < err(4) / err(8) < 2 ** 9.5
+
+
+def test_reslip_after_a_stick_matches_brute_force():
+    # Three support points; the light one sticks, its static force then saturates and it
+    # slips again before the object pivots to rest on another point.
+    pts = np.array([(0.08, 0.0), (-0.02, 0.05), (-0.02, -0.05)])
+    w = np.array([0.2, 0.4, 0.4])
+    mass = 0.2
+    inertia = mass * float(np.sum(w * np.sum(pts ** 2, axis=1)))
+    obj = PlanarObject('points', mass, inertia, 0.25, 9.81, points=pts, weights=w,
+                       end_radius=0.01)
+    tw = (0.189, -0.324, -6.503)
+    record = []
+    got = obj._slide(*tw, record)
+    kinds = [item[0] for item in record]
+    assert kinds == ['slip', 'pivot', 'slip', 'pivot']
+    assert record[1][4] > 0.0            # the first pivot ends in a re-slip
+    # The regularised brute force converges linearly in δ; δ = 1e-8 m/s is ~1e-9 off.
+    ref = brute_slide(pts, w, mass, inertia, 0.25, 9.81, *tw, reg=1e-8, rtol=1e-11)
+    scale = math.hypot(ref[0], ref[1])
+    assert (got.x, got.y) == pytest.approx(ref[:2], abs=1e-7 * scale)
+    assert got.theta == pytest.approx(ref[2], abs=5e-8)
+    assert got.pivot == 2
