@@ -72,7 +72,7 @@ def run(time_scale, goals, rate=200.0):
         for i, goal in enumerate(goals):
             set_pose.publish(Pose2DMsg(x=0.0, y=0.0, theta=0.0))
             _spin_until(ex, lambda: client.pose is not None and abs(client.pose.x) < 1e-12, 5)
-            time.sleep(0.1)  # let the planner see the puck at rest
+            time.sleep(0.5)  # let the planner see the puck at rest (0.2 s window + settle)
             _spin_until(ex, lambda: False, 0.05)
             n0 = len(arrivals)
             t0 = time.perf_counter()

@@ -59,6 +59,8 @@ class Spec:
             )
         if isinstance(self.default, list):
             return self._check_array(value)
+        if self.name == 'frame_id' and not value:
+            return 'frame_id must name a frame (REP-105, e.g. odom); got an empty string'
         if self.low is None:
             return None
         if isinstance(value, float) and not math.isfinite(value):
@@ -80,6 +82,7 @@ class Spec:
         return None
 
 
+THINNEST_ANNULUS = 0.99     #: largest inner/outer radius of an annulus; thinner is a ring
 KAPPA_RANGE = (1e-2, 1e2)   #: physical M R² / I: I from 1 % to 100× that of a ring
 
 
@@ -181,9 +184,10 @@ def cross_check(values):
     """Constraints between parameters; values maps name → value."""
     if values.get('object.support') == 'annulus':
         inner, radius = values.get('object.support_inner_radius'), values.get('object.radius')
-        if inner is not None and radius is not None and not inner < radius:
-            return (f'object.support_inner_radius must be in [0, object.radius={radius:g}) '
-                    f'for an annulus; got {inner!r}')
+        if inner is not None and radius is not None and not inner <= THINNEST_ANNULUS * radius:
+            return (f'object.support_inner_radius must be in [0, {THINNEST_ANNULUS:g} × '
+                    f'object.radius = {THINNEST_ANNULUS * radius:g}] for an annulus (use '
+                    f"support 'ring' for a thinner rim); got {inner!r}")
     mass, radius, inertia = (values.get(k) for k in ('object.mass', 'object.radius',
                                                      'object.inertia'))
     if values.get('object.support') == 'barbell' and values.get('object.inertia'):

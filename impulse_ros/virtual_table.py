@@ -18,6 +18,7 @@ from . import config
 from .goal import GoalLogic, GoalState, TableEstimator
 from .mechanics import Pose2D
 from .sim import CommandGate, SimulatedPuck, Tracker
+from .sim.commands import NS
 
 __all__ = ['GoalOutcome', 'VirtualTable']
 
@@ -77,9 +78,10 @@ class VirtualTable:
         """Do what the sim node does with the two halves of a command."""
         s = command.plan.strike
         q = (0.0, 0.0, math.sin(0.5 * s.heading), math.cos(0.5 * s.heading))
-        _, refused = self.gate.offer_pose(self.t, stamp, 'odom', s.contact, q,
+        now, stamp = round(self.t * NS), round(stamp * NS)
+        _, refused = self.gate.offer_pose(now, stamp, 'odom', s.contact, q,
                                           self.puck.inward_normal)
-        request, more = self.gate.offer_velocity(self.t, stamp, 'odom',
+        request, more = self.gate.offer_velocity(now, stamp, 'odom',
                                                  (s.velocity[0], s.velocity[1], 0.0),
                                                  (0.0, 0.0, 0.0))
         self.refusals += refused + more

@@ -20,9 +20,9 @@ from impulse_ros.nodes.client import GoalClient
 from impulse_ros.nodes.planner_node import PlannerNode
 from impulse_ros.nodes.sim_puck_node import SimPuckNode
 from nav_msgs.msg import Odometry
+from rcl_interfaces.msg import Parameter as ParameterMsg
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
-from rcl_interfaces.msg import Parameter as ParameterMsg
 from rclpy.parameter_client import AsyncParameterClient
 
 FAST = {'sim.time_scale': 25.0, 'sim.rate': 200.0, 'sim.publish_rate': 100.0}

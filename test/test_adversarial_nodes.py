@@ -15,10 +15,8 @@ import subprocess
 import sys
 import time
 
-from geometry_msgs.msg import Pose2D as Pose2DMsg
 from geometry_msgs.msg import PoseStamped
 from impulse_ros.nodes import params
-from impulse_ros.nodes.msgs import stamp_seconds
 import pytest
 import rclpy
 from rclpy.parameter import Parameter
@@ -141,8 +139,6 @@ def test_replayed_stamp_is_refused(rig):
 
 
 @pytest.mark.parametrize('rig', [{'sim.command_timeout': 5.0}], indirect=True)
-@pytest.mark.xfail(strict=True, reason='BUG: the replay memory forgets by count (4096 stamps), '
-                                       'not by age: a flood of refused stamps evicts a fresh one')
 def test_replay_is_refused_after_a_flood_of_refused_stamps(rig):
     stamp = rig.strike(speed=0.5)
     assert rig.spin_until(lambda: rig.count('accepted') == 1, 2.0)
@@ -198,11 +194,14 @@ def test_malformed_velocity_is_refused(rig, vel):
     _at_rest_where_it_was(rig, pose)
 
 
-@pytest.mark.xfail(strict=True, reason='BUG: stamps are keyed as float seconds (ulp ~240 ns), so '
-                                       'halves 50 ns apart are paired as "equal stamps"')
+def float_seconds(stamp):
+    """Convert a stamp to float seconds, as a naive driver would compare them."""
+    return stamp.sec + 1e-9 * stamp.nanosec
+
+
 def test_halves_with_different_stamps_are_never_paired(rig):
     base = rig.now_ns()
-    while stamp_seconds(stamp_of(base)) != stamp_seconds(stamp_of(base + 50)):
+    while float_seconds(stamp_of(base)) != float_seconds(stamp_of(base + 50)):
         base += 1                               # two stamps 50 ns apart, equal as float seconds
     pose = _rogue(rig, speed=1.0, pose_stamp=stamp_of(base), vel_stamp=stamp_of(base + 50))
     rig.spin_for(1.0)                           # both halves wait, then expire
@@ -357,9 +356,6 @@ def test_planner_restart_keeps_goal_ids_unique_and_outcomes_found(rig):
 
 
 @pytest.mark.parametrize('rig', [{'planner': True}], indirect=True)
-@pytest.mark.xfail(strict=True, reason='BUG: goal timeouts run on the ROS clock; with '
-                                       'use_sim_time and no /clock (a dead clock source) a goal '
-                                       'never ends')
 def test_goal_ends_when_the_planner_clock_source_dies(rig):
     _ready(rig)
     (res,) = rig.set_params(PLANNER, [Parameter('use_sim_time', value=True)])
@@ -505,9 +501,7 @@ def test_a_configuration_that_cannot_be_built_is_refused_with_its_reason(rig, mo
 @pytest.mark.parametrize('rig', [{'sim': False}], indirect=True)
 @pytest.mark.parametrize('executable, node', [
     ('sim_puck_node', SIM),
-    pytest.param('planner_node', PLANNER, marks=pytest.mark.xfail(
-        strict=True, reason='BUG: an in-range, unphysically thin annulus (inner radius 0.99999 R) '
-                            'blocks the set callback for minutes building its table: no reply')),
+    ('planner_node', PLANNER),
 ])
 def test_pathological_annulus_set_is_answered_promptly(rig, executable, node):
     # In a process of its own: a set callback that never returns would block this test's executor.

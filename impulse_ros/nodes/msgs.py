@@ -31,9 +31,9 @@ def pose_to_msg(pose: Pose2D) -> Pose2DMsg:
     return Pose2DMsg(x=pose.x, y=pose.y, theta=pose.theta)
 
 
-def stamp_seconds(stamp):
-    """Convert a builtin_interfaces/Time to seconds."""
-    return stamp.sec + 1e-9 * stamp.nanosec
+def stamp_nanoseconds(stamp):
+    """Convert a builtin_interfaces/Time to integer nanoseconds (exact, unlike float seconds)."""
+    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
 
 
 def run(node_factory, args=None):

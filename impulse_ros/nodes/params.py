@@ -51,6 +51,10 @@ def declare(node, specs, build, apply):
     def on_set(params):
         values = {n: node.get_parameter(n).value for n in table if node.has_parameter(n)}
         for p in params:
+            if p.name == 'use_sim_time' and not state['declaring']:
+                return SetParametersResult(successful=False, reason=(
+                    'use_sim_time is read at start-up only: a clock source that died later '
+                    'would freeze every timeout'))
             spec = table.get(p.name)
             if spec is None:
                 continue

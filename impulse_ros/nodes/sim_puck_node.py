@@ -21,7 +21,8 @@ import numpy as np
 from rclpy.node import Node
 
 from . import params
-from .msgs import pose_from_msg, pose_to_msg, run, stamp_seconds, yaw_to_quaternion
+from .msgs import pose_from_msg, pose_to_msg, run, stamp_nanoseconds, yaw_to_quaternion
+from ..goal.logic import ANGLE_LIMIT, WORKSPACE_LIMIT
 from ..mechanics import Pose2D, rotate
 from ..sim import CommandGate, SimulatedPuck, Tracker
 
@@ -100,19 +101,20 @@ class SimPuckNode(Node):
 
     # -- commands --------------------------------------------------------------------
     def _now(self):
-        return self.get_clock().now().nanoseconds * 1e-9
+        """Read the sim's clock in integer nanoseconds, as the command gate counts."""
+        return self.get_clock().now().nanoseconds
 
     def _on_strike_pose(self, msg):
         p, q = msg.pose.position, msg.pose.orientation
         request, refusals = self.gate.offer_pose(
-            self._now(), stamp_seconds(msg.header.stamp), msg.header.frame_id, (p.x, p.y),
+            self._now(), stamp_nanoseconds(msg.header.stamp), msg.header.frame_id, (p.x, p.y),
             (q.x, q.y, q.z, q.w), self.puck.inward_normal)
         self._handle(request, refusals)
 
     def _on_cmd_vel(self, msg):
         lin, ang = msg.twist.linear, msg.twist.angular
         request, refusals = self.gate.offer_velocity(
-            self._now(), stamp_seconds(msg.header.stamp), msg.header.frame_id,
+            self._now(), stamp_nanoseconds(msg.header.stamp), msg.header.frame_id,
             (lin.x, lin.y, lin.z), (ang.x, ang.y, ang.z))
         self._handle(request, refusals)
 
@@ -157,6 +159,11 @@ class SimPuckNode(Node):
         except ValueError as exc:
             self.get_logger().warning(f'sim/set_pose ignored: {exc}')
             return
+        if max(abs(pose.x), abs(pose.y)) > WORKSPACE_LIMIT or abs(pose.theta) > ANGLE_LIMIT:
+            self.get_logger().warning(
+                f'sim/set_pose ignored: ({pose.x:.6g}, {pose.y:.6g}, {pose.theta:.6g}) is outside '
+                f'the workspace (|x|, |y| ≤ {WORKSPACE_LIMIT:g} m, |θ| ≤ {ANGLE_LIMIT:g} rad)')
+            return
         self.puck.teleport(pose)
         self.tracker.clear()
         self.get_logger().info(f'teleported to ({pose.x:.3f}, {pose.y:.3f}, {pose.theta:.3f})')
@@ -180,7 +187,7 @@ class SimPuckNode(Node):
             self._publish()
 
     def _publish(self):
-        now = self._now()
+        now = self._now() * 1e-9   # the tracker counts seconds
         pose = self.puck.pose
         self.tracker.observe(now, pose)
         for seen in self.tracker.due(now):

@@ -6,7 +6,8 @@ normal) and a striker velocity with the same stamp.  A real striker must not
 act on a command that is stale, from the future, replayed, in another frame,
 faster than its limit, geometrically inconsistent or half missing, so each is
 refused with a reason and counted; a refused command never moves the puck.
-Times are seconds on the sim's clock; stamps are converted by the caller.
+Times and stamps are integer nanoseconds on the sim's clock (a float second resolves
+only ~240 ns today: two stamps 50 ns apart must not pair or pass as one).
 """
 from __future__ import annotations
 
@@ -16,7 +17,8 @@ import math
 
 __all__ = ['CommandGate', 'Refusal', 'StrikeRequest']
 
-USED_STAMPS = 4096          #: stamps remembered against replays
+USED_STAMPS = 4096          #: live stamps remembered against replays (more is a flood)
+NS = 1_000_000_000
 PURE_YAW_TOLERANCE = 1e-3   #: largest |q.x|, |q.y| of a planar orientation
 UNIT_TOLERANCE = 1e-2       #: largest ||q| − 1|
 
@@ -25,7 +27,7 @@ UNIT_TOLERANCE = 1e-2       #: largest ||q| − 1|
 class StrikeRequest:
     """A paired, vetted strike command (world frame)."""
 
-    stamp: float              #: [s]
+    stamp: int                #: [ns]
     contact: tuple            #: (x, y) [m]
     normal_yaw: float         #: [rad] yaw of the inward contact normal
     velocity: tuple           #: (vx, vy) [m/s]
@@ -89,35 +91,46 @@ class CommandGate:
                                        f'striker.max_speed {self.max_speed:g} m/s')
         return self._pair(now, stamp, 'vel', (linear[0], linear[1]), problem)
 
+    @property
+    def _timeout_ns(self):
+        return int(self.timeout * NS)
+
     def expire(self, now):
-        """Refuse halves whose partner has not arrived within the timeout."""
+        """Refuse halves whose partner has not arrived within the timeout (``now`` [ns])."""
         out = []
         for kind, pending in self._pending.items():
-            late = [s for s, (arrived, _) in pending.items() if now - arrived > self.timeout]
+            late = [s for s, (arrived, _) in pending.items()
+                    if now - arrived > self._timeout_ns]
             for stamp in late:
                 del pending[stamp]
-                self._remember(stamp)
+                self._remember(stamp, now)
                 other = 'cmd_vel' if kind == 'pose' else 'strike_pose'
                 out.append(self._count(Refusal(
-                    'unpaired', f'{"strike_pose" if kind == "pose" else "cmd_vel"} of stamp '
-                                f'{stamp:.3f} s had no {other} within {self.timeout:g} s')))
+                    'unpaired', f'{self._name(kind)} of stamp {stamp / NS:.3f} s had no '
+                                f'{other} within {self.timeout:g} s')))
         return out
 
     # -- rules ---------------------------------------------------------------------
     def _common(self, now, stamp, frame_id, values, kind):
-        if not all(math.isfinite(v) for v in values) or not math.isfinite(stamp):
+        if not all(math.isfinite(v) for v in values):
             return Refusal('malformed', f'{self._name(kind)} has a non-finite field')
         if frame_id != self.frame_id:
             return Refusal('frame', f'{self._name(kind)} frame_id {frame_id!r} is not '
                                     f'{self.frame_id!r}')
-        if now - stamp > self.timeout:
-            return Refusal('stale', f'{self._name(kind)} stamp is {now - stamp:.3f} s old '
+        if now - stamp > self._timeout_ns:
+            return Refusal('stale', f'{self._name(kind)} stamp is {(now - stamp) / NS:.3f} s old '
                                     f'(sim.command_timeout {self.timeout:g} s)')
-        if stamp - now > self.timeout:
-            return Refusal('future', f'{self._name(kind)} stamp is {stamp - now:.3f} s in the '
+        if stamp - now > self._timeout_ns:
+            return Refusal('future', f'{self._name(kind)} stamp is {(stamp - now) / NS:.3f} s in '
+                                     'the '
                                      f'future (sim.command_timeout {self.timeout:g} s)')
         if stamp in self._used or stamp in self._pending[kind]:
-            return Refusal('replay', f'{self._name(kind)} stamp {stamp:.9f} s was already used')
+            return Refusal('replay', f'{self._name(kind)} stamp {stamp / NS:.9f} s was already '
+                                     'used')
+        self._forget_stale(now)
+        if len(self._used) >= USED_STAMPS:
+            return Refusal('flood', f'more than {USED_STAMPS} commands within '
+                                    f'±{self.timeout:g} s: refused until they age out')
         return None
 
     def _orientation(self, quaternion, normal):
@@ -144,19 +157,19 @@ class CommandGate:
         refusals = []
         if problem is not None:
             refusals.append(self._count(problem))
-            if math.isfinite(stamp):
-                if stamp in self._pending[other]:   # its partner goes too
-                    del self._pending[other][stamp]
-                    refusals.append(self._count(Refusal(
-                        'unpaired', f'{self._name(other)} of stamp {stamp:.3f} s lost its '
-                                    f'partner ({problem.key})')))
-                self._remember(stamp)
+            if stamp in self._pending[other]:   # its partner goes too
+                del self._pending[other][stamp]
+                refusals.append(self._count(Refusal(
+                    'unpaired', f'{self._name(other)} of stamp {stamp / NS:.3f} s lost its '
+                                f'partner ({problem.key})')))
+            if problem.key not in ('replay', 'flood', 'stale', 'future'):
+                self._remember(stamp, now)
             return None, refusals
         if stamp not in self._pending[other]:
             self._pending[kind][stamp] = (now, payload)
             return None, refusals
         _, partner = self._pending[other].pop(stamp)
-        self._remember(stamp)
+        self._remember(stamp, now)
         pose_half, velocity = (payload, partner) if kind == 'pose' else (partner, payload)
         contact, quaternion = pose_half
         yaw = 2.0 * math.atan2(quaternion[2], quaternion[3])
@@ -170,10 +183,13 @@ class CommandGate:
         """Count a refusal found after pairing (by the physics); returns it."""
         return self._count(Refusal(key, text))
 
-    def _remember(self, stamp):
-        self._used[stamp] = True
-        while len(self._used) > USED_STAMPS:
-            del self._used[next(iter(self._used))]
+    def _remember(self, stamp, now):
+        self._used[stamp] = now
+
+    def _forget_stale(self, now):
+        """Forget stamps by age: one older than the timeout is refused as stale anyway."""
+        for stamp in [s for s in self._used if now - s > self._timeout_ns]:
+            del self._used[stamp]
 
     def _count(self, refusal):
         self.counts[refusal.key] += 1
