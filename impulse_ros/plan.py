@@ -66,6 +66,7 @@ def build_plan(values, start, goal):
             'friction_spread': model.friction_spread,
             'speed': model.speed_error,
             'direction': model.direction_error,
+            'distribution': model.distribution,
         },
         object={'support': values['object.support'], 'symmetric': not is_planar(obj)},
         error_bounds=None if b is None else {
@@ -76,8 +77,11 @@ def build_plan(values, start, goal):
         },
         performability={
             'single': goal_plan.verdict.single,
+            'single_case': goal_plan.verdict.single_case,
             'multi': goal_plan.verdict.multi,
             'strikes_bound': goal_plan.verdict.strikes_bound,
+            'expected_strikes': goal_plan.verdict.expected_strikes,
+            'strikes_p99': goal_plan.verdict.strikes_p99,
             'reason': goal_plan.verdict.reason,
         },
     )
@@ -112,14 +116,18 @@ def format_plan(plan):
     if b is None:
         lines.append(f"no error bounds for a {plan['object']['support']} (error-free plan)")
     else:
-        lines.append(f"error bounds of the first strike (μ ±{m['friction_spread']:.0%}, speed "
-                     f"±{m['speed']:.0%}, direction ±{m['direction']:.3g} rad): "
-                     f"±{b['position'] * 1000:.2f} mm, ±{b['angle']:.4f} rad")
+        spread = '±' if m['distribution'] == 'uniform' else 'σ '
+        box = '' if m['distribution'] == 'uniform' else ', bounds at ±3σ'
+        lines.append(f"error bounds of the first strike (μ {spread}{m['friction_spread']:.1%}, "
+                     f"speed {spread}{m['speed']:.1%}, direction {spread}{m['direction']:.3g} "
+                     f"rad{box}): ±{b['position'] * 1000:.2f} mm, ±{b['angle']:.4f} rad")
     lines += [
         f"performability for ±{plan['tolerance']['position'] * 1000:g} mm, "
         f"±{plan['tolerance']['angle']:g} rad: "
         f"one strike {v['single']}, several strikes {v['multi']}"
         + (f" (≤ {v['strikes_bound']} strikes)" if v['multi'] == 'yes' else '')
+        + (f" (expected ≤ {v['expected_strikes']:.2f}, 99 % within {v['strikes_p99']})"
+           if v['multi'] == 'eventually' else '')
         + f" — {v['reason']}",
     ]
     return '\n'.join(lines)

@@ -203,9 +203,13 @@ class PlannerNode(Node):
             fields.update(error_bound_position=task.bounds.position,
                           error_bound_angle=task.bounds.angle)
         if task.verdict is not None:
-            fields.update(performability_single=task.verdict.single,
-                          performability_multi=task.verdict.multi,
-                          strikes_bound=task.verdict.strikes_bound)
+            v = task.verdict
+            fields.update(performability_single=v.single, performability_multi=v.multi,
+                          strikes_bound=v.strikes_bound)
+            if v.single_case:
+                fields.update(performability_single_case=v.single_case)
+            if v.multi == 'eventually':
+                fields.update(expected_strikes=v.expected_strikes, strikes_p99=v.strikes_p99)
         status = DiagnosticStatus(level=_LEVEL[task.state], name=f'{self.get_name()}: goal',
                                   message=task.state.value, hardware_id='impulse_ros')
         status.values = [KeyValue(key=k, value=_text(v)) for k, v in fields.items()]
