@@ -3,8 +3,10 @@ Benchmark: goal-to-strike-command latency across processes, and faster-than-real
 
 Starts ``sim_puck_node`` and ``planner_node`` as separate processes on loopback
 DDS and, from this process, publishes goals and times the arrival of the
-planner's ``striker/cmd_vel``.  Then runs the same slide at ``sim.time_scale``
-1 and 500 and compares wall time and rest pose.
+planner's ``striker/cmd_vel``, with learning off (the configured, exact model)
+and on (whose uncertain model makes every plan run the error analysis).  Then
+runs the same slides at ``sim.time_scale`` 1 and 500 (learning off, so that the
+plans are the same) and compares wall time and rest pose.
     python benchmarks/bench_loop.py [--goals N]
 """
 
@@ -39,10 +41,11 @@ def _spin_until(ex, pred, timeout):
     return pred()
 
 
-def run(time_scale, goals, rate=200.0):
+def run(time_scale, goals, rate=200.0, learn=False):
     procs = start_nodes(
         default_config(),
-        [f'sim.time_scale:={time_scale}', f'sim.publish_rate:={rate}', f'sim.rate:={rate}'],
+        [f'sim.time_scale:={time_scale}', f'sim.publish_rate:={rate}', f'sim.rate:={rate}',
+         f'planner.learn:={str(learn).lower()}'],
     )
     client = GoalClient('bench_client')
     arrivals, stamps, odoms = [], [], []
@@ -103,12 +106,11 @@ def main(argv=None):
     ]
     rclpy.init()
     try:
-        lat, _, _ = run(1.0, goals)
-        print(
-            'goal → strike command latency across processes: median '
-            f'{statistics.median(lat) * 1e3:.2f} ms, '
-            f'max {max(lat) * 1e3:.2f} ms over {len(lat)} goals (target median ≤ 5 ms)'
-        )
+        for learn in (False, True):
+            lat, _, _ = run(1.0, goals, learn=learn)
+            print(f'goal → strike command latency across processes, learning '
+                  f'{"on " if learn else "off"}: median {statistics.median(lat) * 1e3:.2f} ms, '
+                  f'max {max(lat) * 1e3:.2f} ms over {len(lat)} goals (target median ≤ 5 ms)')
         some = goals[:8]
         _, wall_rt, rest_rt = run(1.0, some, rate=1000.0)
         _, wall_fast, rest_fast = run(500.0, some, rate=1000.0)

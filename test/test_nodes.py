@@ -6,6 +6,7 @@ import sys
 
 from geometry_msgs.msg import Pose2D as Pose2DMsg
 from geometry_msgs.msg import PoseStamped, TwistStamped
+from impulse_ros import config
 from impulse_ros.nodes.planner_node import PlannerNode
 from impulse_ros.nodes.sim_puck_node import SimPuckNode
 from nav_msgs.msg import Odometry
@@ -63,13 +64,13 @@ def test_goals_reached_for_each_support(loop):
     'loop',
     [
         {
-            'sim.noise.friction_spread': 0.1,
-            'sim.noise.speed': 0.05,
-            'sim.noise.direction': 0.03,
+            'sim.noise.friction_spread': 0.05,
+            'sim.noise.speed': 0.02,
+            'sim.noise.direction': 0.01,
             'sim.noise.seed': 7,
-            'planner.error.friction_spread': 0.1,
-            'planner.error.speed': 0.05,
-            'planner.error.direction': 0.03,
+            'planner.error.friction_spread': 0.05,
+            'planner.error.speed': 0.02,
+            'planner.error.direction': 0.01,
             'planner.max_strikes': 10,
             'planner.learn': False,   # the configured error model alone sets the verdicts
         }
@@ -81,15 +82,27 @@ def test_noisy_closed_loop_converges(loop):
     for goal in ((0.6, 0.2, 1.0), (0.1, -0.2, -2.0)):
         out = loop.goal(*goal, timeout=60)
         _check(out)
-        assert int(out['strike']) >= 2  # the first strike cannot be trusted to land within 5 mm
+        first = next(s for s in loop.client.history() if s['state'] == 'striking')
+        # The proved worst case (issue 8) holds for the strikes actually made.
+        assert first['performability_multi'] == 'yes'
+        assert int(out['strike']) <= int(first['strikes_bound'])
     statuses = [s for s in loop.client.statuses if s['state'] == 'striking']
     assert all(float(s['error_bound_position']) > 0 for s in statuses)
     assert {'no', 'maybe', 'yes'} >= {s['performability_single'] for s in statuses}
-    # The first, long strike cannot promise 5 mm under these errors: the paper's "maybe".
-    assert (
-        statuses[0]['performability_single'] == 'maybe'
-        and statuses[0]['performability_multi'] == 'yes'
-    )
+    # The first, long strike cannot promise 5 mm under these errors: the paper's "maybe" (a).
+    assert statuses[0]['performability_single'] == 'maybe'
+    assert statuses[0]['performability_single_case'] == 'a'
+
+
+def test_errors_that_do_not_contract_get_maybe():
+    """Under large errors no strike count can be promised: several strikes say 'maybe'."""
+    from impulse_ros.mechanics import ErrorModel, plan_goal, Pose2D
+    values = {s.name: s.default for s in config.OBJECT + config.PLANNER + config.SIM}
+    goal_plan = plan_goal(config.make_object(values), config.make_striker(values),
+                          Pose2D(0.0, 0.0, 0.0), Pose2D(0.6, 0.2, 1.0),
+                          ErrorModel(0.05, 0.05, 0.03), position_tolerance=0.005,
+                          angle_tolerance=0.05, max_strikes=10)
+    assert goal_plan.verdict.multi == 'maybe' and 'do not contract' in goal_plan.verdict.reason
 
 
 def test_goal_within_tolerance_needs_no_strike(loop):
