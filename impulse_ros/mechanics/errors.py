@@ -25,7 +25,7 @@ from scipy import optimize
 
 from . import validate as check
 from .geometry import pose_after_slide, rotate
-from .impact import impact, Striker
+from .impact import routh_impact, Striker
 from .strategy import StrikePlan
 
 __all__ = [
@@ -158,14 +158,8 @@ def _perturbed_impact(obj, striker, plan, delta, scale):
     """Impact of the plan's strike turned by δ and scaled; None for a miss (no approach)."""
     vx, vy = rotate(plan.strike.velocity, delta)
     try:
-        return impact(
-            obj,
-            striker,
-            (plan.start.x, plan.start.y),
-            plan.strike.contact,
-            (scale * vx, scale * vy),
-            rim_tolerance=1e-6 * obj.radius + 1e-9,
-        )
+        return routh_impact(obj, striker, (plan.start.x, plan.start.y), plan.strike.contact,
+                            (scale * vx, scale * vy), 1e-6 * obj.radius + 1e-9)
     except ValueError:
         return None
 

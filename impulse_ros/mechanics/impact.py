@@ -129,11 +129,20 @@ def impact(obj, striker: Striker, center, contact, velocity, rim_tolerance=None)
     check.instance('striker', striker, Striker)
     center = check.point('center', center)
     contact = check.point('contact', contact)
-    vx, vy = check.point('velocity', velocity, 'm/s')
+    velocity = check.point('velocity', velocity, 'm/s')
+    tol = (1e-3 * obj.radius if rim_tolerance is None
+           else check.positive('rim_tolerance', rim_tolerance, 'm'))
+    return routh_impact(obj, striker, center, contact, velocity, tol)
+
+
+def routh_impact(obj, striker: Striker, center, contact, velocity, tol):
+    """
+    :func:`impact` on arguments already checked (the error analysis calls it thousands of times).
+
+    ``center``, ``contact`` and ``velocity`` are finite pairs, ``tol`` [m] the rim tolerance.
+    """
+    vx, vy = velocity
     m, inertia, r = obj.mass, obj.inertia, obj.radius
-    tol = (
-        1e-3 * r if rim_tolerance is None else check.positive('rim_tolerance', rim_tolerance, 'm')
-    )
     n, t = _rim_frame(center, contact, r, tol)
     un = vx * n[0] + vy * n[1]
     ut = vx * t[0] + vy * t[1]
