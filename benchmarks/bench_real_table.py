@@ -36,6 +36,7 @@ SCENARIOS = {
     'double': {'surface.friction': 0.36, 'striker.restitution': 0.28},
 }
 WARM_UP = 5   #: goals before the one-strike target applies
+CONVERGED = 0.02   #: the model has converged once its gain (1 + e)²/μ stays this close
 
 
 def random_goals(n, seed, box=1.0):
@@ -85,7 +86,7 @@ def report(name, learn, outcomes, gain_errors, vt, wall):
     moving = sum('sliding' in r.text for r in vt.refusals)
     open_goals = sum(not o.state.terminal for o in outcomes)
     converged = next((i + 1 for i, g in enumerate(gain_errors)
-                      if all(x < 0.01 for x in gain_errors[i:])), None)
+                      if all(x < CONVERGED for x in gain_errors[i:])), None)
     figures = {
         'reached': reached / n, 'mean_strikes': statistics.mean(o.strikes for o in outcomes),
         'mean_strikes_later': statistics.mean(strikes_later) if strikes_later else math.nan,
@@ -101,8 +102,9 @@ def report(name, learn, outcomes, gain_errors, vt, wall):
         est = vt.logic.estimator.estimate()
         print(f'      model μ {est.friction:.4f} ± {est.friction_sigma:.4f}, e '
               f'{est.restitution:.4f} ± {est.restitution_sigma:.4f}, μ_s '
-              f'{est.striker_friction:.3f} ± {est.striker_friction_sigma:.3f}; gain within 1 % '
-              f'from goal {converged} on')
+              f'{est.striker_friction:.3f} ± {est.striker_friction_sigma:.3f}; gain within '
+              f'{CONVERGED:.0%} from goal {converged} on, median error after goal 3 '
+              f'{statistics.median(gain_errors[3:]):.2%}')
     failures = [o.reason for o in outcomes if o.state.value != 'succeeded']
     for reason in failures[:3]:
         print(f'      not reached: {reason}')

@@ -33,6 +33,8 @@ WORKSPACE_LIMIT = 1e3   #: [m] largest |x|, |y| of a goal: farther than any tabl
 ANGLE_LIMIT = 1e6       #: [rad] larger yaws lose the precision that wrapping needs (ulp > 1e-10)
 SLIDE_BOUND_FACTOR = 3.0   #: a slide may last this many times its prediction (μ a third of μ̂)
 SLIDE_BOUND_MARGIN = 1.0   #: [s] clock time on top, for rest detection
+E12 = (1.0, 1.2, 1.5, 1.8, 2.2, 2.7, 3.3, 3.9, 4.7, 5.6, 6.8, 8.2, 10.0)
+NEGLIGIBLE_TURN = 1e-5     #: [rad] a start-pose error this small moves nothing (10 µm at 1 m)
 STALL = 0.2                #: [s] a gap between steps this long means the planner was busy
 REST_PRECISION = 60.0      #: plan once the rest pose is known to tolerance / this ...
 MAX_REST_SAMPLES = 200     #: ... or from this many still samples at the most
@@ -269,7 +271,9 @@ class GoalLogic:
         model = self.model
         sigmas = 1.0 if model.distribution == 'normal' else self.config.confidence
         turn = sigmas * rest.position_sigma / self.obj.radius
-        model = replace(model, direction_error=min(math.hypot(model.direction_error, turn), 1.0))
+        if turn > NEGLIGIBLE_TURN:
+            direction = _round_up(math.hypot(model.direction_error, turn))
+            model = replace(model, direction_error=min(direction, 1.0))
         try:
             goal_plan = plan_goal_for(self.obj, self.striker, rest.pose, task.goal, model,
                                       position_tolerance=self.config.position_tolerance,
@@ -320,6 +324,17 @@ class GoalLogic:
     def _set(self, task, state, reason):
         task.state, task.reason = state, reason
         self._status_cb(task)
+
+
+def _round_up(value):
+    """
+    Round ``value`` > 0 up to the E12 series (at most 22 % wider).
+
+    A wider error model is still a valid one; a few distinct models let the
+    re-planning policy's constants (:mod:`mechanics.policy`) come from its cache.
+    """
+    decade = 10.0 ** math.floor(math.log10(value))
+    return next(m * decade for m in E12 if m * decade >= value)
 
 
 def _goal_problem(x, y, theta):
