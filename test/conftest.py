@@ -48,3 +48,12 @@ def puck():
 @pytest.fixture(scope='session')
 def striker():
     return Striker(friction=0.3, restitution=0.5, max_speed=3.0)
+
+
+@pytest.fixture(scope='module')
+def ros():
+    """One rclpy context for a module of node tests (``pytestmark = usefixtures('ros')``)."""
+    import rclpy
+    rclpy.init()
+    yield
+    rclpy.shutdown()

@@ -65,3 +65,13 @@ def brute_slide(pts, wts, mass, inertia, mu, g, vx, vy, omega, reg=1e-6, rtol=1e
 def barbell_support(length, q):
     """Points and weights of the point-mass barbell (q at +x, at (1 − q) L)."""
     return np.array([[-q * length, 0.0], [(1 - q) * length, 0.0]]), np.array([1 - q, q])
+
+
+def strike_in_body_frame(pose, strike):
+    """Express a world strike on an object at ``pose`` as body (contact, normal, velocity)."""
+    c, s = math.cos(pose.theta), math.sin(pose.theta)
+    dx, dy = strike.contact[0] - pose.x, strike.contact[1] - pose.y
+    vx, vy = strike.velocity
+    a = strike.heading - pose.theta
+    return ((c * dx + s * dy, -s * dx + c * dy), (math.cos(a), math.sin(a)),
+            (c * vx + s * vy, -s * vx + c * vy))

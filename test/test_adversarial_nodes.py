@@ -18,7 +18,6 @@ import time
 from geometry_msgs.msg import PoseStamped
 from impulse_ros.nodes import params
 import pytest
-import rclpy
 from rclpy.parameter import Parameter
 from rogue import NS, Rig, stamp_of
 
@@ -26,11 +25,7 @@ SIM, PLANNER = 'sim_puck', 'impulse_planner'
 GOAL_ID = re.compile(r'^(\d+)-(\d+)$')
 
 
-@pytest.fixture(scope='module', autouse=True)
-def ros():
-    rclpy.init()
-    yield
-    rclpy.shutdown()
+pytestmark = pytest.mark.usefixtures('ros')
 
 
 @pytest.fixture

@@ -11,17 +11,12 @@ from impulse_ros.nodes.planner_node import PlannerNode
 from impulse_ros.nodes.sim_puck_node import SimPuckNode
 from nav_msgs.msg import Odometry
 import pytest
-import rclpy
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.parameter import Parameter
 from ros_harness import Loop
 
 
-@pytest.fixture(scope='module', autouse=True)
-def ros():
-    rclpy.init()
-    yield
-    rclpy.shutdown()
+pytestmark = pytest.mark.usefixtures('ros')
 
 
 @pytest.fixture

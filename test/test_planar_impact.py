@@ -7,6 +7,7 @@ from impulse_ros.mechanics.planar import PlanarObject
 from impulse_ros.mechanics.planar_impact import (
     contact_matrix, plan_planar_strike, plan_planar_strikes, planar_impact, strike_for_twist)
 import numpy as np
+from planar_brute_force import strike_in_body_frame
 import pytest
 
 BOX = [(-0.06, -0.02), (0.06, -0.02), (0.06, 0.02), (-0.06, 0.02)]
@@ -20,15 +21,6 @@ def box():
 @pytest.fixture(scope='module')
 def bar():
     return PlanarObject.barbell(0.2, 0.12, 0.3)
-
-
-def _body(pose, strike):
-    c, s = math.cos(pose.theta), math.sin(pose.theta)
-    dx, dy = strike.contact[0] - pose.x, strike.contact[1] - pose.y
-    vx, vy = strike.velocity
-    a = strike.heading - pose.theta
-    return ((c * dx + s * dy, -s * dx + c * dy), (math.cos(a), math.sin(a)),
-            (c * vx + s * vy, -s * vx + c * vy))
 
 
 def test_head_on_through_centre_is_pure_translation(box):
@@ -91,7 +83,7 @@ def test_inverse_then_forward_round_trip(box, bar, shape, twist):
     except InfeasibleStrike as exc:
         assert 'cone' in str(exc) or 'misses' in str(exc)
         return
-    c, n, v = _body(pose, strike)
+    c, n, v = strike_in_body_frame(pose, strike)
     vx, vy, om, _, _ = planar_impact(obj, st, c, n, v)
     assert (vx, vy, om) == pytest.approx(twist, abs=1e-9)
 
@@ -105,7 +97,7 @@ def test_barbell_inverse_on_the_cone_boundary(bar):
     p = np.array([0.3, 1.0]) * 0.1             # |P_t| = μ P_n
     tw = (p[0] / bar.mass, p[1] / bar.mass, (c[0] * p[1] - c[1] * p[0]) / bar.inertia)
     strike = strike_for_twist(bar, st, Pose2D(0.0, 0.0, 0.0), *tw)
-    cb, nb, vb = _body(Pose2D(0.0, 0.0, 0.0), strike)
+    cb, nb, vb = strike_in_body_frame(Pose2D(0.0, 0.0, 0.0), strike)
     assert planar_impact(bar, st, cb, nb, vb)[:3] == pytest.approx(tw, abs=1e-9)
     tw_out = (p[0] * 1.2 / bar.mass, p[1] / bar.mass,
               (c[0] * p[1] - c[1] * p[0] * 1.2) / bar.inertia)
@@ -126,7 +118,7 @@ def test_plan_single_strike_reaches_goal(box):
     assert math.remainder(plan.predicted.theta - goal.theta, 2 * math.pi) == \
         pytest.approx(0.0, abs=1e-9)
     # Replaying the strike through the forward impact and slide lands on the goal.
-    c, n, v = _body(start, plan.strike)
+    c, n, v = strike_in_body_frame(start, plan.strike)
     tw = planar_impact(box, st, c, n, v)[:3]
     x, y, th = box.slide(*tw)
     cs, sn = math.cos(start.theta), math.sin(start.theta)

@@ -7,7 +7,7 @@ from impulse_ros.mechanics.planar import _dop853_step, PlanarObject
 from impulse_ros.mechanics.planar_impact import (
     approach_blocked, plan_planar_strike, plan_planar_strikes, planar_impact, strike_for_twist)
 import numpy as np
-from planar_brute_force import brute_slide
+from planar_brute_force import brute_slide, strike_in_body_frame
 import pytest
 
 BOX = [(-0.06, -0.02), (0.06, -0.02), (0.06, 0.02), (-0.06, 0.02)]
@@ -24,18 +24,9 @@ def box():
     return PlanarObject.polygon(BOX, 0.2)
 
 
-def _body(pose, strike):
-    c, s = math.cos(pose.theta), math.sin(pose.theta)
-    dx, dy = strike.contact[0] - pose.x, strike.contact[1] - pose.y
-    vx, vy = strike.velocity
-    a = strike.heading - pose.theta
-    return ((c * dx + s * dy, -s * dx + c * dy), (math.cos(a), math.sin(a)),
-            (c * vx + s * vy, -s * vx + c * vy))
-
-
 def _play(obj, pose, strike, scale=1.0):
     """Forward impact and slide of a world strike on the object at rest at ``pose``."""
-    c, n, v = _body(pose, strike)
+    c, n, v = strike_in_body_frame(pose, strike)
     tw = planar_impact(obj, STRIKER, c, n, (scale * v[0], scale * v[1]))[:3]
     x, y, th = obj.slide(*tw)
     cs, sn = math.cos(pose.theta), math.sin(pose.theta)

@@ -156,25 +156,27 @@ def planar_impact(obj: PlanarObject, striker: Striker, contact, normal, velocity
     return float(p[0]) / obj.mass, float(p[1]) / obj.mass, omega, (pn, pt), stuck
 
 
+def _edge_crossings(vertices, p0, u):
+    """Yield (s, edge vector) where the line p0 + s·u crosses a polygon edge (ends included)."""
+    for a, b in zip(vertices, np.roll(vertices, -1, axis=0)):
+        e = b - a
+        den = u[0] * e[1] - u[1] * e[0]
+        if den == 0.0:
+            continue
+        w = a - p0
+        r = (w[0] * u[1] - w[1] * u[0]) / den
+        if -1e-12 <= r <= 1.0 + 1e-12:
+            yield (w[0] * e[1] - w[1] * e[0]) / den, e
+
+
 def boundary_contacts(obj, point, direction):
     """Crossings of the line point + s·direction with the boundary: [(c, inward normal)]."""
     p0 = np.asarray(point, dtype=float)
     u = np.asarray(direction, dtype=float)
     out = []
     if obj.kind == 'polygon':
-        v = obj.vertices
-        for a, b in zip(v, np.roll(v, -1, axis=0)):
-            e = b - a
-            den = u[0] * e[1] - u[1] * e[0]
-            if den == 0.0:
-                continue
-            w = a - p0
-            s = (w[0] * e[1] - w[1] * e[0]) / den
-            r = (w[0] * u[1] - w[1] * u[0]) / den
-            if -1e-12 <= r <= 1.0 + 1e-12:
-                ln = math.hypot(*e)
-                out.append((p0 + s * u, np.array([-e[1], e[0]]) / ln))
-        return out
+        return [(p0 + s * u, np.array([-e[1], e[0]]) / math.hypot(*e))
+                for s, e in _edge_crossings(obj.vertices, p0, u)]
     rad = obj.end_radius
     uu = float(u @ u)
     for ctr in obj.points:
@@ -202,18 +204,7 @@ def approach_blocked(obj, contact, normal):
     d = -np.asarray(normal, dtype=float)
     tiny = 1e-9 * obj.radius
     if obj.kind == 'polygon':
-        v = obj.vertices
-        for a, b in zip(v, np.roll(v, -1, axis=0)):
-            e = b - a
-            den = d[0] * e[1] - d[1] * e[0]
-            if den == 0.0:
-                continue
-            w = a - c
-            s = (w[0] * e[1] - w[1] * e[0]) / den
-            r = (w[0] * d[1] - w[1] * d[0]) / den
-            if s > tiny and -1e-12 <= r <= 1.0 + 1e-12:
-                return True
-        return False
+        return any(s > tiny for s, _ in _edge_crossings(obj.vertices, c, d))
     rad = obj.end_radius
     for ctr in obj.points:
         w = c - ctr
