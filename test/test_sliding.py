@@ -116,8 +116,9 @@ def test_inverse_forward_round_trip(obj, d, a):
     inertia_factor=st.floats(0.2, 1.5),
     support=st.sampled_from(['disc', 'ring', 'annulus']),
     inner=st.floats(0.05, 0.9),
-    d=st.floats(1e-3, 3.0, allow_subnormal=False),
-    a=st.floats(-10.0, 10.0, allow_subnormal=False),
+    d=st.floats(1e-3, 3.0),
+    # Near 1e-308 rad the library refuses (the spin underflows): test_hostile_mechanics.py.
+    a=st.floats(-10.0, 10.0).filter(lambda x: x == 0.0 or abs(x) > 1e-12),
 )
 def test_round_trip_random_objects(mass, radius, inertia_factor, support, inner, d, a):
     obj = SlidingObject(
