@@ -81,15 +81,15 @@ def _pack(friction, restitution, striker_friction):
                      math.log(max(striker_friction, 1e-9))])
 
 
-def observe_slide(track, start, rest, predicted, time_scale=1.0):
+def observe_slide(track, start, rest, predicted):
     """
     Build the :class:`Observation` of one slide from tracker samples.
 
-    ``track``: rows (t [clock s], x, y, θ unwrapped) from the strike to rest;
-    ``start``, ``rest``: :class:`RestEstimate` before and after;
-    ``predicted``: the mechanics' :class:`Trajectory` of the planned slide,
-    whose normalised shape maps progress to time; ``time_scale``: physical
-    seconds per clock second.
+    ``track``: rows (t [s] of physical time, as the :class:`RestDetector`
+    keeps them, x, y, θ unwrapped) from the strike to rest; ``start``,
+    ``rest``: :class:`RestEstimate` before and after; ``predicted``: the
+    mechanics' :class:`Trajectory` of the planned slide, whose normalised
+    shape maps progress to time.
     """
     p0, p1 = start.pose, rest.pose
     dx, dy = p1.x - p0.x, p1.y - p0.y
@@ -103,12 +103,12 @@ def observe_slide(track, start, rest, predicted, time_scale=1.0):
     ang_sigma = math.hypot(start.angle_sigma, rest.angle_sigma)
     duration, duration_sigma = _fit_duration(rows, p0, dx, dy, distance, rotation, predicted,
                                              rest.position_noise, rest.angle_noise)
-    return Observation(distance, rotation, math.atan2(dy, dx), duration * time_scale,
-                       pos_sigma, ang_sigma, duration_sigma * time_scale)
+    return Observation(distance, rotation, math.atan2(dy, dx), duration, pos_sigma, ang_sigma,
+                       duration_sigma)
 
 
 def _fit_duration(rows, p0, dx, dy, distance, rotation, predicted, pos_noise, ang_noise):
-    """Slide duration [clock s] and its standard error from the progress of the samples."""
+    """Slide duration [s] and its standard error from the progress of the samples."""
     t_end = float(predicted.t[-1])
     if len(rows) < 4 or t_end <= 0.0:
         return math.nan, math.nan
