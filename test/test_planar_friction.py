@@ -47,6 +47,22 @@ def test_closed_form_scalar_and_vector_agree():
         assert s == pytest.approx(tuple(v), abs=1e-10)
 
 
+@pytest.mark.parametrize('icr', [(0.06, 0.02), (0.03, -0.02), (0.1, 0.02), (0.06, 0.0),
+                                 (0.06 + 1e-12, 0.01), (0.06 - 1e-12, 0.01), (-0.2, 0.0),
+                                 (0.0, 0.0), (-0.03, 0.02 - 1e-9)])
+def test_closed_form_at_icrs_on_the_boundary(icr):
+    # ICR on a vertex, on an edge, on an edge's extension, a hair either side of an edge:
+    # the scalar form's one-logarithm branches against the vectorised asinh form.
+    obj = PlanarObject.polygon(BOX, 0.2)
+    tab = obj.table
+    for om in (2.0, -7.0):
+        tw = (om * icr[1], -om * icr[0], om)          # c = (−vy/ω, vx/ω)
+        s = polygon_wrench1(tab.edges, tab.area, *tw)
+        v = polygon_wrench(obj.vertices, tw)
+        assert all(math.isfinite(x) for x in s)
+        assert s == pytest.approx(tuple(v), abs=1e-12 * max(1.0, abs(om)))
+
+
 def test_wrench_table_far_field_is_accurate():
     obj = PlanarObject.polygon(BOX, 0.2)
     tab = obj.table

@@ -96,6 +96,27 @@ def test_box_matches_independent_grid_brute_force():
     assert got[2] == pytest.approx(ref[2], rel=5e-6)
 
 
+@pytest.mark.parametrize('shape, twist, tol, bound', [
+    # A slow spin: at a loose tolerance late in the slide a point once counted as stuck
+    # while it slid at the speed of the whole body (a 4 % error and a 10 s pivot).
+    ('barbell', (1.0, 0.0, 0.5), 1e-8, 1e-7), ('barbell', (1.0, 0.0, 0.5), 1e-6, 1e-5),
+    ('barbell', (0.5, 0.1, -5.0), 1e-8, 1e-7),
+    # The ICR crosses the box's boundary, where the wrench is only C¹: steps end on the
+    # crossing (without that, 8e-7 at 1e-8).
+    ('box', (0.8, 0.3, -8.0), 1e-8, 3e-7), ('box', (0.5, 0.0, 20.0), 1e-8, 3e-7),
+    ('box', (0.8, 0.3, -8.0), 1e-6, 1e-5)])
+def test_loose_tolerance_slides_stay_close(shape, twist, tol, bound):
+    # The inverse's Newton stages run on loose slides; they must track the accurate one.
+    obj = PlanarObject.barbell(0.2, 0.12, 0.3) if shape == 'barbell' else \
+        PlanarObject.polygon(BOX, 0.2)
+    ref = obj.slide_full(*twist)
+    got = obj._slide(*twist, None, tol)
+    scale = max(math.hypot(ref.x, ref.y), obj.rho * abs(ref.theta))
+    err = max(abs(got.x - ref.x), abs(got.y - ref.y), obj.rho * abs(got.theta - ref.theta))
+    assert err <= bound * scale
+    assert got.duration == pytest.approx(ref.duration, rel=1e3 * bound)
+
+
 @pytest.mark.parametrize('obj', [PlanarObject.barbell(0.2, 0.12, 0.3),
                                  PlanarObject.polygon(L_SHAPE, 0.3)])
 def test_pure_translation_is_straight(obj):
@@ -147,6 +168,28 @@ def test_inverse_picks_least_energy_branch():
     e2 = obj.mass * (tw2[0] ** 2 + tw2[1] ** 2) + obj.inertia * tw2[2] ** 2
     assert e <= e2 * (1 + 1e-9)
     assert obj.slide(*tw2)[2] == pytest.approx(3.0 - 2 * math.pi, abs=1e-9)
+
+
+@pytest.mark.parametrize('shape', ['barbell', 'box'])
+@pytest.mark.parametrize('goal', [(0.1, 0.02, 2.9), (0.05, -0.03, -3.1), (0.2, 0.0, 3.0),
+                                  (0.02, 0.01, 2.5)])
+def test_inverse_least_energy_over_both_turns(shape, goal):
+    # Near a half turn both rotation branches compete; the pruned search must still return
+    # the cheaper of the two, each solved on its own.
+    obj = PlanarObject.barbell(0.2, 0.12, 0.4) if shape == 'barbell' else \
+        PlanarObject.polygon(BOX, 0.2)
+
+    def energy(tw):
+        return obj.mass * (tw[0] ** 2 + tw[1] ** 2) + obj.inertia * tw[2] ** 2
+    best = energy(obj.solve_inverse(*goal))
+    other = goal[2] - math.copysign(2 * math.pi, goal[2])
+    each = []
+    for a in (goal[2], other):
+        try:
+            each.append(energy(obj.solve_inverse(goal[0], goal[1], a, branches=False)))
+        except ValueError:
+            pass
+    assert each and best <= min(each) * (1 + 1e-9)
 
 
 @pytest.mark.parametrize('bad, exc', [(math.nan, ValueError), (math.inf, ValueError),

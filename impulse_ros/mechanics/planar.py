@@ -42,11 +42,20 @@ with ω, so a point that sticks stays stuck; one whose centripetal demand exceed
 at the moment it would stick (a strike near the centre of percussion) slips through, and that
 nearly-stuck radial slide is stiff (hundreds of steps; see the benchmark's notes).
 
+Kinks (polygons).  Where the ICR crosses an edge the wrench is only C¹ (its second
+derivative is log-singular there), which an 8th-order step straddles at a loss of accuracy
+and of rejected steps.  In the direction d the ICR c = ρ (−d2, d1)/d3 lies on edge k's line
+where the linear form n_k · d vanishes, so each step that changes its sign inside the edge
+segment is cut to end just past the crossing (cubic Hermite root on the step's end values
+and slopes), and the next step starts on the smooth side.
+
 The inverse (``solve_inverse``) is a damped Newton/Broyden iteration in (vx, vy, ρω) started
 from the equivalent symmetric disc (same M, I, friction and mean support radius, via
 :class:`SlidingObject`), with goal-scale continuation as a fallback, over the rotation
-branches θ + 2πk that can be cheapest; the least kinetic energy wins.  Its finite-difference
-Jacobians use slides at a loose tolerance (1e-8), its residuals the accurate ones.
+branches θ + 2πk that can be cheapest; the least kinetic energy wins.  Its first Jacobian is
+the disc's (no slide), later ones finite differences; its stages slide at tolerances 1e-6,
+1e-8 and finally 1e-11 (``_LADDER``), so only the last one or two slides are accurate ones,
+and a branch whose energy is clearly above the other's is dropped before it is polished.
 """
 from __future__ import annotations
 
@@ -56,8 +65,8 @@ import math
 import numpy as np
 
 from .planar_friction import (
-    _icr_integrals, point_wrench, polygon_area, polygon_centroid, polygon_is_simple,
-    polygon_polar_moment, polygon_wrench, WrenchTable)
+    _icr_integrals, point_wrench, polygon_area, polygon_centroid, polygon_edges,
+    polygon_is_simple, polygon_polar_moment, polygon_wrench, WrenchTable)
 
 __all__ = ['PlanarObject', 'PlanarSlide', 'LateralFriction', 'check_real']
 
@@ -67,8 +76,11 @@ _STICK = 1e-7               # slip speed (in units of λ) below which a point is
 _NUDGE = 1e-9               # slip speed given to a point that must re-slip
 _TOL = 1e-11                # integrator tolerance on the scaled state (all components O(1))
 _LOOSE = 1e-8               # tolerance of the slides behind finite-difference Jacobians
+#: Newton stages (slide tolerance, residual target per metre of goal): cheap slides while far.
+_LADDER = ((1e-6, 1e-5), (_LOOSE, 1e-7), (_TOL, 2e-11))
 _GROW_TO = 1e-3             # re-slip: integrate in ln|slip| until the slip speed reaches this
 _NEAR_STICK = 0.05          # stick approach: integrate in −ln|slip| below this slip speed
+_STICK_MAX = 1e-4           # largest slip speed ever taken as stuck (loose tolerances, late σ)
 
 # Dormand–Prince 8(5,3) (DOP853) coefficients: E. Hairer, S. P. Nørsett, G. Wanner, "Solving
 # Ordinary Differential Equations I", 2nd ed., Springer 1993, §II.10, as in Hairer's dop853.f
@@ -233,12 +245,19 @@ class PlanarObject:
             self.mean_support_radius = float(_icr_integrals(self.vertices, (0.0, 0.0))[0]
                                              / self.area)
             self._table = None
+            # The ICR c = ρ (−d2, d1)/d3 lies on edge k's line where n_k · d = 0 (linear in the
+            # direction d): per edge n_k, its start a, unit tangent t and length.
+            self._kinks = []
+            for ax, ay, bx, by, tx, ty in polygon_edges(self.vertices):
+                self._kinks.append((-self.rho * tx, -self.rho * ty, ay * tx - ax * ty, ax, ay,
+                                    tx, ty, math.hypot(bx - ax, by - ay)))
         else:
             r = np.hypot(self.points[:, 0], self.points[:, 1])
             self.radius = float(np.max(r) + end_radius)
             self.mean_support_radius = float(np.sum(self.weights * r))
             self._pts = [(float(x) / self.rho, float(y) / self.rho, float(w))
                          for (x, y), w in zip(self.points, self.weights)]
+            self._kinks = []
         self._disc = None
 
     # -- construction ---------------------------------------------------------------------
@@ -599,6 +618,61 @@ class PlanarObject:
                 s3 += (e3[m] / sc) ** 2
             return 0.0 if s5 == 0.0 else h * s5 / sqrt((s5 + 0.01 * s3) * len(y0))
 
+        kinks = self._kinks
+
+        def kink(y0, f0, y1, f1, h):
+            """
+            (Step ending just past the first ICR crossing of the boundary in h, its edge), or None.
+
+            The wrench is only C¹ where the ICR crosses an edge (its second derivative is
+            log-singular), which an 8th-order step straddles at a loss; the crossing of edge
+            k is a zero of the linear G_k = n_k · d, found by the cubic Hermite root on the
+            step's end values and slopes.
+            """
+            first = best = None
+            for n1, n2, n3, ax, ay, tx, ty, ln in kinks:
+                g0 = n1 * y0[0] + n2 * y0[1] + n3 * y0[2]
+                g1 = n1 * y1[0] + n2 * y1[1] + n3 * y1[2]
+                if (g0 > 0.0) == (g1 > 0.0) or g0 == 0.0:
+                    continue
+                s0, s1 = h * (n1 * f0[0] + n2 * f0[1] + n3 * f0[2]), \
+                    h * (n1 * f1[0] + n2 * f1[1] + n3 * f1[2])
+                lo, hi = 0.0, 1.0
+                u = g0 / (g0 - g1)
+                for _ in range(30):     # safeguarded Newton on the Hermite cubic
+                    v = 1.0 - u
+                    gu = (g0 * (1 + 2 * u) * v * v + s0 * u * v * v + g1 * u * u * (3 - 2 * u)
+                          - s1 * u * u * v)
+                    if (gu > 0.0) == (g0 > 0.0):
+                        lo = u
+                    else:
+                        hi = u
+                    du = (6 * u * v * (g1 - g0) + s0 * v * (1 - 3 * u)
+                          + s1 * u * (3 * u - 2))
+                    un = u - gu / du if du != 0.0 else 0.5 * (lo + hi)
+                    if not lo < un < hi:
+                        un = 0.5 * (lo + hi)
+                    if abs(un - u) < 1e-13:
+                        break
+                    u = un
+                if first is not None and u >= first:
+                    continue
+                normal = (n1, n2, n3, g1 > 0.0)
+                # Only a crossing of the edge segment itself is a kink (the line elsewhere is
+                # not): the ICR c = ρ (−d2, d1) / d3 at the crossing, projected on the edge.
+                dm = [y0[m] + u * (y1[m] - y0[m]) for m in range(3)]
+                if dm[2] == 0.0:
+                    continue
+                cx, cy = -rho * dm[1] / dm[2], rho * dm[0] / dm[2]
+                along = (cx - ax) * tx + (cy - ay) * ty
+                if 0.0 <= along <= ln:
+                    first, best = u, normal
+            # A crossing in the first or last 1e-4 of a step straddles the kink by too
+            # little to matter.
+            if first is None or not 1e-4 < first < 1.0 - 1e-4:
+                return None
+            return first * h * (1.0 + 1e-6), best
+
         y = list(d) + [0.0, 0.0, 0.0, 0.0]
         sg = 0.0
         f = rhs(sg, y)
@@ -660,8 +734,10 @@ class PlanarObject:
             for i in range(len(pts)):
                 qn, rate = slip(y, f, i)
                 # Stuck below _STICK, or below 100x the error the step control allows in the
-                # direction there (else a loose tolerance chatters around the threshold).
-                stick = max(_STICK, 100.0 * tol * min(exp(2.0 * sg), 1e6))
+                # direction there (else a loose tolerance chatters around the threshold), but
+                # never at a slip a step can still resolve (late σ at a loose tolerance would
+                # otherwise pin a point that slides at the speed of the whole body).
+                stick = min(max(_STICK, 100.0 * tol * min(exp(2.0 * sg), 1e6)), _STICK_MAX)
                 if i == skip:
                     if qn < 100.0 * stick:
                         continue
@@ -677,13 +753,30 @@ class PlanarObject:
             if stuck_idx >= 0:
                 break
             h = min(h, hmax, _SIGMA_END - sg)
+            h_full, edge, tries = None, None, 0
             while True:
                 y1, f1, e5, e3 = step7(rhs, sg, y, f, h)
+                if kinks and h_full is None:
+                    # Before the error test: a step straddling a kink misjudges its error.
+                    hit = kink(y, f, y1, f1, h)
+                    if hit is not None:
+                        h_full, (h, edge) = h, hit     # end the step just past the kink
+                        continue
                 err = error(y, y1, e5, e3, h, sg)
                 bad = bool(pts) and crossed(y, y1, skip)
                 if (err <= 1.0 and not bad) or h < 1e-13:
+                    if edge is not None and tries < 4:
+                        n1, n2, n3, side = edge
+                        g = n1 * y1[0] + n2 * y1[1] + n3 * y1[2]
+                        if (g > 0.0) != side:       # landed short of the kink: reach past it
+                            slope = n1 * f1[0] + n2 * f1[1] + n3 * f1[2]
+                            tries += 1
+                            if slope != 0.0:
+                                h += -g / slope + 1e-6 * h
+                                continue
                     break
                 h *= 0.5 if bad else max(0.2, 0.9 * err ** (-1.0 / 8.0))
+                h_full, edge, tries = None, None, 0     # the shorter step may stop short
             steps += 1
             sg += h
             y, f = y1, f1
@@ -691,7 +784,10 @@ class PlanarObject:
                 rec[3].append(sg)
                 rec[4].append(list(y))
                 rec[5].append(list(f))
+            rest = None if h_full is None else h_full - h
             h *= min(10.0, 0.9 * err ** (-1.0 / 8.0)) if err > 0.0 else 10.0
+            if rest is not None:
+                h = max(h, rest)            # after a kink, go on with the step cut short
         l0 = lam0 * lam0 / mg
         stuck = None
         if stuck_idx >= 0:
@@ -985,59 +1081,104 @@ class PlanarObject:
         return [v0 * math.cos(heading), v0 * math.sin(heading), self.rho * w0]
 
     def _residual(self, u, goal, tol=_TOL):
-        r = self._slide(u[0], u[1], u[2] / self.rho, None, tol)
+        # Python floats: np.float64 arithmetic would make the unrolled integrator ~3x slower.
+        r = self._slide(float(u[0]), float(u[1]), float(u[2]) / self.rho, None, tol)
         return [r.x - goal[0], r.y - goal[1], self.rho * (r.theta - goal[2])]
 
-    def _newton(self, u, goal, tol, max_iter=40):
-        """Damped Newton with Broyden updates in the scaled unknowns u = (vx, vy, ρω)."""
-        r = self._residual(u, goal)
-        nr = math.sqrt(sum(v * v for v in r))
-        jac = None
-        for _ in range(max_iter):
-            if nr <= tol:
-                return u, nr
-            if jac is None:
-                # Forward differences on slides at a loose tolerance (base included, so they
-                # are consistent): 1e-4 relative Jacobian error, ~2.5x cheaper slides.
-                jac = np.empty((3, 3))
-                base = np.array(self._residual(u, goal, _LOOSE))
-                for k in range(3):
-                    hk = 1e-4 * max(math.sqrt(sum(v * v for v in u)), 1e-6)
-                    up = list(u)
-                    up[k] += hk
-                    jac[:, k] = (np.array(self._residual(up, goal, _LOOSE)) - base) / hk
-                fresh = True
-            else:
-                fresh = False
-            try:
-                step = -np.linalg.solve(jac, r)
-            except np.linalg.LinAlgError:
-                return u, nr
-            lam = 1.0
-            for _ in range(12):
-                un = [u[k] + lam * step[k] for k in range(3)]
-                rn = self._residual(un, goal)
-                nn = math.sqrt(sum(v * v for v in rn))
-                if nn < nr:
+    def _newton(self, u, goal, scale, bound=math.inf, max_iter=40):
+        """
+        Damped Newton with Broyden updates in the scaled unknowns u = (vx, vy, ρω).
+
+        The stages of ``_LADDER`` share one Jacobian (the equivalent disc's first, finite
+        differences on loose slides when it fails to descend): each slides at its tolerance
+        until the residual is within its target times the goal ``scale`` [m] or stops falling
+        (its noise floor); the last, accurate one then takes one or two iterations.
+        An iterate whose energy is clearly above ``bound`` (another branch's) is given up.
+        Returns (u, |residual|), the residual infinite when given up.
+        """
+        jac, tried_disc = None, False
+        for slide_tol, target in _LADDER:
+            target *= scale
+            r = self._residual(u, goal, slide_tol)
+            nr = math.sqrt(sum(v * v for v in r))
+            for _ in range(max_iter):
+                # The energy is known to about the relative residual (distance ∝ speed²):
+                # give up once even 3x that margin cannot bring it under the bound.
+                if self._energy(u) > bound * (1.0 + 3.0 * nr / scale + 1e-6):
+                    return u, math.inf
+                if nr <= target:
                     break
-                lam *= 0.5
-            else:
-                if fresh:
-                    return u, nr    # no descent even along the true Newton step: noise floor
-                jac = None
-                continue
-            dx = np.array(un) - u
-            df = np.array(rn) - r
-            jac = jac + np.outer(df - jac @ dx, dx) / float(dx @ dx)
-            u, r, nr = un, rn, nn
+                if jac is None and not tried_disc:
+                    jac, fresh, tried_disc = self._disc_jacobian(u), False, True
+                elif jac is None:
+                    # Forward differences on loose slides: 1e-4 relative Jacobian error.
+                    jac = np.empty((3, 3))
+                    jac_tol = max(slide_tol, _LOOSE)
+                    base = r if slide_tol == jac_tol else self._residual(u, goal, jac_tol)
+                    for k in range(3):
+                        hk = 1e-4 * max(math.sqrt(sum(v * v for v in u)), 1e-6)
+                        up = list(u)
+                        up[k] += hk
+                        jac[:, k] = (np.array(self._residual(up, goal, jac_tol)) -
+                                     np.array(base)) / hk
+                    fresh = True
+                elif jac is not None:
+                    fresh = False
+                try:
+                    step = -np.linalg.solve(jac, r)
+                except np.linalg.LinAlgError:
+                    break
+                lam = 1.0
+                for _ in range(12):
+                    un = [u[k] + lam * step[k] for k in range(3)]
+                    rn = self._residual(un, goal, slide_tol)
+                    nn = math.sqrt(sum(v * v for v in rn))
+                    if nn < nr:
+                        break
+                    lam *= 0.5
+                else:
+                    if fresh:
+                        break       # no descent even along a fresh Newton step: noise floor
+                    jac = None
+                    continue
+                dx = np.array(un) - u
+                df = np.array(rn) - r
+                jac = jac + np.outer(df - jac @ dx, dx) / float(dx @ dx)
+                u, r, nr = un, rn, nn
         return u, nr
 
-    def _solve_branch(self, gx, gy, alpha):
+    def _disc_jacobian(self, u):
+        """
+        Jacobian of the equivalent disc's slide map at u = (vx, vy, ρω) (costs no slide).
+
+        The disc goes straight along v, its distance D and rotation A from the symmetric
+        table: (x, y, ρθ) = (D cos h, D sin h, ρ A), h the heading of v.  Central
+        differences on it; the first Newton steps try it before any finite-difference slide.
+        """
+        disc = self.equivalent_disc()
+        jac = np.empty((3, 3))
+        hk = 1e-6 * max(math.sqrt(sum(v * v for v in u)), 1e-9)
+
+        def fmap(w):
+            v = math.hypot(w[0], w[1])
+            dist, rot = disc.slide(v, w[2] / self.rho)
+            c, s = (w[0] / v, w[1] / v) if v > 0.0 else (1.0, 0.0)
+            return np.array([dist * c, dist * s, self.rho * rot])
+        for k in range(3):
+            up, um = list(u), list(u)
+            up[k] += hk
+            um[k] -= hk
+            jac[:, k] = (fmap(up) - fmap(um)) / (2.0 * hk)
+        return jac
+
+    def _solve_branch(self, gx, gy, alpha, bound=math.inf):
         dist, heading = math.hypot(gx, gy), math.atan2(gy, gx)
         scale = max(dist, self.rho * abs(alpha))
         tol = 2e-11 * scale         # a few times the slide's own accuracy
         goal = (gx, gy, alpha)
-        u, nr = self._newton(self._guess(dist, heading, alpha), goal, tol)
+        u, nr = self._newton(self._guess(dist, heading, alpha), goal, scale, bound)
+        if math.isinf(nr):
+            return None             # dearer than the branch already solved
         if nr > tol:
             # Continuation in the size of the goal from where the disc guess is good.
             u = None
@@ -1047,11 +1188,11 @@ class PlanarObject:
                 g = (f * gx, f * gy, f * alpha)
                 start = self._guess(f * dist, heading, f * alpha) if u is None else \
                     [v * math.sqrt(f / prev) for v in u]
-                u, nr = self._newton(start, g, 2e-11 * f * scale)
+                u, nr = self._newton(start, g, f * scale)
                 if nr > 1e-9 * f * scale:
                     return None
                 prev = f
-        return [u[0], u[1], u[2] / self.rho]
+        return [float(u[0]), float(u[1]), float(u[2]) / self.rho]
 
     def solve_inverse(self, x, y, theta, branches=True):
         """
@@ -1075,17 +1216,18 @@ class PlanarObject:
         if branches:
             other = base - math.copysign(_TWO_PI, base)
             # The far turn only when the equivalent disc says it may be cheaper (20 % margin
-            # for the asymmetry): it costs a second Newton solve.
+            # for the asymmetry), and the one it rates cheaper first: the other is polished
+            # only if it still undercuts it after the loose Newton stage.
             e_near = self._energy(self._guess(math.hypot(gx, gy), 0.0, base))
             e_far = self._energy(self._guess(math.hypot(gx, gy), 0.0, other))
             if e_far < 1.2 * e_near:
-                alphas.append(other)
+                alphas = [base, other] if e_near <= e_far else [other, base]
         best = None
         for a in alphas:
-            sol = self._solve_branch(gx, gy, a)
+            sol = self._solve_branch(gx, gy, a, math.inf if best is None else best[0])
             if sol is None:
                 continue
-            e = 0.5 * self.mass * (sol[0] ** 2 + sol[1] ** 2) + 0.5 * self.inertia * sol[2] ** 2
+            e = self._energy([sol[0], sol[1], self.rho * sol[2]])
             if best is None or e < best[0]:
                 best = (e, sol)
         if best is None:
@@ -1095,4 +1237,5 @@ class PlanarObject:
         return tuple(best[1])
 
     def _energy(self, u):
+        """Kinetic energy [J] M|v|²/2 + Iω²/2 of the scaled unknowns u = (vx, vy, ρω)."""
         return 0.5 * self.mass * (u[0] ** 2 + u[1] ** 2 + u[2] ** 2)

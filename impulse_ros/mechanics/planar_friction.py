@@ -279,23 +279,35 @@ def polygon_wrench1(edges, area, vx, vy, omega):
     """
     Scalar closed-form wrench per unit μMg of a uniform polygon, ω ≠ 0 (pure Python, fast).
 
-    Same formulas as :func:`polygon_wrench_exact`; ``edges`` from :func:`polygon_edges`.
-    Returns (fx, fy, τ [m], power [m/s]).
+    Same formulas as :func:`polygon_wrench_exact`; ``edges`` from :func:`polygon_edges` (in
+    order round the polygon, so each vertex distance is computed once).  The difference
+    asinh(s_b/|h|) − asinh(s_a/|h|) is taken as one logarithm of (s + r) ratios, in the form
+    free of cancellation for the signs of s_a, s_b.  Returns (fx, fy, τ [m], power [m/s]).
     """
     cx, cy = -vy / omega, vx / omega
     s0 = s1x = s1y = 0.0
-    asinh, hypot = math.asinh, math.hypot
-    for ax, ay, bx, by, tx, ty in edges:
-        pax, pay, pbx, pby = ax - cx, ay - cy, bx - cx, by - cy
-        h = pax * ty - pay * tx
-        sa, sb = pax * tx + pay * ty, pbx * tx + pby * ty
-        ra, rb = hypot(pax, pay), hypot(pbx, pby)
-        hh = abs(h)
-        ash = asinh(sb / hh) - asinh(sa / hh) if hh > 0.0 else 0.0
-        s0 += h * (rb * sb - ra * sa) + h * h * h * ash
+    log, hypot = math.log, math.hypot
+    ax, ay = edges[0][0] - cx, edges[0][1] - cy
+    ra = hypot(ax, ay)
+    for _, _, bx, by, tx, ty in edges:
+        bx -= cx
+        by -= cy
+        rb = hypot(bx, by)
+        h = ax * ty - ay * tx
+        sa, sb = ax * tx + ay * ty, bx * tx + by * ty
+        if h == 0.0:
+            ash = 0.0
+        elif sa >= 0.0:
+            ash = log((sb + rb) / (sa + ra))
+        elif sb <= 0.0:
+            ash = log((ra - sa) / (rb - sb))
+        else:
+            ash = log((sb + rb) * (ra - sa) / (h * h))
+        s0 += h * (rb * sb - ra * sa + h * h * ash)
         g, k = h * h * ash, h * (rb - ra)
         s1x += g * ty + k * tx
-        s1y += -g * tx + k * ty
+        s1y += k * ty - g * tx
+        ax, ay, ra = bx, by, rb
     s0 /= 6.0
     s1x *= 0.5
     s1y *= 0.5
