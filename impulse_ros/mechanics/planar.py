@@ -248,9 +248,8 @@ class PlanarObject:
             # The ICR c = ρ (−d2, d1)/d3 lies on edge k's line where n_k · d = 0 (linear in the
             # direction d): per edge n_k, its start a, unit tangent t and length.
             self._kinks = []
-            for ax, ay, bx, by, tx, ty in polygon_edges(self.vertices):
-                self._kinks.append((-self.rho * tx, -self.rho * ty, ay * tx - ax * ty, ax, ay,
-                                    tx, ty, math.hypot(bx - ax, by - ay)))
+            for ax, ay, tx, ty, cross, _, ln in polygon_edges(self.vertices):
+                self._kinks.append((-self.rho * tx, -self.rho * ty, -cross, ax, ay, tx, ty, ln))
         else:
             r = np.hypot(self.points[:, 0], self.points[:, 1])
             self.radius = float(np.max(r) + end_radius)

@@ -267,12 +267,20 @@ def polygon_wrench(vertices, twist, rule=None, radius=None):
 
 
 def polygon_edges(vertices):
-    """Per-edge data (ax, ay, bx, by, etx, ety) of a CCW polygon for :func:`polygon_wrench1`."""
+    """
+    Per-edge constants (ax, ay, tx, ty, a × t, a · t, length) of a CCW polygon, in order.
+
+    a [m] is the edge's start, t its unit tangent; :func:`polygon_wrench1` shifts the two
+    products by the ICR instead of recomputing them.
+    """
     p = np.asarray(vertices, dtype=float)
     q = np.roll(p, -1, axis=0)
     e = q - p
-    e /= np.hypot(e[:, 0], e[:, 1])[:, None]
-    return [tuple(row) for row in np.column_stack([p, q, e]).tolist()]
+    length = np.hypot(e[:, 0], e[:, 1])
+    e /= length[:, None]
+    cross = p[:, 0] * e[:, 1] - p[:, 1] * e[:, 0]
+    dot = p[:, 0] * e[:, 0] + p[:, 1] * e[:, 1]
+    return [tuple(row) for row in np.column_stack([p, e, cross, dot, length]).tolist()]
 
 
 def polygon_wrench1(edges, area, vx, vy, omega):
@@ -280,21 +288,22 @@ def polygon_wrench1(edges, area, vx, vy, omega):
     Scalar closed-form wrench per unit μMg of a uniform polygon, ω ≠ 0 (pure Python, fast).
 
     Same formulas as :func:`polygon_wrench_exact`; ``edges`` from :func:`polygon_edges` (in
-    order round the polygon, so each vertex distance is computed once).  The difference
-    asinh(s_b/|h|) − asinh(s_a/|h|) is taken as one logarithm of (s + r) ratios, in the form
-    free of cancellation for the signs of s_a, s_b.  Returns (fx, fy, τ [m], power [m/s]).
+    order round the polygon).  Per edge the ICR c only shifts the constants:
+    h = (a − c) × t, s_a = (a − c) · t, s_b = s_a + |b − a|, and r_a = √(s_a² + h²) is the
+    previous edge's r_b.  The difference asinh(s_b/|h|) − asinh(s_a/|h|) is one logarithm of
+    (s + r) ratios, in the form free of cancellation for the signs of s_a and s_b.
+    Returns (fx, fy, τ [m], power [m/s]).
     """
     cx, cy = -vy / omega, vx / omega
     s0 = s1x = s1y = 0.0
-    log, hypot = math.log, math.hypot
-    ax, ay = edges[0][0] - cx, edges[0][1] - cy
-    ra = hypot(ax, ay)
-    for _, _, bx, by, tx, ty in edges:
-        bx -= cx
-        by -= cy
-        rb = hypot(bx, by)
-        h = ax * ty - ay * tx
-        sa, sb = ax * tx + ay * ty, bx * tx + by * ty
+    log, sqrt = math.log, math.sqrt
+    ra = math.hypot(edges[0][0] - cx, edges[0][1] - cy)
+    for _, _, tx, ty, cross, dot, ln in edges:
+        h = cross - (cx * ty - cy * tx)
+        sa = dot - (cx * tx + cy * ty)
+        sb = sa + ln
+        hh = h * h
+        rb = sqrt(sb * sb + hh)
         if h == 0.0:
             ash = 0.0
         elif sa >= 0.0:
@@ -302,12 +311,13 @@ def polygon_wrench1(edges, area, vx, vy, omega):
         elif sb <= 0.0:
             ash = log((ra - sa) / (rb - sb))
         else:
-            ash = log((sb + rb) * (ra - sa) / (h * h))
-        s0 += h * (rb * sb - ra * sa + h * h * ash)
-        g, k = h * h * ash, h * (rb - ra)
+            ash = log((sb + rb) * (ra - sa) / hh)
+        g = hh * ash
+        s0 += h * (rb * sb - ra * sa + g)
+        k = h * (rb - ra)
         s1x += g * ty + k * tx
         s1y += k * ty - g * tx
-        ax, ay, ra = bx, by, rb
+        ra = rb
     s0 /= 6.0
     s1x *= 0.5
     s1y *= 0.5
