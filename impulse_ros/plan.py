@@ -113,11 +113,10 @@ def format_plan(plan):
             f"{s['duration']:.3f} s",
         ]
     b, v, m = plan['error_bounds'], plan['performability'], plan['error_model']
-    if b is None:
-        lines.append(f"no error bounds for a {plan['object']['support']} (error-free plan)")
-    else:
+    if b is not None:
         spread = '±' if m['distribution'] == 'uniform' else 'σ '
         box = '' if m['distribution'] == 'uniform' else ', bounds at ±3σ'
+        box += '' if plan['object']['symmetric'] else ', sampled'
         lines.append(f"error bounds of the first strike (μ {spread}{m['friction_spread']:.1%}, "
                      f"speed {spread}{m['speed']:.1%}, direction {spread}{m['direction']:.3g} "
                      f"rad{box}): ±{b['position'] * 1000:.2f} mm, ±{b['angle']:.4f} rad")

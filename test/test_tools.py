@@ -175,6 +175,7 @@ def test_plan_cli_plans_a_box(tmp_path):
     assert p.returncode == 0, p.stderr
     plan = json.loads(p.stdout)
     assert plan['object'] == {'support': 'polygon', 'symmetric': False}
-    assert plan['error_bounds'] is None and plan['performability']['multi'] == 'yes'
+    # The default model is exact: zero (sampled) bounds, and the plan's strikes suffice.
+    assert plan['error_bounds']['position'] < 1e-9 and plan['performability']['multi'] == 'yes'
     rest = plan['predicted_rest']
     assert math.hypot(rest['x'] - 0.3, rest['y'] - 0.1) < 1e-6

@@ -332,6 +332,21 @@ class PlanarObject:
             inertia = _check_positive('inertia', inertia)
         return cls('polygon', mass, inertia, friction, gravity, vertices=p)
 
+    def with_friction(self, friction):
+        """
+        Return the same object on a surface of another μ.
+
+        Shares the geometry and the far-field wrench table (per unit μMg, so independent
+        of μ); the equivalent disc is rebuilt from the shared symmetric table on demand.
+        """
+        clone = object.__new__(PlanarObject)
+        clone.__dict__.update(self.__dict__)
+        clone.friction = _check_positive('friction', friction)
+        clone._mu_g = clone.friction * clone.gravity
+        if self._disc is not None:
+            clone._disc = self._disc.with_friction(clone.friction)
+        return clone
+
     def __repr__(self):
         return (f'PlanarObject.{self.kind}(mass={self.mass}, inertia={self.inertia:.6g}, '
                 f'friction={self.friction}, gravity={self.gravity}, radius={self.radius:.6g})')

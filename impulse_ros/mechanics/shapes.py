@@ -13,18 +13,15 @@ import math
 
 import numpy as np
 
-from .errors import Performability
 from .geometry import Pose2D, rotate, slide_path
 from .impact import ImpactResult
 from .planar import PlanarObject
+from .planar_errors import planar_error_bounds, planar_performability
 from .planar_impact import plan_planar_strikes, planar_impact
 from .planning import GoalPlan, plan_goal
 from .strategy import execute_strikes, StrikePlan
 
 __all__ = ['is_planar', 'plan_goal_for', 'planar_outcome', 'execute_for', 'world_path']
-
-PLANAR_VERDICT = ('error-free plan: the error analysis (§5.3) covers rotationally symmetric '
-                  'objects only')
 
 
 def is_planar(obj):
@@ -53,8 +50,9 @@ def plan_goal_for(obj, striker, start: Pose2D, goal: Pose2D, model, *, position_
     """
     Plan like :func:`plan_goal` for either kind of object.
 
-    For a planar object the strikes come from :func:`plan_planar_strikes`;
-    its bounds are None and its verdict says that the plan is error-free.
+    For a planar object the strikes come from :func:`plan_planar_strikes`, the bounds of
+    the first from :func:`planar_error_bounds` (sampled) and the verdict from
+    :func:`planar_performability`.
     """
     if not is_planar(obj):
         return plan_goal(obj, striker, start, goal, model, position_tolerance=position_tolerance,
@@ -62,8 +60,11 @@ def plan_goal_for(obj, striker, start: Pose2D, goal: Pose2D, model, *, position_
     plans = [_as_strike_plan(obj, leg)
              for leg in plan_planar_strikes(obj, striker, start, goal, max_strikes)]
     single = plans[0] if len(plans) == 1 else None
-    verdict = Performability('yes' if single else 'no', 'yes', len(plans), PLANAR_VERDICT)
-    return GoalPlan(plans, single, '' if single else 'no single strike reaches the goal', None,
+    bounds = planar_error_bounds(obj, striker, plans[0], model)
+    verdict = planar_performability(obj, striker, plans, model, bounds=bounds,
+                                    position_tolerance=position_tolerance,
+                                    angle_tolerance=angle_tolerance)
+    return GoalPlan(plans, single, '' if single else 'no single strike reaches the goal', bounds,
                     verdict)
 
 

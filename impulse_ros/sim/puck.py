@@ -66,10 +66,10 @@ class _PlanarSlide:
 
 class SimulatedPuck:
     """
-    A symmetric object on the table: strike it, advance time, read its state.
+    An object on the table: strike it, advance time, read its state.
 
-    ``obj`` (SlidingObject) and ``striker`` are the *true* models; ``noise``
-    (ErrorModel) draws per-strike errors from ``rng``.
+    ``obj`` (SlidingObject or PlanarObject) and ``striker`` are the *true* models; ``noise``
+    (ErrorModel) draws per-strike errors (surface μ, striker speed and direction) from ``rng``.
     """
 
     def __init__(self, obj, striker, pose: Pose2D, noise=ErrorModel(), seed=0):
@@ -116,18 +116,19 @@ class SimulatedPuck:
             raise ValueError('the puck is still sliding')
         friction_factor, scale, delta = self.noise.sample(self.rng)
         vel = rotate((scale * velocity[0], scale * velocity[1]), delta)
+        surface = self.obj.with_friction(self.obj.friction * friction_factor)
         if is_planar(self.obj):   # its own Routh impact at the boundary normal (§4 generalised)
             normal = self.inward_normal(contact) if normal_yaw is None else normal_yaw
             if normal is None:
                 raise ValueError("the contact is not on the object's boundary")
-            hit, twist, _ = planar_outcome(self.obj, self.striker, self.pose, contact, normal,
+            # The impact depends on the striker's friction only; the slide on the surface's.
+            hit, twist, _ = planar_outcome(surface, self.striker, self.pose, contact, normal,
                                            vel)
             self.strikes += 1
-            self.slide = _PlanarSlide(self.obj, self.pose, twist, t)
+            self.slide = _PlanarSlide(surface, self.pose, twist, t)
             return hit, self.slide.duration
         hit = impact(self.obj, self.striker, (self.pose.x, self.pose.y), contact, vel,
                      rim_tolerance=RIM_TOLERANCE * self.obj.radius)
-        surface = self.obj.with_friction(self.obj.friction * friction_factor)
         rest = surface.slide_full(hit.speed, hit.omega)
         if not all(math.isfinite(v) for v in (rest.distance, rest.rotation, rest.duration)):
             raise ValueError(f'striker speed {math.hypot(*vel):.3g} m/s overflows the slide')
