@@ -127,6 +127,26 @@ def test_closed_loop_with_a_perturbed_striker_reaches_goals(bar, box):
             assert _reached(pose, goal, 5e-3, 0.05), (obj.kind, goal)
 
 
+@pytest.mark.parametrize('kind, rel', [
+    ('bar', (0.0046, 0.0, -0.084)), ('bar', (0.003, -0.003, 0.07)), ('bar', (0.02, 0.005, 0.03)),
+    ('bar', (-0.01, 0.01, -0.14)), ('box', (0.012, -0.004, 0.008)), ('box', (0.0, 0.02, -0.1))])
+def test_a_small_residual_gets_small_strikes(bar, box, kind, rel):
+    # After an imperfect strike the residual is small; chains from the table's full-size
+    # strikes reach it by excursions ten times larger (a 54 mm, 1.5 rad out-and-back for the
+    # first goal), whose own errors would swamp it.  The planned legs scale with it instead.
+    obj = bar if kind == 'bar' else box
+    start = Pose2D(0.2, -0.1, 0.7)
+    c, s = math.cos(start.theta), math.sin(start.theta)
+    goal = Pose2D(start.x + c * rel[0] - s * rel[1], start.y + s * rel[0] + c * rel[1],
+                  start.theta + rel[2])
+    plans = plan_planar_strikes(obj, STRIKER, start, goal, max_strikes=4)
+    assert _reached(plans[-1].predicted, goal, 1e-8, 1e-8)
+    size = max(math.hypot(rel[0], rel[1]), obj.radius * abs(rel[2]))
+    for p in plans:
+        assert p.distance <= 3.0 * size
+        assert abs(p.predicted.theta - p.start.theta) <= 3.0 * size / obj.radius
+
+
 def test_single_strike_limit_raises_with_a_reason(bar):
     start, goal = Pose2D(0.0, 0.0, 0.0), Pose2D(0.25, 0.1, 2.0)
     with pytest.raises(InfeasibleStrike):

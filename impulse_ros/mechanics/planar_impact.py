@@ -388,6 +388,21 @@ def _remember(obj, striker, goal, plans, feats, us):
     del _RECENT[8:]
 
 
+#: Goals smaller than this many of the table's shortest slides get scaled seeds first.
+SMALL_GOAL = 2.0
+
+
+def _blow_up(obj, rel):
+    """Return the factor K ≥ 1.2 that brings a small relative goal to table size, or None."""
+    from .planar_plan import SPEEDS
+    th = math.remainder(rel[2], 2.0 * math.pi)
+    size = max(math.hypot(rel[0], rel[1]), obj.radius * abs(th))
+    shortest = SPEEDS[0] ** 2 / (2.0 * obj.friction * obj.gravity)
+    if size == 0.0 or size * 1.2 > SMALL_GOAL * shortest:
+        return None
+    return SMALL_GOAL * shortest / size
+
+
 def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_strikes=4):
     """
     Strikes from ``start`` to ``goal`` (world Pose2D), the fewest that reach it.
@@ -424,8 +439,8 @@ def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_st
             pose = plan.predicted
         return plans
 
-    def attempt(feats, seed):
-        got = solve_legs(obj, table, feats, seed, rel)
+    def attempt(feats, seed, bound=math.inf):
+        got = solve_legs(obj, table, feats, seed, rel, bound=bound)
         if got is None:
             return None
         us, tws = got
@@ -445,10 +460,23 @@ def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_st
         if got is not None:
             best = got
             break
+    # A goal much smaller than the table's strikes (a residual after an imperfect strike):
+    # the nearest table chains are large excursions that nearly cancel, whose errors would
+    # swamp the residual.  Slides of small strikes are homogeneous of degree two in the twist
+    # and compose additively, so chains for the goal blown up K-fold, slowed by √K, are seeds
+    # for small chains, whose energy (and error) scales with the residual.
+    blow = _blow_up(obj, rel)
     legs = 2                # one strike: plan_planar_strike above, or a warm start
     while best is None and legs <= max_strikes and legs <= 3:
         found = []
-        for feats, seed in table.seeds(rel, legs, striker, 8):
+        if blow is not None:    # every scaled seed: the least energy among them is wanted
+            for feats, seed in table.seeds(tuple(blow * g for g in rel), legs, striker, 4):
+                least = min((sum(p.energy for p in f[0]) for f in found), default=math.inf)
+                got = attempt(feats, [[v[0], v[1], v[2] / math.sqrt(blow)] for v in seed],
+                              least)
+                if got is not None:
+                    found.append(got)
+        for feats, seed in [] if found else table.seeds(rel, legs, striker, 8):
             got = attempt(feats, seed)
             if got is not None:
                 found.append(got)

@@ -29,6 +29,14 @@ reachable set is the table of all pair compositions, held in a k-d tree over the
 goal is looked up directly for two strikes; for three, each first strike e is tried with the
 pair nearest to T_e⁻¹ ∘ goal.
 
+Small goals.  A goal smaller than the table's shortest slides (the residual after an imperfect
+strike) is nearest to chains that go far out and nearly cancel, and a strike's error grows
+with its energy (§5.3), so such a chain would leave a residual as large as the one it fixes.
+Slides of small strikes are homogeneous of degree two in the twist and compose additively, so
+the chains nearest the goal blown up K-fold, with every speed divided by √K, seed chains of the
+residual's own size; all of those seeds are refined and the least energy kept (a seed whose
+energy stays above the best found is given up early).
+
 Refinement.  The nearest combinations seed a Gauss–Newton iteration on the 3k strike
 parameters with minimum-norm Levenberg–Marquardt steps (3 equations, 3k unknowns).  The
 Jacobian is exact in structure: the goal residual of F = A_i ∘ T_i ∘ B_i depends on strike i
@@ -232,6 +240,12 @@ def strike_table(obj, friction):
     return cache[key]
 
 
+def _energy(obj, twists):
+    """Total kinetic energy [J] given by the strikes of body twists (vx, vy, ω)."""
+    return sum(0.5 * obj.mass * (t[0] ** 2 + t[1] ** 2) + 0.5 * obj.inertia * t[2] ** 2
+               for t in twists)
+
+
 def _twist_jacobian(obj, feat, u, phi_max):
     """∂twist/∂u (3×3) by central differences of the closed form (no slides)."""
     jac = np.empty((3, 3))
@@ -245,7 +259,7 @@ def _twist_jacobian(obj, feat, u, phi_max):
     return jac
 
 
-def solve_legs(obj, table, feats, u0, goal, max_iter=30):
+def solve_legs(obj, table, feats, u0, goal, max_iter=30, bound=math.inf):
     """
     Refine the strike parameters of a chain (see module docstring) to reach ``goal``.
 
@@ -254,7 +268,9 @@ def solve_legs(obj, table, feats, u0, goal, max_iter=30):
 
     Two phases: Gauss–Newton on slides at a loose integrator tolerance (1e-8; the Jacobian's
     differences reuse the residual's slides as their base) down to 1e-7 of the goal scale,
-    then chord iterations on accurate slides (the default tolerance) to 1e-10 of it.
+    then chord iterations on accurate slides (the default tolerance) to 1e-10 of it.  A chain
+    whose kinetic energy [J] stays above ``bound`` (one already found) by more than its
+    residual could account for is given up after two iterations.
     """
     fs = [table.features[k] for k in feats]
     phi = table.phi_max
@@ -322,6 +338,8 @@ def solve_legs(obj, table, feats, u0, goal, max_iter=30):
             return u, cur[1]
         if it == 5 and nr > 0.05 * start_nr:
             return None             # not converging from this seed: let the next one try
+        if it >= 2 and _energy(obj, cur[1]) > bound * (1.0 + 3.0 * nr / scale):
+            return None             # dearer than the chain already found
         fresh = jac is None
         if fresh:
             try:
