@@ -87,7 +87,7 @@ class VirtualTable:
         self.refusals += refused + more
         if request is not None:
             try:
-                self.puck.strike(self.t, request.contact, request.velocity, request.normal_yaw)
+                self.puck.strike(self.t, request.contact, request.velocity)
                 self.gate.accept()
             except ValueError as exc:
                 self.refusals.append(self.gate.refuse('physics', str(exc)))

@@ -1,4 +1,5 @@
 """The table estimator on synthetic strike outcomes: it converges, and its sigma is honest."""
+from dataclasses import replace
 import json
 import math
 
@@ -101,3 +102,65 @@ def test_calibration_file_round_trip_and_corruption(tmp_path):
         assert 'corrupt' in line and 'configured values' in line
         assert fresh.estimate().friction == pytest.approx(0.25)
     assert 'no calibration file' in load_calibration(str(tmp_path / 'missing.json'), fresh)
+
+
+def test_learns_a_box_table_from_curved_slides():
+    # A non-symmetric object: the same filter on the planar Routh impact and curved slide
+    # (strike_outcome); the displacement's heading stands in for the straight one.
+    from impulse_ros.mechanics.planar import PlanarObject
+    from impulse_ros.mechanics.shapes import plan_goal_for, strike_outcome
+    from impulse_ros.mechanics import ErrorModel
+    box = PlanarObject.polygon([(-0.06, -0.02), (0.06, -0.02), (0.06, 0.02), (-0.06, 0.02)], 0.2)
+    truth = (0.32, 0.35, 0.42)
+    rng = np.random.default_rng(4)
+    est = TableEstimator(0.25, 0.5, 0.3)
+    start = Pose2D(0.0, 0.0, 0.0)
+    for _ in range(8):
+        heading, dist = rng.uniform(-math.pi, math.pi), rng.uniform(0.15, 0.5)
+        goal = Pose2D(start.x + dist * math.cos(heading), start.y + dist * math.sin(heading),
+                      start.theta + rng.uniform(-1.0, 1.0))
+        plan = plan_goal_for(box.with_friction(est.surface_friction()), est.striker(MAX_SPEED),
+                             start, goal, ErrorModel(), position_tolerance=5e-3,
+                             angle_tolerance=0.05, max_strikes=3).strikes[0]
+        d, rot, head, dur = strike_outcome(box.with_friction(truth[0]),
+                                           Striker(truth[2], truth[1], MAX_SPEED), start,
+                                           plan.strike, 0.0)
+        obs = Observation(d + rng.normal(0, 1e-4), rot + rng.normal(0, 1e-3),
+                          head + rng.normal(0, 1e-4 / d), dur + rng.normal(0, 5e-3),
+                          1e-4 / math.sqrt(2.0), 1e-3 / math.sqrt(2.0), 5e-3)
+        assert est.update(box, start, plan.strike, obs, MAX_SPEED)
+        rest_x, rest_y = start.x + d * math.cos(head), start.y + d * math.sin(head)
+        start = Pose2D(rest_x, rest_y, start.theta + rot)
+    got = est.estimate()
+    assert got.friction == pytest.approx(0.32, rel=0.02)
+    assert got.restitution == pytest.approx(0.35, abs=0.02)
+    assert abs(got.friction - 0.32) < 3 * got.friction_sigma + 1e-3
+
+
+def test_a_rotation_known_modulo_two_pi_is_compared_on_the_nearest_branch():
+    # A sparse track (a fast time scale) cannot count whole turns; the observation says so,
+    # and a rotation off by exactly 2π then agrees with the model instead of wrecking it.
+    from impulse_ros.goal import RestEstimate
+    from impulse_ros.goal.estimator import observe_slide
+    rng = np.random.default_rng(0)
+    start = Pose2D(0.0, 0.0, 0.0)
+    plan = plan_strike(PUCK, Striker(0.3, 0.5, MAX_SPEED), start, Pose2D(0.3, 0.1, 2.5))
+    obs = outcome(0.25, 0.5, 0.3, start, plan.strike, rng, 1e-6, 1e-6, 1e-6)
+    wrong = Observation(obs.distance, obs.rotation - 2 * math.pi, obs.heading, obs.duration,
+                        obs.position_sigma, obs.angle_sigma, obs.duration_sigma, False)
+    est = TableEstimator(0.25, 0.5, 0.3)
+    assert est.update(PUCK, start, plan.strike, wrong, MAX_SPEED)
+    moved = abs(est.estimate().friction - 0.25)
+    assert moved < 1e-4
+    trusted = TableEstimator(0.25, 0.5, 0.3)
+    trusted.update(PUCK, start, plan.strike, replace(wrong, turns_resolved=True), MAX_SPEED)
+    assert abs(trusted.estimate().friction - 0.25) > 1e-3 + 10 * moved
+    # observe_slide flags a track whose yaw jumps more than a quarter turn between samples.
+    path = PUCK.trajectory(plan.v0, plan.omega0, n=200)
+    rest = RestEstimate(Pose2D(0.3, 0.1, 2.5), 1e-6, 1e-6, 1e-6, 1e-6, 10, 0.5, 0.6)
+    here = RestEstimate(start, 1e-6, 1e-6, 1e-6, 1e-6, 10, -0.2, 0.0)
+    dense = [(0.01 * k, 0.0, 0.0, 2.5 * k / 50) for k in range(51)]
+    sparse = [(0.0, 0.0, 0.0, 0.0), (0.2, 0.1, 0.0, 1.8), (0.4, 0.3, 0.1, 2.5)]
+    assert observe_slide(dense, here, rest, path).turns_resolved
+    assert not observe_slide(sparse, here, rest, path).turns_resolved
+

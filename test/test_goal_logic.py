@@ -155,3 +155,21 @@ def test_learning_off_keeps_the_configured_model():
     vt.settle(0.5)
     vt.run_goal(0.3, 0.0, 0.5)
     assert vt.logic.estimator.updates == 0 and vt.logic.obj.friction == 0.25
+
+
+@pytest.mark.parametrize('shape', [
+    {'object.support': 'polygon'},
+    {'object.support': 'barbell', 'object.length': 0.12, 'object.mass_ratio': 0.3}])
+def test_a_non_symmetric_object_learns_the_table_and_reaches_goals(shape):
+    # The tracked pose is off by the tracker's noise, so the striker meets the true boundary
+    # a hair away from the commanded contact; the planar object learns μ, e and μ_s.
+    vt = VirtualTable(dict(DEFAULTS, **shape), dict(DEFAULTS, **shape, **TABLE, **NOISY))
+    vt.settle(0.5)
+    goals = [(0.35, 0.1, 1.0), (0.05, 0.35, -2.0), (-0.25, 0.1, 0.5), (0.0, -0.2, 2.5)]
+    outcomes = [vt.run_goal(*g) for g in goals]
+    assert all(o.state is GoalState.SUCCEEDED for o in outcomes), [o.reason for o in outcomes]
+    assert vt.refusals == []
+    est = vt.logic.estimator.estimate()
+    assert est.friction == pytest.approx(0.32, rel=0.03)
+    assert est.restitution == pytest.approx(0.35, abs=0.03)
+    assert est.updates >= len(goals)

@@ -109,8 +109,7 @@ def test_sim_applies_friction_noise_to_a_planar_object(single):
     for seed in range(4):
         puck = SimulatedPuck(obj, STRIKER, START, noise=ErrorModel(friction_spread=0.2),
                              seed=seed)
-        _, duration = puck.strike(0.0, plan.strike.contact, plan.strike.velocity,
-                                  plan.strike.heading)
+        _, duration = puck.strike(0.0, plan.strike.contact, plan.strike.velocity)
         puck.advance(duration + 1.0)
         rests.append(puck.pose)
     spread = max(math.hypot(p.x - q.x, p.y - q.y) for p in rests for q in rests)

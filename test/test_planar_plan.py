@@ -147,6 +147,43 @@ def test_a_small_residual_gets_small_strikes(bar, box, kind, rel):
         assert abs(p.predicted.theta - p.start.theta) <= 3.0 * size / obj.radius
 
 
+def test_strike_table_serves_any_surface_friction_exactly(bar, box):
+    # v²/(μ g) and ω/v are all a rest pose depends on: a table built on one μ serves another
+    # by scaling its speeds by √(μ'/μ), and is shared by with_friction copies.
+    from impulse_ros.mechanics.planar_plan import leg_twist, strike_table
+    for obj in (bar, box):
+        table = strike_table(obj, STRIKER.friction)
+        rough = obj.with_friction(0.41)
+        assert strike_table(rough, STRIKER.friction) is table
+        k = table.speed_factor(rough)
+        assert k == pytest.approx(math.sqrt(0.41 / obj.friction))
+        for i in (0, len(table.u) // 3, len(table.u) - 1):
+            u = table.u[i]
+            tw = leg_twist(rough, table.features[table.feat[i]], (u[0], u[1], k * u[2]),
+                           table.phi_max)
+            assert rough.slide(*tw) == pytest.approx(tuple(table.pose[i]), abs=1e-9)
+
+
+def test_the_sim_strikes_the_true_boundary_of_a_mistracked_object(box):
+    from impulse_ros.sim.puck import SimulatedPuck
+    start = Pose2D(0.1, 0.2, 0.3)
+    plan = plan_planar_strikes(box, STRIKER, start, Pose2D(0.3, 0.25, 0.8), max_strikes=1)[0]
+    # The planner saw the box 0.3 mm and 0.004 rad off: the contact misses the true edge
+    # by a fraction of a millimetre, and the striker meets the edge there instead.
+    true = Pose2D(start.x + 3e-4, start.y - 1e-4, start.theta + 4e-3)
+    point, normal = box.boundary_point(true, plan.strike.contact, 5e-3)
+    assert 0.0 < math.hypot(point[0] - plan.strike.contact[0],
+                            point[1] - plan.strike.contact[1]) < 1e-3
+    assert box.inward_normal(true, point, 1e-9) == pytest.approx(normal)
+    assert abs(math.remainder(normal - plan.strike.heading, 2 * math.pi)) < 1e-2
+    puck = SimulatedPuck(box, STRIKER, true)
+    _, duration = puck.strike(0.0, plan.strike.contact, plan.strike.velocity)
+    puck.advance(duration + 1.0)
+    assert _reached(puck.pose, plan.predicted, 0.02, 0.1)
+    assert not _reached(puck.pose, plan.predicted, 1e-6, 1e-6)
+    assert box.boundary_point(true, (true.x, true.y), 5e-3) is None   # the centre is off it
+
+
 def test_single_strike_limit_raises_with_a_reason(bar):
     start, goal = Pose2D(0.0, 0.0, 0.0), Pose2D(0.25, 0.1, 2.0)
     with pytest.raises(InfeasibleStrike):

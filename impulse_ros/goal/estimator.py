@@ -30,7 +30,8 @@ import math
 
 import numpy as np
 
-from ..mechanics import ErrorModel, impact, Striker, wrap_angle
+from ..mechanics import ErrorModel, Striker, wrap_angle
+from ..mechanics.shapes import strike_outcome
 
 __all__ = ['ModelEstimate', 'Observation', 'TableEstimator', 'observe_slide']
 
@@ -38,6 +39,7 @@ NAMES = ('surface.friction', 'striker.restitution', 'striker.friction')
 #: d ln(gain)/dθ of a sticking strike, gain = (1 + e)² / μ (rest distance per striker speed²)
 GAIN_SENSITIVITY = np.array([-1.0, 2.0, 0.0])
 PROGRESS_RANGE = (0.05, 0.9)   #: slide progress used for the duration fit (the ends are flat)
+MAX_YAW_STEP = 0.25 * math.pi  #: [rad] largest yaw change between samples that counts turns
 
 
 @dataclass(frozen=True)
@@ -51,6 +53,9 @@ class Observation:
     position_sigma: float     #: [m] standard error of start and rest positions, per axis
     angle_sigma: float        #: [rad] standard error of start and rest yaw
     duration_sigma: float     #: [s]
+    #: whether the track was dense enough to count whole turns (else the rotation is known
+    #: modulo 2π only, and is compared on the branch nearest the prediction)
+    turns_resolved: bool = True
 
 
 @dataclass(frozen=True)
@@ -96,7 +101,20 @@ def observe_slide(track, start, rest, predicted):
     distance = math.hypot(dx, dy)
     rows = np.asarray(track, dtype=float).reshape(-1, 4)
     rotation = p1.theta - p0.theta
-    if len(rows):   # the track's unwrapped yaw tells the branch the object actually turned
+    # The track's unwrapped yaw tells the branch the object actually turned, if it sampled
+    # the turn densely enough: no observed step near a quarter turn, and a sample in motion
+    # (yaw away from both ends) per MAX_YAW_STEP of the predicted turn, since a sparse track
+    # aliases a big step into a small one.
+    resolved = False
+    if len(rows) >= 2:
+        steps = np.abs(np.diff(np.concatenate([[p0.theta], rows[:, 3]])))
+        off = max(5.0 * (rest.angle_noise or 0.0), 1e-3)
+        wrap = np.vectorize(wrap_angle)
+        moving = int(np.sum((np.abs(wrap(rows[:, 3] - p0.theta)) > off)
+                            & (np.abs(wrap(rows[:, 3] - p1.theta)) > off)))
+        resolved = (float(np.max(steps)) < MAX_YAW_STEP
+                    and moving >= abs(float(predicted.theta[-1])) / MAX_YAW_STEP)
+    if len(rows):
         rotation = rows[-1, 3] - p0.theta
         rotation += 2.0 * math.pi * round((p1.theta - p0.theta - rotation) / (2.0 * math.pi))
     pos_sigma = math.hypot(start.position_sigma, rest.position_sigma)
@@ -104,7 +122,7 @@ def observe_slide(track, start, rest, predicted):
     duration, duration_sigma = _fit_duration(rows, p0, dx, dy, distance, rotation, predicted,
                                              rest.position_noise, rest.angle_noise)
     return Observation(distance, rotation, math.atan2(dy, dx), duration, pos_sigma, ang_sigma,
-                       duration_sigma)
+                       duration_sigma, resolved)
 
 
 def _fit_duration(rows, p0, dx, dy, distance, rotation, predicted, pos_noise, ang_noise):
@@ -221,12 +239,15 @@ class TableEstimator:
 
     # -- learning ------------------------------------------------------------------
     def predict(self, obj, mean, start, strike, max_speed):
-        """h(θ): (x_f, θ_f, heading, t_f) of ``strike`` from ``start`` for parameters ``mean``."""
+        """
+        h(θ): (x_f, θ_f, heading, t_f) of ``strike`` from ``start`` for parameters ``mean``.
+
+        Either kind of object: for a non-symmetric one the heading is that of the
+        displacement (its path curves) and the impact is the general Routh one.
+        """
         mu, e, mu_s = self.values(mean)
-        hit = impact(obj, Striker(mu_s, e, max_speed), (start.x, start.y), strike.contact,
-                     strike.velocity, rim_tolerance=0.05 * obj.radius)
-        rest = obj.with_friction(mu).slide_full(hit.speed, hit.omega)
-        return np.array([rest.distance, rest.rotation, hit.heading, rest.duration])
+        return np.array(strike_outcome(obj.with_friction(mu), Striker(mu_s, e, max_speed), start,
+                                       strike, 0.05 * obj.radius))
 
     def _jacobian(self, obj, mean, start, strike, max_speed, h0, step=1e-6):
         jac = np.zeros((4, 3))
@@ -290,6 +311,8 @@ class TableEstimator:
                 jac = self._jacobian(obj, mean, start, strike, max_speed, h)[rows]
                 innovation = z - h
                 innovation[2] = wrap_angle(innovation[2])
+                if not obs.turns_resolved:      # whole turns unseen: the nearest branch
+                    innovation[1] = wrap_angle(innovation[1])
                 innovation = innovation[rows] - jac @ (prior_mean - mean)
                 gain = prior_cov @ jac.T @ np.linalg.inv(jac @ prior_cov @ jac.T + noise)
                 mean = prior_mean + gain @ innovation

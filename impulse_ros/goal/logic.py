@@ -24,7 +24,7 @@ from .estimator import observe_slide, TableEstimator
 from .rest import RestDetector
 from .states import GoalState
 from ..mechanics import ErrorModel, InfeasibleStrike, Pose2D, wrap_angle
-from ..mechanics.shapes import is_planar, plan_goal_for
+from ..mechanics.shapes import is_planar, plan_goal_for, progress_trajectory
 
 __all__ = ['GoalConfig', 'GoalLogic', 'GoalTask', 'StrikeCommand', 'ANGLE_LIMIT',
            'WORKSPACE_LIMIT']
@@ -125,8 +125,8 @@ class GoalLogic:
 
     @property
     def learning(self):
-        """Whether strikes are learnt from (the estimator models symmetric objects only)."""
-        return self.config.learn and not is_planar(self.base_obj)
+        """Whether strikes are learnt from."""
+        return self.config.learn
 
     def _refresh_models(self):
         cfg = self.config
@@ -298,8 +298,7 @@ class GoalLogic:
         task.deadline = t + (SLIDE_BOUND_FACTOR * plan.duration) / scale + SLIDE_BOUND_MARGIN \
             + self.config.strike_timeout
         if self.learning:   # the normalised path maps the slide's progress to its duration
-            self._experiment = _Experiment(rest, plan,
-                                           self.obj.trajectory(plan.v0, plan.omega0, n=200))
+            self._experiment = _Experiment(rest, plan, progress_trajectory(self.obj, plan))
         self.rest.reset(t * scale, reference=rest.pose)
         self._strike_cb(StrikeCommand(task.id, plan))
         self._set(task, GoalState.STRIKING,

@@ -336,9 +336,13 @@ class PlanarObject:
         """
         Return the same object on a surface of another μ.
 
-        Shares the geometry and the far-field wrench table (per unit μMg, so independent
-        of μ); the equivalent disc is rebuilt from the shared symmetric table on demand.
+        Shares the geometry, the far-field wrench table (per unit μMg, so independent of μ)
+        and the strike tables (which serve any μ, :meth:`StrikeTable.speed_factor`); the
+        equivalent disc is rebuilt from the shared symmetric table on demand.
         """
+        if self.kind == 'polygon':
+            self.table                  # build it here once, not in every copy
+        self.__dict__.setdefault('_strike_tables', {})
         clone = object.__new__(PlanarObject)
         clone.__dict__.update(self.__dict__)
         clone.friction = _check_positive('friction', friction)
@@ -381,9 +385,20 @@ class PlanarObject:
         ``pose``: world pose (x [m], y [m], θ [rad]) of the object (a :class:`Pose2D` or a
         3-sequence); ``contact``: world point (x, y) [m]; ``tolerance`` [m]: the largest
         distance from the boundary accepted.  The normal is that of the nearest boundary
-        point: an edge's inward normal (the bisector of the two edge normals at a vertex) or,
-        for a barbell, the direction from the contact to the centre of the nearest end disc.
-        World frame, yaw CCW from +x.
+        point (:meth:`boundary_point`).  World frame, yaw CCW from +x.
+        """
+        found = self.boundary_point(pose, contact, tolerance)
+        return None if found is None else found[1]
+
+    def boundary_point(self, pose, contact, tolerance):
+        """
+        Nearest boundary point to a world contact point and its inward normal, or None.
+
+        Returns ((x, y) [m], normal yaw [rad]) in the world frame, None when the contact is
+        more than ``tolerance`` [m] off the boundary.  The normal is an edge's inward normal
+        (the bisector of the two edge normals at a vertex) or, for a barbell, the direction
+        to the centre of the nearest end disc.  Arguments as :meth:`inward_normal`; where a
+        real striker meets an object whose pose it knows only to the tracker's accuracy.
         """
         if hasattr(pose, 'theta'):
             px, py, th = pose.x, pose.y, pose.theta
@@ -400,7 +415,7 @@ class PlanarObject:
         bx, by = c * dx + s * dy, -s * dx + c * dy          # contact in the body frame
         if self.kind == 'polygon':
             v = self.vertices
-            best, normal, corner = math.inf, None, None
+            best, normal, corner, near = math.inf, None, None, None
             n_v = len(v)
             for k in range(n_v):
                 ax, ay = v[k]
@@ -411,7 +426,7 @@ class PlanarObject:
                 ln = math.sqrt(ln2)
                 nk = (-ey / ln, ex / ln)                     # CCW: the left normal is inward
                 if dist < best - 1e-15 * self.radius:
-                    best, normal = dist, nk
+                    best, normal, near = dist, nk, (ax + t * ex, ay + t * ey)
                     end = 1e-9 * self.radius / math.sqrt(ln2)   # a vertex within 1e-9 R
                     corner = None if end < t < 1.0 - end else (k if t <= end else (k + 1) % n_v)
             if corner is not None:
@@ -425,22 +440,21 @@ class PlanarObject:
                     nsum[1] += ex / ln
                 if math.hypot(*nsum) > 1e-12:
                     normal = tuple(nsum)
-            if best > tol:
-                return None
-            nx, ny = normal
         else:
             r = self.end_radius
-            best, normal = math.inf, None
+            best, normal, near = math.inf, None, None
             for qx, qy in self.points.tolist():
                 ux, uy = qx - bx, qy - by
                 dist = math.hypot(ux, uy)
                 gap = abs(dist - r)
                 if gap < best and dist > 0.0:
                     best, normal = gap, (ux, uy)
-            if normal is None or best > tol:
-                return None
-            nx, ny = normal
-        return math.atan2(s * nx + c * ny, c * nx - s * ny)
+                    near = (qx - r * ux / dist, qy - r * uy / dist)
+        if normal is None or best > tol:
+            return None
+        nx, ny = normal
+        point = (px + c * near[0] - s * near[1], py + s * near[0] + c * near[1])
+        return point, math.atan2(s * nx + c * ny, c * nx - s * ny)
 
     # -- friction -----------------------------------------------------------------------------
     @property

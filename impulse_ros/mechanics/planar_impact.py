@@ -429,6 +429,7 @@ def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_st
         if 'coincide' in first:
             raise
     table = strike_table(obj, striker.friction)
+    factor = table.speed_factor(obj)
     rel = _relative_goal(start, goal)
 
     def build(tws):
@@ -470,13 +471,14 @@ def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_st
     while best is None and legs <= max_strikes and legs <= 3:
         found = []
         if blow is not None:    # every scaled seed: the least energy among them is wanted
-            for feats, seed in table.seeds(tuple(blow * g for g in rel), legs, striker, 4):
+            for feats, seed in table.seeds(tuple(blow * g for g in rel), legs, striker, 4,
+                                           factor):
                 least = min((sum(p.energy for p in f[0]) for f in found), default=math.inf)
                 got = attempt(feats, [[v[0], v[1], v[2] / math.sqrt(blow)] for v in seed],
                               least)
                 if got is not None:
                     found.append(got)
-        for feats, seed in [] if found else table.seeds(rel, legs, striker, 8):
+        for feats, seed in [] if found else table.seeds(rel, legs, striker, 8, factor):
             got = attempt(feats, seed)
             if got is not None:
                 found.append(got)

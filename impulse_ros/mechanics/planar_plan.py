@@ -128,6 +128,7 @@ class StrikeTable:
 
         from .planar_impact import approach_blocked
         self.obj, self.friction = obj, float(friction)
+        self.mu_g = obj.friction * obj.gravity     #: the surface μ g [m/s²] it was built on
         self.phi_max = MARGIN * math.atan(self.friction)
         self.features = features(obj)
         self.weight = obj.radius
@@ -168,8 +169,22 @@ class StrikeTable:
         return (pose[0], pose[1], self.weight * math.cos(pose[2]),
                 self.weight * math.sin(pose[2]))
 
-    def feasible(self, striker):
-        """Boolean mask of the entries within ``striker.max_speed`` (striker speed ∝ s)."""
+    def speed_factor(self, obj):
+        """
+        Factor on the speeds s that serves ``obj``'s surface with this table, exactly.
+
+        The rest pose depends on the twist and μ g only through v²/(μ g) and ω/v (the only
+        acceleration is μ g, stick and pivot included), so scaling μ g by c and the twist by
+        √c keeps every rest pose: the table serves any μ.
+        """
+        return math.sqrt(obj.friction * obj.gravity / self.mu_g)
+
+    def feasible(self, striker, factor=1.0):
+        """
+        Boolean mask of the entries within ``striker.max_speed`` (striker speed ∝ s).
+
+        ``factor`` scales the entries' speeds (:meth:`speed_factor`).
+        """
         key = float(striker.restitution)
         unit = self._unit_speed.get(key)
         if unit is None:
@@ -186,11 +201,15 @@ class StrikeTable:
                     val = cache[(k, u1, u2)] = math.inf if vel is None else math.hypot(*vel)
                 unit[i] = val
             self._unit_speed[key] = unit
-        return unit * self.u[:, 2] <= striker.max_speed
+        return unit * factor * self.u[:, 2] <= striker.max_speed
 
-    def seeds(self, goal, legs, striker, count):
-        """Up to ``count`` seeds [(features, parameters)] of ``legs`` strikes nearest ``goal``."""
-        ok = self.feasible(striker)
+    def seeds(self, goal, legs, striker, count, factor=1.0):
+        """
+        Up to ``count`` seeds [(features, parameters)] of ``legs`` strikes nearest ``goal``.
+
+        ``factor`` scales the speeds (:meth:`speed_factor`), for another surface μ.
+        """
+        ok = self.feasible(striker, factor)
         g = np.array(self.embed(goal))
         out = []
         if legs == 1:
@@ -227,12 +246,17 @@ class StrikeTable:
             kept.append(combo)
             if len(kept) == count:
                 break
-        return [([int(self.feat[i]) for i in combo], [self.u[i].tolist() for i in combo])
+        return [([int(self.feat[i]) for i in combo],
+                 [[self.u[i, 0], self.u[i, 1], factor * self.u[i, 2]] for i in combo])
                 for combo in kept]
 
 
 def strike_table(obj, friction):
-    """Return the object's :class:`StrikeTable` for striker friction μ_s (built once, cached)."""
+    """
+    Return the object's :class:`StrikeTable` for striker friction μ_s (built once, cached).
+
+    Shared with :meth:`PlanarObject.with_friction` copies: use :meth:`StrikeTable.speed_factor`.
+    """
     cache = obj.__dict__.setdefault('_strike_tables', {})
     key = float(friction)
     if key not in cache:

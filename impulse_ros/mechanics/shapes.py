@@ -14,14 +14,16 @@ import math
 import numpy as np
 
 from .geometry import Pose2D, rotate, slide_path
-from .impact import ImpactResult
+from .impact import impact, ImpactResult
 from .planar import PlanarObject
 from .planar_errors import planar_error_bounds, planar_performability
 from .planar_impact import plan_planar_strikes, planar_impact
 from .planning import GoalPlan, plan_goal
+from .sliding import Trajectory
 from .strategy import execute_strikes, StrikePlan
 
-__all__ = ['is_planar', 'plan_goal_for', 'planar_outcome', 'execute_for', 'world_path']
+__all__ = ['is_planar', 'plan_goal_for', 'planar_outcome', 'execute_for', 'world_path',
+           'strike_outcome', 'progress_trajectory']
 
 
 def is_planar(obj):
@@ -77,14 +79,61 @@ def planar_outcome(obj: PlanarObject, striker, pose: Pose2D, contact, normal_yaw
     (vx, vy, ω) is in the body frame of ``pose``.  Raises ValueError when the
     contact is off the boundary or the striker does not approach.
     """
+    hit, twist, rest, _ = _planar_strike(obj, striker, pose, contact, normal_yaw, velocity)
+    return hit, twist, rest
+
+
+def _planar_strike(obj, striker, pose, contact, normal_yaw, velocity):
+    """:func:`planar_outcome` and the slide's duration [s]."""
     c = rotate((contact[0] - pose.x, contact[1] - pose.y), -pose.theta)
     n = rotate((math.cos(normal_yaw), math.sin(normal_yaw)), -pose.theta)
     v = rotate(velocity, -pose.theta)
     vx, vy, omega, impulse, sticking = planar_impact(obj, striker, c, n, v)
-    x, y, theta = obj.slide(vx, vy, omega)
-    wx, wy = rotate((x, y), pose.theta)
+    r = obj.slide_full(vx, vy, omega)
+    wx, wy = rotate((r.x, r.y), pose.theta)
     hit = ImpactResult(rotate((vx, vy), pose.theta), omega, impulse, sticking)
-    return hit, (vx, vy, omega), Pose2D(pose.x + wx, pose.y + wy, pose.theta + theta)
+    return (hit, (vx, vy, omega), Pose2D(pose.x + wx, pose.y + wy, pose.theta + r.theta),
+            r.duration)
+
+
+def strike_outcome(obj, striker, start: Pose2D, strike, rim_tolerance):
+    """
+    Play a strike on either kind of object at rest at ``start`` (world frame).
+
+    Returns (distance [m] from the start position, rotation [rad], heading [rad] of the
+    displacement, duration [s]) — what a tracker sees of a slide, and what the estimator
+    predicts.  ``rim_tolerance`` [m] is how far off the rim a symmetric object's contact
+    may be.  Raises ValueError when the strike misses.
+    """
+    if not is_planar(obj):
+        hit = impact(obj, striker, (start.x, start.y), strike.contact, strike.velocity,
+                     rim_tolerance=rim_tolerance)
+        rest = obj.slide_full(hit.speed, hit.omega)
+        return rest.distance, rest.rotation, hit.heading, rest.duration
+    _, _, rest, duration = _planar_strike(obj, striker, start, strike.contact, strike.heading,
+                                          strike.velocity)
+    dx, dy = rest.x - start.x, rest.y - start.y
+    return math.hypot(dx, dy), rest.theta - start.theta, math.atan2(dy, dx), duration
+
+
+def progress_trajectory(obj, plan: StrikePlan, n=200) -> Trajectory:
+    """
+    Return the plan's predicted slide as progress along its chord, for either kind of object.
+
+    A :class:`Trajectory` whose ``x`` [m] is the displacement projected on the line from
+    start to rest (made non-decreasing: a curved path may back up a hair), ``theta`` [rad]
+    the rotation since the strike, ``v`` [m/s] and ``omega`` [rad/s] as sampled.  For a
+    symmetric object this is its own straight trajectory.
+    """
+    if not is_planar(obj):
+        return obj.trajectory(plan.v0, plan.omega0, n=n)
+    path = obj.trajectory(*_body_twist(plan), n=n)
+    x, y = np.asarray(path['x']), np.asarray(path['y'])
+    chord = math.hypot(x[-1], y[-1])
+    ux, uy = (x[-1] / chord, y[-1] / chord) if chord > 0.0 else (1.0, 0.0)
+    along = np.maximum.accumulate(ux * x + uy * y)
+    return Trajectory(np.asarray(path['t']), along, np.asarray(path['theta']),
+                      np.hypot(path['vx'], path['vy']), np.asarray(path['omega']))
 
 
 def execute_for(obj, striker, start: Pose2D, plans):

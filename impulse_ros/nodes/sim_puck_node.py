@@ -125,8 +125,7 @@ class SimPuckNode(Node):
             return
         self._advance()
         try:
-            hit, duration = self.puck.strike(self.sim_time, request.contact, request.velocity,
-                                             request.normal_yaw)
+            hit, duration = self.puck.strike(self.sim_time, request.contact, request.velocity)
         except ValueError as exc:
             self._refused(self.gate.refuse('physics', str(exc)))
             return

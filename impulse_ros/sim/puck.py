@@ -105,12 +105,14 @@ class SimulatedPuck:
         """Put the puck at ``pose``, at rest."""
         self.pose, self.slide, self.velocity, self.omega = pose, None, (0.0, 0.0), 0.0
 
-    def strike(self, t, contact, velocity, normal_yaw=None):
+    def strike(self, t, contact, velocity):
         """
         Hit the puck at time ``t``; returns (ImpactResult, slide duration) or raises ValueError.
 
-        Refused (ValueError with the reason) while sliding, off the rim, when
-        the striker does not approach, or when the slide would overflow.
+        ``contact`` [m] and ``velocity`` [m/s] are world-frame; the striker meets the true
+        object (its commanded orientation is the gate's to check).  Refused (ValueError with
+        the reason) while sliding, off the rim, when the striker does not approach, or when
+        the slide would overflow.
         """
         if self.sliding:
             raise ValueError('the puck is still sliding')
@@ -118,12 +120,13 @@ class SimulatedPuck:
         vel = rotate((scale * velocity[0], scale * velocity[1]), delta)
         surface = self.obj.with_friction(self.obj.friction * friction_factor)
         if is_planar(self.obj):   # its own Routh impact at the boundary normal (§4 generalised)
-            normal = self.inward_normal(contact) if normal_yaw is None else normal_yaw
-            if normal is None:
+            # The striker meets the true boundary (the command was planned on a tracked pose)
+            # at the point nearest the commanded contact, with the true normal there.
+            found = self.obj.boundary_point(self.pose, contact, RIM_TOLERANCE * self.obj.radius)
+            if found is None:
                 raise ValueError("the contact is not on the object's boundary")
             # The impact depends on the striker's friction only; the slide on the surface's.
-            hit, twist, _ = planar_outcome(surface, self.striker, self.pose, contact, normal,
-                                           vel)
+            hit, twist, _ = planar_outcome(surface, self.striker, self.pose, *found, vel)
             self.strikes += 1
             self.slide = _PlanarSlide(surface, self.pose, twist, t)
             return hit, self.slide.duration
