@@ -163,4 +163,3 @@ def test_a_rotation_known_modulo_two_pi_is_compared_on_the_nearest_branch():
     sparse = [(0.0, 0.0, 0.0, 0.0), (0.2, 0.1, 0.0, 1.8), (0.4, 0.3, 0.1, 2.5)]
     assert observe_slide(dense, here, rest, path).turns_resolved
     assert not observe_slide(sparse, here, rest, path).turns_resolved
-
