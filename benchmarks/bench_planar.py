@@ -108,7 +108,8 @@ def planning(obj, name, goals=30, noise=0.0, seed=1):
                 break
             tp = time.perf_counter()
             try:
-                plans = plan_planar_strikes(obj, striker, pose, goal, max_strikes=4)
+                plans = plan_planar_strikes(obj, striker, pose, goal, max_strikes=4,
+                                            tolerance=(2e-3, 0.02))
             except InfeasibleStrike:
                 break
             (replan if used else first).append(time.perf_counter() - tp)

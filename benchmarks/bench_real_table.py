@@ -15,7 +15,12 @@ goals), the share reached in one strike, strikes the sim refused (a moving
 puck), non-terminal goals, and how fast the model converged.  Targets
 (issue 10): ≥ 99 % reached; after 5 goals ≥ 80 % in one strike, mean ≤ 1.3.
 
-    python benchmarks/bench_real_table.py [--goals N] [--seed S]
+``--object box`` or ``barbell`` runs the same table with a non-symmetric object (issue 11),
+whose goals often need two strikes even on a known table: the targets are then ≥ 99 %
+reached with learning on, and after 5 goals a mean within 10 % of the strikes the same goals
+take with the true table known (measured in the same run).
+
+    python benchmarks/bench_real_table.py [--goals N] [--seed S] [--object ring|box|barbell]
 """
 from __future__ import annotations
 
@@ -34,6 +39,12 @@ TRACKER = {'sim.pose_noise.position': 5e-4, 'sim.pose_noise.angle': 5e-3,
 SCENARIOS = {
     'mismatch': {'surface.friction': 0.32, 'striker.restitution': 0.35, 'striker.friction': 0.42},
     'double': {'surface.friction': 0.36, 'striker.restitution': 0.28},
+}
+OBJECTS = {
+    'ring': {},
+    'box': {'object.support': 'polygon', 'object.mass': 0.2},
+    'barbell': {'object.support': 'barbell', 'object.mass': 0.2, 'object.length': 0.12,
+                'object.mass_ratio': 0.3, 'object.radius': 0.02},
 }
 WARM_UP = 5   #: goals before the one-strike target applies
 CONVERGED = 0.02   #: the model has converged once its gain (1 + e)²/μ stays this close
@@ -57,10 +68,15 @@ def gain(mu, e):
     return (1.0 + e) ** 2 / mu
 
 
-def run(table, learn, goals):
-    """One configuration; returns the outcomes and the model's gain error after each goal."""
-    planner = dict(DEFAULTS, **{'planner.learn': learn})
-    sim = dict(DEFAULTS, **TRACKER, **table)
+def run(table, learn, goals, shape=None, known=False):
+    """
+    One configuration; returns the outcomes and the model's gain error after each goal.
+
+    ``known``: the planner is given the true table (the baseline of the planar targets).
+    """
+    shape = shape or {}
+    planner = dict(DEFAULTS, **shape, **{'planner.learn': learn}, **(table if known else {}))
+    sim = dict(DEFAULTS, **shape, **TRACKER, **table)
     vt = VirtualTable(planner, sim)
     vt.settle(0.5)
     true_gain = gain(sim['surface.friction'], sim['striker.restitution'])
@@ -115,19 +131,28 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[1])
     ap.add_argument('--goals', type=int, default=100)
     ap.add_argument('--seed', type=int, default=7)
+    ap.add_argument('--object', choices=sorted(OBJECTS), default='ring')
     args = ap.parse_args(argv)
     goals = random_goals(args.goals, args.seed)
+    shape = OBJECTS[args.object]
+    planar = bool(shape)
     ok = True
     for name, table in SCENARIOS.items():
-        print(f'{name}: table ' + ', '.join(f'{k} {v}' for k, v in table.items()))
+        print(f'{name} ({args.object}): table ' + ', '.join(f'{k} {v}' for k, v in table.items()))
         rows = {}
         for learn in (False, True):
             t0 = time.perf_counter()
-            outcomes, gain_errors, vt = run(table, learn, goals)
+            outcomes, gain_errors, vt = run(table, learn, goals, shape)
             rows[learn] = report(name, learn, outcomes, gain_errors, vt, time.perf_counter() - t0)
         on = rows[True]
         ok &= on['reached'] >= 0.99 and on['moving'] == 0 and on['open'] == 0
-        if name == 'mismatch':
+        if planar:
+            t0 = time.perf_counter()
+            outcomes, gain_errors, vt = run(table, False, goals, shape, known=True)
+            print('  the true table known:', end='')
+            known = report(name, False, outcomes, gain_errors, vt, time.perf_counter() - t0)
+            ok &= on['mean_strikes_later'] <= 1.1 * known['mean_strikes_later']
+        elif name == 'mismatch':
             ok &= on['one_strike_later'] >= 0.8 and on['mean_strikes_later'] <= 1.3
         else:
             ok &= on['converged'] is not None and on['converged'] <= 3

@@ -1,4 +1,5 @@
 """Multi-strike planning, inward normals and re-slip of non-symmetric planar objects."""
+import importlib
 import math
 
 from impulse_ros.mechanics import Pose2D
@@ -145,6 +146,37 @@ def test_a_small_residual_gets_small_strikes(bar, box, kind, rel):
     for p in plans:
         assert p.distance <= 3.0 * size
         assert abs(p.predicted.theta - p.start.theta) <= 3.0 * size / obj.radius
+
+
+def test_after_an_imperfect_strike_one_near_strike_ends_the_goal():
+    # A barbell's single strikes reach a thin slab of poses.  This goal (from a learnt-table
+    # run that failed) lies just outside it: after the first strike of its two-strike chain
+    # lands 1 % long, no exact last strike exists, and exact re-planning prepended another
+    # small strike every time until the budget ran out.  With the tolerance, one strike that
+    # lands within a quarter of it ends the goal.
+    importlib.import_module('impulse_ros.mechanics.planar_impact')._RECENT.clear()
+    bar = PlanarObject.barbell(0.2, 0.12, 0.3, 0.02, friction=0.36)
+    striker = Striker(0.3, 0.28, 3.0)
+    start = Pose2D(-0.16151338834024712, -0.30939452884731594, 18.047273250906205)
+    goal = Pose2D(-0.3200758477338609, -0.3398380212691005, 2.9351789289236114)
+    chain = plan_planar_strikes(bar, striker, start, goal, max_strikes=4)
+    assert len(chain) == 2
+
+    def play(pose, strike, scale=1.0):
+        c, n, v = strike_in_body_frame(pose, strike)
+        tw = planar_impact(bar, striker, c, n, (scale * v[0], scale * v[1]))[:3]
+        x, y, th = bar.slide(*tw)
+        cs, sn = math.cos(pose.theta), math.sin(pose.theta)
+        return Pose2D(pose.x + cs * x - sn * y, pose.y + sn * x + cs * y, pose.theta + th)
+    pose = play(start, chain[0].strike, 1.01)
+    assert len(plan_planar_strikes(bar, striker, pose, goal, max_strikes=4)) == 2
+    importlib.import_module('impulse_ros.mechanics.planar_impact')._RECENT.clear()
+    plan_planar_strikes(bar, striker, start, goal, max_strikes=4)    # remembered again
+    tol = (5e-3, 0.05)
+    near = plan_planar_strikes(bar, striker, pose, goal, max_strikes=4, tolerance=tol)
+    assert len(near) == 1
+    assert _reached(near[0].predicted, goal, 0.25 * tol[0], 0.25 * tol[1])
+    assert _reached(play(pose, near[0].strike), goal, 0.25 * tol[0], 0.25 * tol[1])
 
 
 def test_strike_table_serves_any_surface_friction_exactly(bar, box):

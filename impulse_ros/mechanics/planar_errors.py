@@ -70,14 +70,16 @@ def _check(obj, striker, plan, model):
 
 
 def planar_error_bounds(obj, striker, plan: StrikePlan, model: ErrorModel,
-                        samples=5) -> ErrorBounds:
+                        samples=5, target: Pose2D = None) -> ErrorBounds:
     """
     Bound the rest pose of a planar ``plan`` under ``model`` by sampling (module docstring).
 
     ``samples`` ≥ 3 is the direction grid (odd counts include δ = 0); a stick/slip switch
     between neighbours is located by bisection and both sides are played.  Distances [m] in
     ``distance_range`` are from the start position; rotations [rad] are θ − θ_start.  A draw
-    in which the turned striker misses counts as the object not moving.
+    in which the turned striker misses counts as the object not moving.  Deviations are
+    measured from ``target`` (default the plan's predicted rest; the goal itself for a last
+    strike that was planned to land near it, not on it).
     """
     _check(obj, striker, plan, model)
     samples = check.count('samples', samples, low=3)
@@ -104,7 +106,7 @@ def planar_error_bounds(obj, striker, plan: StrikePlan, model: ErrorModel,
                 else:
                     hi = mid
             extra += [lo, hi]
-    goal, start = plan.goal, plan.start
+    goal, start = plan.goal if target is None else target, plan.start
     pos = ang = 0.0
     dists, rots = [], []
     for delta in sorted(deltas + extra):
@@ -112,7 +114,7 @@ def planar_error_bounds(obj, striker, plan: StrikePlan, model: ErrorModel,
             for sf in speeds:
                 pose = _rest(obj, striker, plan, ff, sf, float(delta))
                 pos = max(pos, math.hypot(pose.x - goal.x, pose.y - goal.y))
-                ang = max(ang, abs(pose.theta - goal.theta))
+                ang = max(ang, abs(math.remainder(pose.theta - goal.theta, 2.0 * math.pi)))
                 dists.append(start.distance_to(pose))
                 rots.append(pose.theta - start.theta)
     return ErrorBounds(pos, ang, (min(dists), max(dists)), (min(rots), max(rots)))

@@ -365,26 +365,39 @@ def plan_planar_strike(obj: PlanarObject, striker: Striker, start_pose, goal_pos
     return min(plans, key=lambda p: p.energy)
 
 
-_RECENT = []        # warm starts: (object, striker, goal, [(pose, features, parameters)])
+_RECENT = []        # warm starts: (shape key, μ g, goal, [(pose, features, parameters)])
 
 
-def _warm_seeds(obj, striker, start, goal, max_strikes):
-    """Seeds from an earlier plan to the same goal whose remaining legs start near ``start``."""
+def _shape(obj):
+    """Key of an object's geometry, shared by its :meth:`PlanarObject.with_friction` copies."""
+    return id(obj.vertices if obj.kind == 'polygon' else obj.points), obj.mass, obj.inertia
+
+
+def _warm_seeds(obj, start, goal, max_strikes):
+    """
+    Seeds from an earlier plan to the same goal whose remaining legs start near ``start``.
+
+    The same geometry on another μ (a learnt model) or with another striker still seeds: its
+    speeds are scaled exactly (:meth:`StrikeTable.speed_factor`).
+    """
     out = []
-    for o, st, g, legs in _RECENT:
-        if o is not obj or st != striker or (g.x, g.y, g.theta) != (goal.x, goal.y, goal.theta):
+    key, mu_g = _shape(obj), obj.friction * obj.gravity
+    for k0, mg, g, legs in _RECENT:
+        if k0 != key or (g.x, g.y, g.theta) != (goal.x, goal.y, goal.theta):
             continue
+        factor = math.sqrt(mu_g / mg)
         for k, (pose, feats, us) in enumerate(legs):
             if len(feats) <= max_strikes and pose.distance_to(start) < 0.5 * obj.radius + 0.05 \
                     and abs(math.remainder(pose.theta - start.theta, 2 * math.pi)) < 0.5:
-                out.append((feats, us))
+                out.append((feats, [[u[0], u[1], factor * u[2]] for u in us]))
     return out
 
 
-def _remember(obj, striker, goal, plans, feats, us):
+def _remember(obj, goal, plans, feats, us):
     legs = [(p.start, feats[k:], us[k:]) for k, p in enumerate(plans)]
-    _RECENT[:] = [e for e in _RECENT if not (e[0] is obj and e[1] == striker and e[2] == goal)]
-    _RECENT.insert(0, (obj, striker, goal, legs))
+    key = _shape(obj)
+    _RECENT[:] = [e for e in _RECENT if not (e[0] == key and e[2] == goal)]
+    _RECENT.insert(0, (key, obj.friction * obj.gravity, goal, legs))
     del _RECENT[8:]
 
 
@@ -403,7 +416,12 @@ def _blow_up(obj, rel):
     return SMALL_GOAL * shortest / size
 
 
-def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_strikes=4):
+#: A last strike may miss the goal by this fraction of the tolerance when no exact one exists.
+NEAR_FRACTION = 0.25
+
+
+def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_strikes=4,
+                        tolerance=None):
     """
     Strikes from ``start`` to ``goal`` (world Pose2D), the fewest that reach it.
 
@@ -417,6 +435,12 @@ def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_st
     (or a nearby, perturbed) intermediate pose starts from the remaining legs of the earlier
     plan.  Raises InfeasibleStrike, with the reason, when no chain within ``max_strikes``
     reaches the goal.
+
+    ``tolerance`` (position [m], angle [rad]) also accepts one strike that lands within
+    ``NEAR_FRACTION`` of it when no strike reaches the goal exactly.  That ends a goal on a
+    real table: a barbell's single strikes reach only a thin sheet of poses, so after any
+    imperfect strike the exact remaining strike no longer exists, and exact re-planning would
+    go on prepending small correcting strikes.
     """
     from .planar_plan import solve_legs, strike_table
     max_strikes = int(max_strikes)
@@ -456,7 +480,27 @@ def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_st
         return plans, feats, us
 
     best = None
-    for feats, seed in _warm_seeds(obj, striker, start, goal, max_strikes):
+    warm = _warm_seeds(obj, start, goal, max_strikes)
+    if tolerance is not None:
+        tol_p, tol_a = (NEAR_FRACTION * float(t) for t in tolerance)
+
+        def near(r):
+            return math.hypot(r[0], r[1]) <= tol_p and abs(r[2]) <= tol_a * table.weight
+        # From the last leg of a remembered chain (a re-plan after its earlier strikes):
+        # where a near strike is likely, and the first plan of a goal pays nothing.
+        for feats, seed in [(f, u) for f, u in warm if len(f) == 1]:
+            got = solve_legs(obj, table, feats, seed, rel, accept=near)
+            if got is None:
+                continue
+            try:
+                plans = build(got[1])
+            except (InfeasibleStrike, ValueError):
+                continue
+            end = plans[-1].predicted
+            if math.hypot(end.x - goal.x, end.y - goal.y) <= tol_p and \
+                    abs(math.remainder(end.theta - goal.theta, 2 * math.pi)) <= tol_a:
+                return plans
+    for feats, seed in warm:
         got = attempt(feats, seed)
         if got is not None:
             best = got
@@ -490,5 +534,5 @@ def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_st
         raise InfeasibleStrike(f'goal not reachable within {max_strikes} strikes: no feasible '
                                f'chain of strikes converged (single strike: {first})')
     plans, feats, us = best
-    _remember(obj, striker, goal, plans, feats, us)
+    _remember(obj, goal, plans, feats, us)
     return plans

@@ -283,7 +283,7 @@ def _twist_jacobian(obj, feat, u, phi_max):
     return jac
 
 
-def solve_legs(obj, table, feats, u0, goal, max_iter=30, bound=math.inf):
+def solve_legs(obj, table, feats, u0, goal, max_iter=30, bound=math.inf, accept=None):
     """
     Refine the strike parameters of a chain (see module docstring) to reach ``goal``.
 
@@ -294,7 +294,9 @@ def solve_legs(obj, table, feats, u0, goal, max_iter=30, bound=math.inf):
     differences reuse the residual's slides as their base) down to 1e-7 of the goal scale,
     then chord iterations on accurate slides (the default tolerance) to 1e-10 of it.  A chain
     whose kinetic energy [J] stays above ``bound`` (one already found) by more than its
-    residual could account for is given up after two iterations.
+    residual could account for is given up after two iterations.  ``accept(r)``, given the
+    residual (x [m], y [m], R × θ [m]), may end the iteration early on accurate slides: a chain
+    that comes near enough (a last strike within tolerance, where no exact one exists).
     """
     fs = [table.features[k] for k in feats]
     phi = table.phi_max
@@ -352,6 +354,12 @@ def solve_legs(obj, table, feats, u0, goal, max_iter=30, bound=math.inf):
     nr = float(np.linalg.norm(cur[0]))
     jac, lm, start_nr = None, 0.0, nr
     for it in range(max_iter):
+        if accept is not None and accept(cur[0]):
+            if itol is None:
+                return u, cur[1]
+            check = evaluate(u, None)
+            if check is not None and accept(check[0]):
+                return u, check[1]
         if itol == loose and nr <= 1e-7 * scale:
             itol = None                 # polish on accurate slides, keeping the Jacobian
             cur = evaluate(u, itol)

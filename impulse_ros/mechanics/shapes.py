@@ -60,9 +60,12 @@ def plan_goal_for(obj, striker, start: Pose2D, goal: Pose2D, model, *, position_
         return plan_goal(obj, striker, start, goal, model, position_tolerance=position_tolerance,
                          angle_tolerance=angle_tolerance, max_strikes=max_strikes)
     plans = [_as_strike_plan(obj, leg)
-             for leg in plan_planar_strikes(obj, striker, start, goal, max_strikes)]
+             for leg in plan_planar_strikes(obj, striker, start, goal, max_strikes,
+                                            (position_tolerance, angle_tolerance))]
     single = plans[0] if len(plans) == 1 else None
-    bounds = planar_error_bounds(obj, striker, plans[0], model)
+    # A single strike may be planned to land near the goal (within a fraction of the
+    # tolerance) rather than on it: its bounds are then measured from the goal itself.
+    bounds = planar_error_bounds(obj, striker, plans[0], model, target=goal if single else None)
     verdict = planar_performability(obj, striker, plans, model, bounds=bounds,
                                     position_tolerance=position_tolerance,
                                     angle_tolerance=angle_tolerance)
