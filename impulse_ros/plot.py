@@ -20,11 +20,12 @@ import numpy as np
 
 from . import config
 from .cli import OneLineParser
-from .mechanics import cone_limit, error_bounds, ErrorModel, InfeasibleStrike, monte_carlo
-from .mechanics import paper_bisection, plan_goal, plan_strike, PlanarObject, Pose2D
+from .mechanics import cone_limit, ErrorModel, InfeasibleStrike
+from .mechanics import paper_bisection, plan_strike, PlanarObject, Pose2D
 from .mechanics import SlidingObject
 from .mechanics.impact import striker_components
-from .mechanics.shapes import is_planar, plan_goal_for, world_path
+from .mechanics.shapes import (
+    error_bounds_for, is_planar, monte_carlo_for, plan_goal_for, world_path)
 
 SIZE = (8.0, 6.0)  # inches; at DPI this is the stated pixel size
 DPI = 100
@@ -223,20 +224,16 @@ def _draw_body(ax, plt, obj, pose, **style):
 def monte_carlo_plot(out_dir, obj, striker, start, goal, model, samples=600):
     plt = _plt()
     try:
-        plan = plan_strike(obj, striker, start, goal)
+        plan = None if is_planar(obj) else plan_strike(obj, striker, start, goal)
     except InfeasibleStrike:
-        plan = plan_goal(
-            obj,
-            striker,
-            start,
-            goal,
-            model,
-            position_tolerance=1.0,
-            angle_tolerance=1.0,
-            max_strikes=8,
-        ).strikes[0]
-    bounds = error_bounds(obj, striker, plan, model)
-    mc = monte_carlo(obj, striker, plan, model, n=samples, seed=1)
+        plan = None
+    if plan is None:
+        plan = plan_goal_for(obj, striker, start, goal, model, position_tolerance=1.0,
+                             angle_tolerance=1.0, max_strikes=8).strikes[0]
+    bounds = error_bounds_for(obj, striker, plan, model)
+    mc = monte_carlo_for(obj, striker, plan, model, samples if not is_planar(obj) else 200,
+                         seed=1)
+    samples = len(mc)
     fig, (ax, ax2) = plt.subplots(
         1, 2, figsize=SIZE, constrained_layout=True, gridspec_kw={'width_ratios': [3, 2]}
     )
@@ -371,9 +368,9 @@ def draw_all(args):
                         values['goal.position_tolerance'], values['goal.angle_tolerance'],
                         values['planner.max_strikes']),
              planar_slides(args.out)]
-    if not is_planar(obj):   # the impact cone and the error analysis are the symmetric theory's
-        paths += [fig6(args.out, obj, striker),
-                  monte_carlo_plot(args.out, obj, striker, start, goal, model)]
+    if not is_planar(obj):   # the impact cone of one strike is the symmetric theory's
+        paths.append(fig6(args.out, obj, striker))
+    paths.append(monte_carlo_plot(args.out, obj, striker, start, goal, model))
     return paths
 
 

@@ -109,6 +109,19 @@ def test_plot_cli_writes_decodable_pngs(tmp_path):
         assert f'{name} (800×600 px)' in p.stdout
 
 
+def test_plot_cli_draws_the_error_analysis_of_a_barbell(tmp_path):
+    """A non-symmetric object gets the Monte Carlo figure (sampled bounds), not the cone."""
+    bar = tmp_path / 'bar.yaml'
+    bar.write_text('/**:\n  ros__parameters:\n    object:\n      support: barbell\n'
+                   '      mass: 0.2\n      length: 0.12\n      mass_ratio: 0.3\n')
+    p = run('impulse_ros.plot', '--params-file', str(bar), '--out', str(tmp_path),
+            '--bisection-tol', '0.03')
+    assert p.returncode == 0, p.stderr
+    assert 'monte_carlo.png (800×600 px)' in p.stdout and 'trajectory.png' in p.stdout
+    assert 'fig6_impact_cone.png' not in p.stdout
+    assert (tmp_path / 'monte_carlo.png').stat().st_size > 10000
+
+
 def test_plot_cli_bad_input():
     p = run('impulse_ros.plot', '--out', '/tmp', '--level-goal', '-1', '2')
     assert p.returncode == 2 and 'level-goal' in p.stderr

@@ -13,17 +13,18 @@ import math
 
 import numpy as np
 
+from .errors import error_bounds, monte_carlo
 from .geometry import Pose2D, rotate, slide_path
 from .impact import impact, ImpactResult
 from .planar import PlanarObject
-from .planar_errors import planar_error_bounds, planar_performability
+from .planar_errors import planar_error_bounds, planar_monte_carlo, planar_performability
 from .planar_impact import plan_planar_strikes, planar_impact
 from .planning import GoalPlan, plan_goal
 from .sliding import Trajectory
 from .strategy import execute_strikes, StrikePlan
 
 __all__ = ['is_planar', 'plan_goal_for', 'planar_outcome', 'execute_for', 'world_path',
-           'strike_outcome', 'progress_trajectory']
+           'strike_outcome', 'progress_trajectory', 'error_bounds_for', 'monte_carlo_for']
 
 
 def is_planar(obj):
@@ -162,3 +163,17 @@ def world_path(obj, plan: StrikePlan, n=60):
     x = plan.start.x + c * np.asarray(path['x']) - s * np.asarray(path['y'])
     y = plan.start.y + s * np.asarray(path['x']) + c * np.asarray(path['y'])
     return np.asarray(path['t']), x, y, plan.start.theta + np.asarray(path['theta'])
+
+
+def error_bounds_for(obj, striker, plan: StrikePlan, model):
+    """Error bounds of ``plan`` under ``model``: proved (symmetric) or sampled (planar)."""
+    if not is_planar(obj):
+        return error_bounds(obj, striker, plan, model)
+    return planar_error_bounds(obj, striker, plan, model)
+
+
+def monte_carlo_for(obj, striker, plan: StrikePlan, model, n, seed=0):
+    """Rest poses (n × 3: x [m], y [m], θ [rad]) of ``plan`` with errors drawn from ``model``."""
+    if not is_planar(obj):
+        return monte_carlo(obj, striker, plan, model, n=n, seed=seed)
+    return planar_monte_carlo(obj, striker, plan, model, n=n, seed=seed)
