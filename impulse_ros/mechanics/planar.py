@@ -336,19 +336,22 @@ class PlanarObject:
         """
         Return the same object on a surface of another μ.
 
-        Shares the geometry, the far-field wrench table (per unit μMg, so independent of μ)
-        and the strike tables (which serve any μ, :meth:`StrikeTable.speed_factor`); the
-        equivalent disc is rebuilt from the shared symmetric table on demand.
+        Shares the geometry, the far-field wrench table (per unit μMg, so independent of μ),
+        the strike tables (which serve any μ, :meth:`StrikeTable.speed_factor`) and the
+        equivalent disc's symmetric table: all are built here once, not in every copy.
         """
+        friction = _check_positive('friction', friction)
         if self.kind == 'polygon':
-            self.table                  # build it here once, not in every copy
+            self.table
         self.__dict__.setdefault('_strike_tables', {})
         clone = object.__new__(PlanarObject)
         clone.__dict__.update(self.__dict__)
-        clone.friction = _check_positive('friction', friction)
-        clone._mu_g = clone.friction * clone.gravity
-        if self._disc is not None:
-            clone._disc = self._disc.with_friction(clone.friction)
+        clone.friction = friction
+        clone._mu_g = friction * clone.gravity
+        try:
+            clone._disc = self.equivalent_disc().with_friction(friction)
+        except ValueError:          # no disc for this shape: the inverse falls back without
+            clone._disc = None
         return clone
 
     def __repr__(self):
