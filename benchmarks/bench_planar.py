@@ -4,7 +4,10 @@ Benchmark: planar (non-symmetric) slides and inverse slides vs a user's solve_iv
 Prints medians measured in this run, beside the straightforward approach (scipy solve_ivp on
 the body-frame equations with a regularised friction, and scipy.optimize.root shooting on
 it), with the accuracy of both against a tight reference; then closed-loop multi-strike
-planning over random goals (optional argument: the number of goals, default 30):
+planning over random goals (optional argument: the number of goals, default 30), where
+each re-plan may end with one strike that lands within a quarter of the tolerance.  Targets
+(issue 11): slide median ≤ 2 ms, solve_inverse median ≤ 20 ms, round trip ≤ 1e-9 m; absolute
+times on a shared machine, so the ratios to the baseline in the same run say more.
     python benchmarks/bench_planar.py [goals]
 """
 from __future__ import annotations
@@ -25,6 +28,7 @@ from scipy import optimize
 from scipy.integrate import solve_ivp
 
 BOX = [(-0.06, -0.02), (0.06, -0.02), (0.06, 0.02), (-0.06, 0.02)]
+SLIDE_TARGET, INVERSE_TARGET, ROUND_TRIP_TARGET = 2.0, 20.0, 1e-9   # [ms], [ms], [m]
 TWISTS = [(1.0, 0.2, 3.0), (0.5, 0.0, 20.0), (1.0, 0.0, 0.5), (0.5, 0.1, -5.0), (0.3, 0.0, 15.0)]
 GOALS = [(0.3, 0.05, 1.0), (0.2, -0.1, -2.0), (0.05, 0.02, 3.0), (0.15, 0.1, -0.3)]
 
@@ -139,6 +143,7 @@ def main():
           f'{(time.perf_counter() - t0) * 1e3:.0f} ms (table max error {box.table.max_error:.1e})')
     bar = PlanarObject.barbell(0.2, 0.12, 0.3)
     bar.equivalent_disc()
+    ok = True
     for name, obj in (('barbell 0.3', bar), ('box 0.12x0.04', box)):
         ours = [_median_ms(lambda tw=tw: obj.slide(*tw), 15) for tw in TWISTS]
         base = [_median_ms(lambda tw=tw: baseline_slide(obj, *tw), 2) for tw in TWISTS[:3]]
@@ -166,10 +171,15 @@ def main():
         print(f'{name}: solve_inverse median {mi:.1f} ms (max {max(inv):.1f}), round trip '
               f'{rt:.1e} m; root+solve_ivp baseline {tb:.0f} ms (one goal, residual '
               f'{np.max(np.abs(obj.slide(*sol) - np.array(g))):.1e}); ratio {tb / mi:.0f}x')
+        ok &= mo <= SLIDE_TARGET and mi <= INVERSE_TARGET and rt <= ROUND_TRIP_TARGET
+    print(f'targets (issue 11: slide median ≤ {SLIDE_TARGET:g} ms, solve_inverse median ≤ '
+          f'{INVERSE_TARGET:g} ms, round trip ≤ {ROUND_TRIP_TARGET:g}): '
+          f'{"met" if ok else "NOT met (absolute times: judge them by the ratios under load)"}')
     for name, obj in (('barbell 0.3', bar), ('box 0.12x0.04', box)):
         planning(obj, name, goals=int(sys.argv[1]) if len(sys.argv) > 1 else 30)
         planning(obj, name, goals=int(sys.argv[1]) if len(sys.argv) > 1 else 30, noise=0.03)
+    return 0 if ok else 1
 
 
 if __name__ == '__main__':
-    main()
+    raise SystemExit(main())
