@@ -4,7 +4,8 @@ The main job: simulated puck and planner as separate processes, driven to a few 
 ``python -m impulse_ros.demo`` (or ``impulse-demo``) starts ``sim_puck_node``
 and ``planner_node`` the way ``ros2 run`` would, sends goals (one needs two
 strikes), prints progress per goal and the final errors, and exits 0 when
-every goal was reached.
+every goal was reached.  ``--object box`` or ``barbell`` strikes a
+non-symmetric object instead of the configured puck.
 """
 
 from __future__ import annotations
@@ -23,6 +24,13 @@ DEFAULT_GOALS = [(0.6, 0.2, 1.0), (0.62, 0.2, 2.6), (0.0, 0.0, 0.0), (-0.4, 0.5,
 # Then the same loop with noise switched on at run time (sim) and believed by the planner.
 NOISE = {'friction_spread': 0.05, 'speed': 0.02, 'direction': 0.01}
 NOISY_GOALS = [(0.3, -0.3, 1.5), (0.0, 0.0, 0.0)]
+#: ``--object``: parameter overrides for both nodes (the shipped config's puck is a ring).
+OBJECTS = {
+    'puck': [],
+    'box': ['object.support:=polygon', 'object.mass:=0.2'],    # the shipped 12 × 4 cm vertices
+    'barbell': ['object.support:=barbell', 'object.mass:=0.2', 'object.length:=0.12',
+                'object.mass_ratio:=0.3', 'object.radius:=0.02'],
+}
 
 
 def node_command(exe, module):
@@ -155,6 +163,8 @@ def main(argv=None):
     ap.add_argument('--time-scale', type=float, default=4.0,
                     help='sim.time_scale (simulated s per wall s)')
     ap.add_argument('--timeout', type=float, default=30.0, help='seconds allowed per goal')
+    ap.add_argument('--object', choices=sorted(OBJECTS), default='puck',
+                    help='what to strike: the config\'s puck, a box or a barbell (non-symmetric)')
     args = ap.parse_args(argv)
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
 
@@ -164,8 +174,9 @@ def main(argv=None):
     from .nodes.client import GoalClient
 
     config = args.params_file or default_config()
-    print(f'impulse_ros demo: config {config}, sim.time_scale {args.time_scale}', flush=True)
-    procs = start_nodes(config, [f'sim.time_scale:={args.time_scale}'])
+    print(f'impulse_ros demo: config {config}, object {args.object}, sim.time_scale '
+          f'{args.time_scale}', flush=True)
+    procs = start_nodes(config, [f'sim.time_scale:={args.time_scale}'] + OBJECTS[args.object])
     rclpy.init()
     client = GoalClient(on_status=lambda status: print('  ' + _fmt(status), flush=True))
     executor = SingleThreadedExecutor()
