@@ -164,7 +164,7 @@ def main(argv=None):
                     help='sim.time_scale (simulated s per wall s)')
     ap.add_argument('--timeout', type=float, default=30.0, help='seconds allowed per goal')
     ap.add_argument('--object', choices=sorted(OBJECTS), default='puck',
-                    help='what to strike: the config\'s puck, a box or a barbell (non-symmetric)')
+                    help="what to strike: the config's puck, a box or a barbell (non-symmetric)")
     args = ap.parse_args(argv)
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
 
