@@ -6,6 +6,7 @@ from impulse_ros.mechanics.impact import Striker
 from impulse_ros.mechanics.planar import PlanarObject
 from impulse_ros.mechanics.planar_errors import (
     planar_error_bounds, planar_monte_carlo, planar_performability)
+from impulse_ros.mechanics.planar_impact import plan_planar_strikes
 from impulse_ros.mechanics.shapes import plan_goal_for, planar_outcome
 from impulse_ros.sim.puck import SimulatedPuck
 import numpy as np
@@ -121,3 +122,28 @@ def test_sim_applies_friction_noise_to_a_planar_object(single):
                                 plan.strike.heading, plan.strike.velocity)
     got = (rests[0].x, rests[0].y, rests[0].theta)
     assert got == pytest.approx((rest.x, rest.y, rest.theta), abs=1e-9)
+
+
+@pytest.mark.parametrize('call, exc, name', [
+    (lambda o, p: o.with_friction(math.nan), ValueError, 'friction'),
+    (lambda o, p: o.with_friction(-0.1), ValueError, 'friction'),
+    (lambda o, p: planar_error_bounds(o, STRIKER, p, 'uniform'), TypeError, 'model'),
+    (lambda o, p: planar_error_bounds(o, STRIKER, p, ErrorModel(), samples=1), ValueError,
+     'samples'),
+    (lambda o, p: planar_monte_carlo(o, STRIKER, p, ErrorModel(), n=0), ValueError, 'n'),
+    (lambda o, p: planar_performability(o, STRIKER, [p], ErrorModel(), position_tolerance=0.0,
+                                        angle_tolerance=0.1), ValueError, 'position_tolerance'),
+    (lambda o, p: o.boundary_point(START, (math.nan, 0.0), 1e-3), ValueError, 'contact'),
+    (lambda o, p: o.boundary_point(START, (0.0, 0.0), -1.0), ValueError, 'tolerance'),
+    (lambda o, p: plan_planar_strikes(o, STRIKER, START, p.goal, 4, (1e-3, -1.0)), ValueError,
+     'tolerance'),
+    (lambda o, p: plan_planar_strikes(o, STRIKER, START, p.goal, 4, (1e-3, 'x')), TypeError,
+     'tolerance'),
+    (lambda o, p: plan_planar_strikes(o, STRIKER, START, p.goal, 4, 0.1), TypeError,
+     'tolerance'),
+])
+def test_hostile_input_is_refused_and_named(single, call, exc, name):
+    obj, plan = single
+    with pytest.raises(exc, match=name):
+        call(obj, plan)
+

@@ -446,6 +446,14 @@ def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_st
     max_strikes = int(max_strikes)
     if max_strikes < 1:
         raise ValueError(f'max_strikes must be ≥ 1; got {max_strikes}')
+    if tolerance is not None:
+        try:
+            tol_pair = [check_real('tolerance', t) for t in tolerance]
+        except TypeError:
+            raise TypeError(f'tolerance must be (position [m], angle [rad]); got {tolerance!r}')
+        if len(tol_pair) != 2 or min(tol_pair) <= 0.0:
+            raise ValueError(f'tolerance must be two numbers > 0 (position [m], angle [rad]); '
+                             f'got {tolerance!r}')
     try:
         return [plan_planar_strike(obj, striker, start, goal)]
     except InfeasibleStrike as exc:
@@ -482,7 +490,7 @@ def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_st
     best = None
     warm = _warm_seeds(obj, start, goal, max_strikes)
     if tolerance is not None:
-        tol_p, tol_a = (NEAR_FRACTION * float(t) for t in tolerance)
+        tol_p, tol_a = (NEAR_FRACTION * t for t in tol_pair)
 
         def near(r):
             return math.hypot(r[0], r[1]) <= tol_p and abs(r[2]) <= tol_a * table.weight
