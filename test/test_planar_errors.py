@@ -146,4 +146,3 @@ def test_hostile_input_is_refused_and_named(single, call, exc, name):
     obj, plan = single
     with pytest.raises(exc, match=name):
         call(obj, plan)
-
