@@ -163,3 +163,30 @@ def test_a_rotation_known_modulo_two_pi_is_compared_on_the_nearest_branch():
     sparse = [(0.0, 0.0, 0.0, 0.0), (0.2, 0.1, 0.0, 1.8), (0.4, 0.3, 0.1, 2.5)]
     assert observe_slide(dense, here, rest, path).turns_resolved
     assert not observe_slide(sparse, here, rest, path).turns_resolved
+
+
+def test_duration_from_both_progress_measures_owns_their_disagreement():
+    # Progress along the displacement and of the rotation each give the slide's duration; a
+    # path whose shape the model has slightly wrong makes them disagree, and the standard
+    # error must say so (before, a too-tight σ pulled μ and e 2.5σ off on curved slides).
+    from impulse_ros.goal import RestEstimate
+    from impulse_ros.goal.estimator import observe_slide
+    path = PUCK.trajectory(1.2, 12.0, n=400)
+    t_end = float(path.t[-1])
+    times = np.linspace(0.0, t_end, 60)
+    xs = np.interp(times, path.t, path.x)
+    lead = np.interp(np.minimum(times * 1.05, t_end), path.t, path.theta)  # turns 5 % early
+    rows = [(t, x, 0.0, th) for t, x, th in zip(times, xs, lead)]
+    here = RestEstimate(Pose2D(0.0, 0.0, 0.0), 1e-6, 1e-6, 1e-6, 1e-6, 10, -0.2, 0.0)
+    rest = RestEstimate(Pose2D(float(path.x[-1]), 0.0, float(path.theta[-1])), 1e-6, 1e-6,
+                        1e-6, 1e-6, 10, t_end + 0.1, t_end + 0.3)
+    obs = observe_slide(rows, here, rest, path)
+    assert obs.turns_resolved
+    assert t_end / 1.05 * 0.999 <= obs.duration <= t_end * 1.001
+    assert obs.duration_sigma >= 0.45 * (t_end - t_end / 1.05)
+    # Agreeing measures keep the fit's own, small error.
+    rows = [(t, x, 0.0, th) for t, x, th in zip(times, xs, np.interp(times, path.t, path.theta))]
+    agreed = observe_slide(rows, here, rest, path)
+    assert agreed.duration == pytest.approx(t_end, rel=1e-3)
+    assert agreed.duration_sigma < 0.1 * obs.duration_sigma
+

@@ -120,29 +120,50 @@ def observe_slide(track, start, rest, predicted):
     pos_sigma = math.hypot(start.position_sigma, rest.position_sigma)
     ang_sigma = math.hypot(start.angle_sigma, rest.angle_sigma)
     duration, duration_sigma = _fit_duration(rows, p0, dx, dy, distance, rotation, predicted,
-                                             rest.position_noise, rest.angle_noise)
+                                             rest.position_noise, rest.angle_noise, resolved)
     return Observation(distance, rotation, math.atan2(dy, dx), duration, pos_sigma, ang_sigma,
                        duration_sigma, resolved)
 
 
-def _fit_duration(rows, p0, dx, dy, distance, rotation, predicted, pos_noise, ang_noise):
-    """Slide duration [s] and its standard error from the progress of the samples."""
+def _fit_duration(rows, p0, dx, dy, distance, rotation, predicted, pos_noise, ang_noise,
+                  resolved):
+    """
+    Slide duration [s] and its standard error from the progress of the samples.
+
+    Progress along the displacement and progress of the rotation (when the track counted
+    its turns) are each fitted; with both, their weighted mean, and a standard error no
+    smaller than half their difference: how far the predicted shape of the path can be
+    trusted (a curved planar slide's progress along its chord is not exactly the model's).
+    """
     t_end = float(predicted.t[-1])
     if len(rows) < 4 or t_end <= 0.0:
         return math.nan, math.nan
+    fits = []
     if distance > 40.0 * pos_noise and predicted.x[-1] > 0.0:
         q = ((rows[:, 1] - p0.x) * dx + (rows[:, 2] - p0.y) * dy) / (distance * distance)
-        shape = predicted.x / predicted.x[-1]
-    elif abs(rotation) > 40.0 * ang_noise and predicted.theta[-1] != 0.0:
+        fits.append(_progress_fit(rows[:, 0], q, predicted.x / predicted.x[-1], predicted))
+    if resolved and abs(rotation) > 40.0 * ang_noise and predicted.theta[-1] != 0.0:
         q = (rows[:, 3] - p0.theta) / rotation
-        shape = predicted.theta / predicted.theta[-1]
-    else:
+        fits.append(_progress_fit(rows[:, 0], q, predicted.theta / predicted.theta[-1],
+                                  predicted))
+    fits = [f for f in fits if f is not None]
+    if not fits:
         return math.nan, math.nan
+    if len(fits) == 1:
+        return fits[0]
+    (t1, s1), (t2, s2) = fits
+    w1, w2 = 1.0 / (s1 * s1), 1.0 / (s2 * s2)
+    mean = (w1 * t1 + w2 * t2) / (w1 + w2)
+    return mean, max(math.sqrt(1.0 / (w1 + w2)), 0.5 * abs(t1 - t2))
+
+
+def _progress_fit(t, q, shape, predicted):
+    """Fit t = t0 + t_f τ(q) through the samples in PROGRESS_RANGE: (t_f, σ) or None."""
     keep = (q > PROGRESS_RANGE[0]) & (q < PROGRESS_RANGE[1])
     if keep.sum() < 3:
-        return math.nan, math.nan
-    tau = np.interp(q[keep], shape, predicted.t / t_end)
-    t = rows[keep, 0]
+        return None
+    tau = np.interp(q[keep], shape, predicted.t / float(predicted.t[-1]))
+    t = t[keep]
     design = np.stack([np.ones_like(tau), tau], axis=1)
     coef, *_ = np.linalg.lstsq(design, t, rcond=None)
     resid = t - design @ coef
