@@ -189,4 +189,3 @@ def test_duration_from_both_progress_measures_owns_their_disagreement():
     agreed = observe_slide(rows, here, rest, path)
     assert agreed.duration == pytest.approx(t_end, rel=1e-3)
     assert agreed.duration_sigma < 0.1 * obs.duration_sigma
-
