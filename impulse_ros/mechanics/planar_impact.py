@@ -438,9 +438,9 @@ def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_st
 
     ``tolerance`` (position [m], angle [rad]) also accepts one strike that lands within
     ``NEAR_FRACTION`` of it when no strike reaches the goal exactly.  That ends a goal on a
-    real table: a barbell's single strikes reach only a thin sheet of poses, so after any
-    imperfect strike the exact remaining strike no longer exists, and exact re-planning would
-    go on prepending small correcting strikes.
+    real table: a barbell's single strikes reach only a thin slab of poses, so after an
+    imperfect strike the exact remaining strike may no longer exist, and exact re-planning
+    would then go on prepending small correcting strikes.
     """
     from .planar_plan import solve_legs, strike_table
     max_strikes = int(max_strikes)
