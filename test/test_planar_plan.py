@@ -182,7 +182,7 @@ def test_after_an_imperfect_strike_one_near_strike_ends_the_goal():
 def test_strike_table_serves_any_surface_friction_exactly(bar, box):
     # v²/(μ g) and ω/v are all a rest pose depends on: a table built on one μ serves another
     # by scaling its speeds by √(μ'/μ), and is shared by with_friction copies.
-    from impulse_ros.mechanics.planar_plan import leg_twist, strike_table
+    from impulse_ros.mechanics.planar_plan import leg_twist, strike_table, TABLE_TOL
     for obj in (bar, box):
         table = strike_table(obj, STRIKER.friction)
         rough = obj.with_friction(0.41)
@@ -193,7 +193,8 @@ def test_strike_table_serves_any_surface_friction_exactly(bar, box):
             u = table.u[i]
             tw = leg_twist(rough, table.features[table.feat[i]], (u[0], u[1], k * u[2]),
                            table.phi_max)
-            assert rough.slide(*tw) == pytest.approx(tuple(table.pose[i]), abs=1e-9)
+            got = rough._slide(*tw, None, TABLE_TOL)
+            assert (got.x, got.y, got.theta) == pytest.approx(tuple(table.pose[i]), abs=1e-9)
 
 
 def test_the_sim_strikes_the_true_boundary_of_a_mistracked_object(box):

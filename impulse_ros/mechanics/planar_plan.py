@@ -59,6 +59,7 @@ EDGE_END = 0.04             #: edge strikes stay this fraction of the edge lengt
 SPEEDS = (0.3, 0.5, 0.75, 1.05, 1.45)
 _N_BETA = 24                #: contact angles per barbell disc in the table
 _S_MIN = 0.02               #: smallest centre-of-mass speed a refined strike may take [m/s]
+TABLE_TOL = 1e-7            #: integrator tolerance of the table's slides (seeds: ~1e-7 relative)
 
 
 def features(obj):
@@ -152,7 +153,8 @@ class StrikeTable:
         self.u = np.array(us)
         self.twist = np.array([leg_twist(obj, self.features[k], u, self.phi_max)
                                for k, u in zip(feat, us)])
-        self.pose = np.array([_rest(obj, tw) for tw in self.twist.tolist()])
+        # Seeds only (every chain is refined on accurate slides): a loose tolerance suffices.
+        self.pose = np.array([_rest(obj, tw, TABLE_TOL) for tw in self.twist.tolist()])
         p = self.pose
         c, s = np.cos(p[:, 2])[:, None], np.sin(p[:, 2])[:, None]
         px = p[:, 0][:, None] + c * p[:, 0][None, :] - s * p[:, 1][None, :]
