@@ -145,3 +145,14 @@ def test_error_model_draws_from_its_distribution():
     assert np.std(nor[:, 2]) == pytest.approx(0.02, rel=0.05)
     assert np.max(np.abs(nor[:, 2])) > 0.02 * 2.5  # unbounded: beyond any half-width
     assert ErrorModel(0.1, 0.05, 0.02, 'normal').box().friction_spread == pytest.approx(0.3)
+
+
+def test_policy_speed_constant_follows_the_surface_friction():
+    # Ratios are scale-free, but the strike speed per √size goes as √μ: the cache must not
+    # hand one surface's constant to another (a learnt μ is a new surface).
+    from impulse_ros.mechanics.policy import policy_constants
+    model = ErrorModel(0.05, 0.02, 0.01)
+    a = policy_constants(PUCK, STRIKER, model)
+    b = policy_constants(PUCK.with_friction(0.4), STRIKER, model)
+    assert b.speed_per_root == pytest.approx(a.speed_per_root * math.sqrt(0.4 / 0.25), rel=1e-6)
+    assert b.p_sup == pytest.approx(a.p_sup, rel=1e-6)

@@ -98,7 +98,8 @@ def _sup(values):
 
 
 def _key(obj):
-    return (obj.mass, obj.radius, obj.inertia, obj.gravity, obj.support.key)
+    # μ too: the ratios are scale-free, but speed_per_root (strike speed / √size) goes as √μ.
+    return (obj.mass, obj.radius, obj.inertia, obj.gravity, obj.friction, obj.support.key)
 
 
 def policy_constants(obj, striker, model: ErrorModel) -> PolicyConstants:
