@@ -173,3 +173,28 @@ def test_a_non_symmetric_object_learns_the_table_and_reaches_goals(shape):
     assert est.friction == pytest.approx(0.32, rel=0.03)
     assert est.restitution == pytest.approx(0.35, abs=0.03)
     assert est.updates >= len(goals)
+
+
+def test_a_new_model_prepares_its_policy_constants_before_the_next_goal(monkeypatch):
+    # The policy constants of a learnt model take ~0.1 s; computed while the object lies
+    # still after the update, the next goal's first strike does not wait for them.
+    from impulse_ros.goal import logic
+    from impulse_ros.mechanics import policy
+    vt = VirtualTable(dict(DEFAULTS), dict(DEFAULTS, **TABLE))
+    vt.settle(0.5)
+    assert vt.run_goal(0.4, 0.1, 1.0).state is GoalState.SUCCEEDED
+    assert vt.logic.estimator.updates >= 1
+    computed, planning = [], []
+    real = policy._compute
+    monkeypatch.setattr(policy, '_compute', lambda *a: computed.append(a) or real(*a))
+    plan = logic.plan_goal_for
+
+    def spy(*a, **k):
+        before = len(computed)
+        out = plan(*a, **k)
+        planning.append(len(computed) - before)
+        return out
+    monkeypatch.setattr(logic, 'plan_goal_for', spy)
+    vt.run_goal(0.0, 0.3, -1.0)
+    assert planning and planning[0] == 0     # the first plan found its constants ready
+    assert computed                          # (and the update after its strike made more)

@@ -24,6 +24,7 @@ from .estimator import observe_slide, TableEstimator
 from .rest import RestDetector
 from .states import GoalState
 from ..mechanics import ErrorModel, InfeasibleStrike, Pose2D, wrap_angle
+from ..mechanics.policy import policy_constants
 from ..mechanics.shapes import is_planar, plan_goal_for, progress_trajectory
 
 __all__ = ['GoalConfig', 'GoalLogic', 'GoalTask', 'StrikeCommand', 'ANGLE_LIMIT',
@@ -265,8 +266,8 @@ class GoalLogic:
                 or (rest.position_sigma <= cfg.position_tolerance / REST_PRECISION
                     and rest.angle_sigma <= cfg.angle_tolerance / REST_PRECISION))
 
-    def _plan_and_strike(self, t, task, rest, remaining):
-        first = GoalState.REJECTED if task.strikes == 0 else GoalState.FAILED
+    def _planning_model(self, rest):
+        """Return the error model to plan from ``rest`` with (its pose error turns the impulse)."""
         # The start pose's error moves the contact on the real rim: the impulse turns by ~σ/R.
         model = self.model
         sigmas = 1.0 if model.distribution == 'normal' else self.config.confidence
@@ -274,6 +275,11 @@ class GoalLogic:
         if turn > NEGLIGIBLE_TURN:
             direction = _round_up(math.hypot(model.direction_error, turn))
             model = replace(model, direction_error=min(direction, 1.0))
+        return model
+
+    def _plan_and_strike(self, t, task, rest, remaining):
+        first = GoalState.REJECTED if task.strikes == 0 else GoalState.FAILED
+        model = self._planning_model(rest)
         try:
             goal_plan = plan_goal_for(self.obj, self.striker, rest.pose, task.goal, model,
                                       position_tolerance=self.config.position_tolerance,
@@ -317,6 +323,10 @@ class GoalLogic:
         if ok:
             self._refresh_models()
             self._model_cb(self.estimator.estimate())
+            if not is_planar(self.obj) and not self.model.is_exact:
+                # Prepare the policy constants of the new model now, while the object lies
+                # still: the next goal's first strike then need not wait for them.
+                policy_constants(self.obj, self.striker, self._planning_model(rest))
         else:
             self._log('warn', 'strike outcome not informative; model estimate unchanged')
 
