@@ -191,22 +191,12 @@ def polygon_wrench_quadrature(rule, area, twist):
     """
     Wrench per unit μMg of a uniform polygon by a quadrature ``rule`` (points, weights).
 
-    Accurate when the slip field is smooth over the polygon (ICR well outside it).
+    Accurate when the slip field is smooth over the polygon (ICR well outside it): the
+    quadrature points are weighted support points (:func:`point_wrench`), with signed
+    weights per unit area.
     """
-    t = _twist_array(twist)
     pts, wts = rule
-    ux = t[..., None, 0] - t[..., None, 2] * pts[:, 1]
-    uy = t[..., None, 1] + t[..., None, 2] * pts[:, 0]
-    speed = np.hypot(ux, uy)
-    inv = np.divide(1.0, speed, out=np.zeros_like(speed), where=speed > 0.0)
-    ex, ey = ux * inv, uy * inv
-    w = wts / area
-    out = np.empty(t.shape[:-1] + (4,))
-    out[..., 0] = -np.sum(w * ex, axis=-1)
-    out[..., 1] = -np.sum(w * ey, axis=-1)
-    out[..., 2] = -np.sum(w * (pts[:, 0] * ey - pts[:, 1] * ex), axis=-1)
-    out[..., 3] = np.sum(w * speed, axis=-1)
-    return out
+    return point_wrench(pts, np.asarray(wts, dtype=float) / area, twist)
 
 
 def polygon_wrench_exact(vertices, area, twist):
