@@ -250,27 +250,25 @@ class _RingMoments:
 
     def direct(self, y):
         """D_i(y) = y^(−j−1) ∫_0^y u^j g(u) du for 0 ≤ y ≤ 1, shape (n, 4)."""
-        out = np.empty((y.size, 4))
-        low = y <= 0.5
-        yl = y[low]
-        for i in range(4):
-            out[low, i] = self._horner(self.direct_series[i], yl)
-        yh = y[~low]
-        if yh.size:
-            pw = np.array(self.POWERS) + 1.0
-            out[~low] = self._panels(yh, slice(0, 4)) / yh[:, None] ** pw
-        return out
+        return self._series_or_panels(y, self.direct_series, slice(0, 4),
+                                      np.array(self.POWERS) + 1.0)
 
     def mirror(self, v):
         """Regular part Rg_i(v) of the antiderivative of v^(−j−2) g̃(v), 0 ≤ v ≤ 1."""
-        out = np.empty((v.size, 4))
-        low = v <= 0.5
-        vl = v[low]
+        return self._series_or_panels(v, self.mirror_series, slice(4, 8), None)
+
+    def _series_or_panels(self, x, series, columns, powers):
+        """Series below x = 1/2, the panels' columns above (divided by x^powers if given)."""
+        out = np.empty((x.size, 4))
+        low = x <= 0.5
+        xl = x[low]
         for i in range(4):
-            out[low, i] = self._horner(self.mirror_series[i], vl)
-        vh = v[~low]
-        if vh.size:
-            out[~low] = self._panels(vh, slice(4, 8))
+            out[low, i] = self._horner(series[i], xl)
+        xh = x[~low]
+        if xh.size:
+            out[~low] = self._panels(xh, columns)
+            if powers is not None:
+                out[~low] /= xh[:, None] ** powers
         return out
 
 
