@@ -21,7 +21,7 @@ import time
 from impulse_ros.mechanics import Pose2D
 from impulse_ros.mechanics.impact import InfeasibleStrike, Striker
 from impulse_ros.mechanics.planar import PlanarObject
-from impulse_ros.mechanics.planar_impact import plan_planar_strikes, planar_impact
+from impulse_ros.mechanics.planar_impact import plan_planar_strikes, planar_impact_at
 from impulse_ros.mechanics.planar_plan import strike_table
 import numpy as np
 from scipy import optimize
@@ -82,14 +82,11 @@ def baseline_inverse(obj, goal, guess):
 
 def _play(obj, striker, pose, strike, scale=1.0):
     """Forward impact (Routh) and slide of a world strike: the rest pose (Pose2D)."""
-    c, s = math.cos(pose.theta), math.sin(pose.theta)
-    dx, dy = strike.contact[0] - pose.x, strike.contact[1] - pose.y
-    a = strike.heading - pose.theta
     vx, vy = strike.velocity
-    v = (scale * (c * vx + s * vy), scale * (-s * vx + c * vy))
-    tw = planar_impact(obj, striker, (c * dx + s * dy, -s * dx + c * dy),
-                       (math.cos(a), math.sin(a)), v)[:3]
+    tw = planar_impact_at(obj, striker, pose, strike.contact, strike.heading,
+                          (scale * vx, scale * vy))[:3]
     x, y, th = obj.slide(*tw)
+    c, s = math.cos(pose.theta), math.sin(pose.theta)
     return Pose2D(pose.x + c * x - s * y, pose.y + s * x + c * y, pose.theta + th)
 
 

@@ -29,7 +29,7 @@ from .errors import ErrorBounds, ErrorModel, Performability
 from .geometry import Pose2D, rotate
 from .impact import Striker
 from .planar import PlanarObject
-from .planar_impact import planar_impact
+from .planar_impact import planar_impact_at
 from .strategy import StrikePlan
 
 __all__ = ['planar_error_bounds', 'planar_monte_carlo', 'planar_performability']
@@ -37,29 +37,34 @@ __all__ = ['planar_error_bounds', 'planar_monte_carlo', 'planar_performability']
 
 def _twist(obj, striker, plan: StrikePlan, speed_factor, delta):
     """Body twist and sticking flag of the plan's strike, turned by δ and scaled; None: miss."""
-    start, strike = plan.start, plan.strike
+    strike = plan.strike
     vx, vy = rotate(strike.velocity, delta)
-    v = rotate((speed_factor * vx, speed_factor * vy), -start.theta)
-    c = rotate((strike.contact[0] - start.x, strike.contact[1] - start.y), -start.theta)
-    n = rotate((math.cos(strike.heading), math.sin(strike.heading)), -start.theta)
     try:
-        tw = planar_impact(obj, striker, c, n, v)
+        tw = planar_impact_at(obj, striker, plan.start, strike.contact, strike.heading,
+                              (speed_factor * vx, speed_factor * vy))
     except ValueError:
         return None             # the turned striker no longer approaches the contact
     return tw[:3], tw[4]
 
 
-def _rest(obj, striker, plan: StrikePlan, friction_factor, speed_factor, delta):
-    """World rest pose of the plan's strike under one error draw (the start on a miss)."""
-    hit = _twist(obj, striker, plan, speed_factor, delta)
+def _rest(surface, striker, plan: StrikePlan, speed_factor, delta):
+    """
+    World rest pose of the plan's strike under one error draw (the start on a miss).
+
+    ``surface``: the object on the drawn surface μ (the impact depends on the striker only).
+    """
+    hit = _twist(surface, striker, plan, speed_factor, delta)
     if hit is None:
         return plan.start
-    surface = obj if friction_factor == 1.0 else obj.with_friction(obj.friction *
-                                                                   friction_factor)
     x, y, theta = surface.slide(*hit[0])
     start = plan.start
     wx, wy = rotate((x, y), start.theta)
     return Pose2D(start.x + wx, start.y + wy, start.theta + theta)
+
+
+def _surface(obj, friction_factor):
+    """Return the object on a surface of μ̂ × ``friction_factor``."""
+    return obj if friction_factor == 1.0 else obj.with_friction(obj.friction * friction_factor)
 
 
 def _check(obj, striker, plan, model):
@@ -109,10 +114,11 @@ def planar_error_bounds(obj, striker, plan: StrikePlan, model: ErrorModel,
     goal, start = plan.goal if target is None else target, plan.start
     pos = ang = 0.0
     dists, rots = [], []
+    surfaces = [_surface(obj, ff) for ff in frictions]
     for delta in sorted(deltas + extra):
-        for ff in frictions:
+        for surface in surfaces:
             for sf in speeds:
-                pose = _rest(obj, striker, plan, ff, sf, float(delta))
+                pose = _rest(surface, striker, plan, sf, float(delta))
                 pos = max(pos, math.hypot(pose.x - goal.x, pose.y - goal.y))
                 ang = max(ang, abs(math.remainder(pose.theta - goal.theta, 2.0 * math.pi)))
                 dists.append(start.distance_to(pose))
@@ -127,7 +133,8 @@ def planar_monte_carlo(obj, striker, plan: StrikePlan, model: ErrorModel, n=200,
     rng = np.random.default_rng(seed)
     out = np.empty((n, 3))
     for i in range(n):
-        pose = _rest(obj, striker, plan, *model.sample(rng))
+        friction_factor, speed_factor, delta = model.sample(rng)
+        pose = _rest(_surface(obj, friction_factor), striker, plan, speed_factor, delta)
         out[i] = (pose.x, pose.y, pose.theta)
     return out
 

@@ -36,8 +36,9 @@ from scipy import optimize
 from .impact import InfeasibleStrike, Strike, Striker
 from .planar import check_real, PlanarObject
 
-__all__ = ['planar_impact', 'contact_matrix', 'strike_for_twist', 'boundary_contacts',
-           'approach_blocked', 'PlanarStrikePlan', 'plan_planar_strike', 'plan_planar_strikes']
+__all__ = ['planar_impact', 'planar_impact_at', 'contact_matrix', 'strike_for_twist',
+           'boundary_contacts', 'approach_blocked', 'PlanarStrikePlan', 'plan_planar_strike',
+           'plan_planar_strikes']
 
 
 def contact_matrix(obj, contact):
@@ -154,6 +155,22 @@ def planar_impact(obj: PlanarObject, striker: Striker, contact, normal, velocity
     p = pn * n + pt * t
     omega = float(c[0] * p[1] - c[1] * p[0]) / obj.inertia
     return float(p[0]) / obj.mass, float(p[1]) / obj.mass, omega, (pn, pt), stuck
+
+
+def planar_impact_at(obj: PlanarObject, striker: Striker, pose, contact, normal_yaw, velocity):
+    """
+    :func:`planar_impact` of a world-frame strike on the object at rest at ``pose``.
+
+    ``contact`` [m], ``normal_yaw`` [rad] (inward normal) and ``velocity`` [m/s] are world
+    frame; the result is :func:`planar_impact`'s, in the body frame of ``pose``.
+    """
+    c, s = math.cos(pose.theta), math.sin(pose.theta)
+
+    def body(x, y):
+        return c * x + s * y, -s * x + c * y
+    return planar_impact(obj, striker, body(contact[0] - pose.x, contact[1] - pose.y),
+                         body(math.cos(normal_yaw), math.sin(normal_yaw)),
+                         body(velocity[0], velocity[1]))
 
 
 def _edge_crossings(vertices, p0, u):

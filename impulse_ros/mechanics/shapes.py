@@ -18,7 +18,7 @@ from .geometry import Pose2D, rotate, slide_path
 from .impact import impact, ImpactResult
 from .planar import PlanarObject
 from .planar_errors import planar_error_bounds, planar_monte_carlo, planar_performability
-from .planar_impact import plan_planar_strikes, planar_impact
+from .planar_impact import plan_planar_strikes, planar_impact_at
 from .planning import GoalPlan, plan_goal
 from .sliding import Trajectory
 from .strategy import execute_strikes, StrikePlan
@@ -89,10 +89,8 @@ def planar_outcome(obj: PlanarObject, striker, pose: Pose2D, contact, normal_yaw
 
 def _planar_strike(obj, striker, pose, contact, normal_yaw, velocity):
     """:func:`planar_outcome` and the slide's duration [s]."""
-    c = rotate((contact[0] - pose.x, contact[1] - pose.y), -pose.theta)
-    n = rotate((math.cos(normal_yaw), math.sin(normal_yaw)), -pose.theta)
-    v = rotate(velocity, -pose.theta)
-    vx, vy, omega, impulse, sticking = planar_impact(obj, striker, c, n, v)
+    vx, vy, omega, impulse, sticking = planar_impact_at(obj, striker, pose, contact,
+                                                        normal_yaw, velocity)
     r = obj.slide_full(vx, vy, omega)
     wx, wy = rotate((r.x, r.y), pose.theta)
     hit = ImpactResult(rotate((vx, vy), pose.theta), omega, impulse, sticking)
