@@ -25,10 +25,10 @@ def box():
     return PlanarObject.polygon(BOX, 0.2)
 
 
-def _play(obj, pose, strike, scale=1.0):
+def _play(obj, pose, strike, scale=1.0, striker=STRIKER):
     """Forward impact and slide of a world strike on the object at rest at ``pose``."""
     c, n, v = strike_in_body_frame(pose, strike)
-    tw = planar_impact(obj, STRIKER, c, n, (scale * v[0], scale * v[1]))[:3]
+    tw = planar_impact(obj, striker, c, n, (scale * v[0], scale * v[1]))[:3]
     x, y, th = obj.slide(*tw)
     cs, sn = math.cos(pose.theta), math.sin(pose.theta)
     return Pose2D(pose.x + cs * x - sn * y, pose.y + sn * x + cs * y, pose.theta + th)
@@ -161,14 +161,7 @@ def test_after_an_imperfect_strike_one_near_strike_ends_the_goal():
     goal = Pose2D(-0.3200758477338609, -0.3398380212691005, 2.9351789289236114)
     chain = plan_planar_strikes(bar, striker, start, goal, max_strikes=4)
     assert len(chain) == 2
-
-    def play(pose, strike, scale=1.0):
-        c, n, v = strike_in_body_frame(pose, strike)
-        tw = planar_impact(bar, striker, c, n, (scale * v[0], scale * v[1]))[:3]
-        x, y, th = bar.slide(*tw)
-        cs, sn = math.cos(pose.theta), math.sin(pose.theta)
-        return Pose2D(pose.x + cs * x - sn * y, pose.y + sn * x + cs * y, pose.theta + th)
-    pose = play(start, chain[0].strike, 1.01)
+    pose = _play(bar, start, chain[0].strike, 1.01, striker)
     assert len(plan_planar_strikes(bar, striker, pose, goal, max_strikes=4)) == 2
     importlib.import_module('impulse_ros.mechanics.planar_impact')._RECENT.clear()
     plan_planar_strikes(bar, striker, start, goal, max_strikes=4)    # remembered again
@@ -176,7 +169,8 @@ def test_after_an_imperfect_strike_one_near_strike_ends_the_goal():
     near = plan_planar_strikes(bar, striker, pose, goal, max_strikes=4, tolerance=tol)
     assert len(near) == 1
     assert _reached(near[0].predicted, goal, 0.25 * tol[0], 0.25 * tol[1])
-    assert _reached(play(pose, near[0].strike), goal, 0.25 * tol[0], 0.25 * tol[1])
+    assert _reached(_play(bar, pose, near[0].strike, striker=striker), goal, 0.25 * tol[0],
+                    0.25 * tol[1])
 
 
 def test_strike_table_serves_any_surface_friction_exactly(bar, box):
