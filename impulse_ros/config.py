@@ -15,6 +15,7 @@ import os
 import yaml
 
 from .goal import GoalConfig
+from .goal.estimator import RANGES
 from .goal.logic import ANGLE_LIMIT, WORKSPACE_LIMIT
 from .mechanics import ErrorModel, SlidingObject, Striker
 from .mechanics.planar import PlanarObject
@@ -107,10 +108,10 @@ OBJECT = (
     _spec('object.support_inner_radius', 0.0, 'inner radius of an annulus support [m]',
           0.0, 1.0),
     _spec('surface.friction', 0.25, 'Coulomb friction coefficient, object on surface',
-          1e-3, 5.0),
+          *RANGES[0]),
     _spec('surface.gravity', 9.81, 'gravitational acceleration [m/s^2]', 0.1, 100.0),
-    _spec('striker.friction', 0.3, 'Coulomb friction coefficient, striker on rim', 0.0, 5.0),
-    _spec('striker.restitution', 0.5, 'coefficient of restitution striker/object', 0.0, 1.0),
+    _spec('striker.friction', 0.3, 'Coulomb friction coefficient, striker on rim', *RANGES[2]),
+    _spec('striker.restitution', 0.5, 'coefficient of restitution striker/object', *RANGES[1]),
     _spec('striker.max_speed', 3.0, 'largest striker speed [m/s]', 0.0, 20.0, True),
 )
 

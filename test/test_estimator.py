@@ -1,9 +1,9 @@
 """The table estimator on synthetic strike outcomes: it converges, and its sigma is honest."""
 from dataclasses import replace
-import json
 import math
 
-from impulse_ros.goal import load_calibration, Observation, save_calibration, TableEstimator
+from impulse_ros.goal import Observation, TableEstimator
+from impulse_ros.goal.estimator import Rejection
 from impulse_ros.mechanics import impact, plan_strike, Pose2D, SlidingObject, Striker
 import numpy as np
 import pytest
@@ -39,7 +39,7 @@ def learn(truth, strikes, seed, with_duration=True):
         if not with_duration:
             obs = Observation(obs.distance, obs.rotation, obs.heading, math.nan,
                               obs.position_sigma, obs.angle_sigma, math.nan)
-        assert est.update(PUCK, start, plan.strike, obs, MAX_SPEED)
+        assert est.update(PUCK, start, plan.strike, obs, MAX_SPEED) is None
     return est
 
 
@@ -84,26 +84,6 @@ def test_error_model_shrinks_as_it_learns():
     assert TableEstimator(0.25, 0.5, 0.3).error_model(base).speed_error == 0.02
 
 
-def test_calibration_file_round_trip_and_corruption(tmp_path):
-    path = tmp_path / 'table.json'
-    est = learn((0.32, 0.35, 0.42), 5, seed=4)
-    save_calibration(str(path), est)
-    data = json.loads(path.read_text())
-    assert data['values']['surface.friction'] == pytest.approx(est.estimate().friction)
-    again = TableEstimator(0.25, 0.5, 0.3)
-    assert 'loaded' in load_calibration(str(path), again)
-    assert again.estimate() == est.estimate()
-    assert not [p for p in tmp_path.iterdir() if p.name.startswith('.calibration-')]
-    fresh = TableEstimator(0.25, 0.5, 0.3)
-    for text in ('{not json', '{"state": {"mean": [1, 2], "covariance": []}}',
-                 '{"state": {"mean": [0, 0, 0], "covariance": [[1,0,0],[0,-1,0],[0,0,1]]}}'):
-        path.write_text(text)
-        line = load_calibration(str(path), fresh)
-        assert 'corrupt' in line and 'configured values' in line
-        assert fresh.estimate().friction == pytest.approx(0.25)
-    assert 'no calibration file' in load_calibration(str(tmp_path / 'missing.json'), fresh)
-
-
 def test_learns_a_box_table_from_curved_slides():
     # A non-symmetric object: the same filter on the planar Routh impact and curved slide
     # (strike_outcome); the displacement's heading stands in for the straight one.
@@ -128,7 +108,7 @@ def test_learns_a_box_table_from_curved_slides():
         obs = Observation(d + rng.normal(0, 1e-4), rot + rng.normal(0, 1e-3),
                           head + rng.normal(0, 1e-4 / d), dur + rng.normal(0, 5e-3),
                           1e-4 / math.sqrt(2.0), 1e-3 / math.sqrt(2.0), 5e-3)
-        assert est.update(box, start, plan.strike, obs, MAX_SPEED)
+        assert est.update(box, start, plan.strike, obs, MAX_SPEED) is None
         rest_x, rest_y = start.x + d * math.cos(head), start.y + d * math.sin(head)
         start = Pose2D(rest_x, rest_y, start.theta + rot)
     got = est.estimate()
@@ -149,12 +129,16 @@ def test_a_rotation_known_modulo_two_pi_is_compared_on_the_nearest_branch():
     wrong = Observation(obs.distance, obs.rotation - 2 * math.pi, obs.heading, obs.duration,
                         obs.position_sigma, obs.angle_sigma, obs.duration_sigma, False)
     est = TableEstimator(0.25, 0.5, 0.3)
-    assert est.update(PUCK, start, plan.strike, wrong, MAX_SPEED)
+    assert est.update(PUCK, start, plan.strike, wrong, MAX_SPEED) is None
     moved = abs(est.estimate().friction - 0.25)
     assert moved < 1e-4
+    # Trusted as a whole-turn count, the same rotation is 2π off what any table can do:
+    # the gate refuses it instead of letting it wreck the estimate.
     trusted = TableEstimator(0.25, 0.5, 0.3)
-    trusted.update(PUCK, start, plan.strike, replace(wrong, turns_resolved=True), MAX_SPEED)
-    assert abs(trusted.estimate().friction - 0.25) > 1e-3 + 10 * moved
+    why = trusted.update(PUCK, start, plan.strike, replace(wrong, turns_resolved=True),
+                         MAX_SPEED)
+    assert why in (Rejection.INNOVATION, Rejection.INCONSISTENT)
+    assert trusted.estimate().friction == 0.25 and trusted.updates == 0
     # observe_slide flags a track whose yaw jumps more than a quarter turn between samples.
     path = PUCK.trajectory(plan.v0, plan.omega0, n=200)
     rest = RestEstimate(Pose2D(0.3, 0.1, 2.5), 1e-6, 1e-6, 1e-6, 1e-6, 10, 0.5, 0.6)
@@ -189,3 +173,85 @@ def test_duration_from_both_progress_measures_owns_their_disagreement():
     agreed = observe_slide(rows, here, rest, path)
     assert agreed.duration == pytest.approx(t_end, rel=1e-3)
     assert agreed.duration_sigma < 0.1 * obs.duration_sigma
+
+
+def _strikes(est, truths, seed, spin=1.5):
+    """Strike planned goals, the k-th on table ``truths[k]``; return z-scores per strike."""
+    from impulse_ros.mechanics import InfeasibleStrike
+    rng = np.random.default_rng(seed)
+    start, rows = Pose2D(0.0, 0.0, 0.0), []
+    for truth in truths:
+        while True:
+            heading, dist = rng.uniform(-math.pi, math.pi), rng.uniform(0.1, 0.6)
+            goal = Pose2D(start.x + dist * math.cos(heading),
+                          start.y + dist * math.sin(heading), rng.uniform(-spin, spin))
+            try:
+                plan = plan_strike(PUCK.with_friction(est.surface_friction()),
+                                   est.striker(MAX_SPEED), start, goal)
+                break
+            except (InfeasibleStrike, ValueError):   # outside the cone: another goal
+                continue
+        why = est.update(PUCK, start, plan.strike, outcome(*truth, start, plan.strike, rng),
+                         MAX_SPEED)
+        e = est.estimate()
+        rows.append(((e.friction - truth[0]) / e.friction_sigma,
+                     (e.restitution - truth[1]) / e.restitution_sigma,
+                     (e.striker_friction - truth[2]) / e.striker_friction_sigma, why))
+    return rows
+
+
+def test_a_changed_table_shows_in_sigma_before_the_estimate():
+    # μ 0.30 → 0.45 after ten strikes (the issue's run-time change): the first strike on the
+    # new table is gated out and widens σ instead; from then on the truth stays within 3σ,
+    # and e (which could absorb μ's change through the gain) stays within 3σ throughout.
+    before, after = (0.30, 0.5, 0.42), (0.45, 0.5, 0.42)
+    for seed in range(6):
+        est = TableEstimator(0.25, 0.5, 0.3)
+        rows = _strikes(est, [before] * 10 + [after] * 10, seed)
+        z_mu, z_e = [r[0] for r in rows], [r[1] for r in rows]
+        assert rows[10][3] is Rejection.INNOVATION, rows[10]
+        assert max(abs(z) for z in z_mu[10:]) <= 3.0, (seed, z_mu)
+        assert max(abs(z) for z in z_e) <= 3.0, (seed, z_e)
+        assert est.estimate().friction == pytest.approx(0.45, rel=0.02)
+        assert est.rejected['innovation'] >= 1
+
+
+def test_sticking_strikes_bound_mu_s_from_below_and_never_collapse_it():
+    # Strikes that stick say μ_s ≥ r*, not μ_s = r*: with the truth at 0.42 and spinning
+    # goals near the cone's edge, μ_s rises as the floors say and its σ stays honest.
+    for seed in range(4):
+        est = TableEstimator(0.25, 0.5, 0.3)
+        rows = _strikes(est, [(0.32, 0.35, 0.42)] * 14, seed, spin=6.0)
+        assert max(abs(r[2]) for r in rows) <= 3.0, (seed, [r[2] for r in rows])
+        got = est.estimate()
+        assert got.striker_friction_sigma >= 0.03 and 0.0 < est.stick_floor <= 0.42
+
+
+def test_slipping_strikes_measure_mu_s():
+    est = TableEstimator(0.25, 0.5, 0.3)
+    rows = _strikes(est, [(0.32, 0.35, 0.25)] * 14, 2, spin=6.0)
+    got = est.estimate()
+    assert got.striker_friction == pytest.approx(0.25, abs=0.01)
+    assert got.striker_friction_sigma < 0.01 and abs(rows[-1][2]) <= 3.0
+
+
+def test_observations_no_table_explains_never_leave_the_declared_ranges():
+    # A refused strike counted as moved (a zero-length slide) once sent μ to 10.6: each is
+    # refused now, and the estimate stays where it was and inside its ranges.
+    from impulse_ros.goal.estimator import RANGES
+    rng = np.random.default_rng(5)
+    start = Pose2D(0.0, 0.0, 0.0)
+    plan = plan_strike(PUCK, Striker(0.3, 0.5, MAX_SPEED), start, Pose2D(0.4, 0.1, 1.0))
+    est = learn((0.36, 0.28, 0.3), 6, seed=6)
+    before = est.estimate()
+    good = outcome(0.36, 0.28, 0.3, start, plan.strike, rng)
+    for scale in (0.0, 0.01, 0.05, 20.0):
+        bad = replace(good, distance=good.distance * scale, rotation=good.rotation * scale,
+                      duration=good.duration * max(scale, 0.01))
+        for _ in range(5):
+            assert est.update(PUCK, start, plan.strike, bad, MAX_SPEED) is not None
+            values = est.values()
+            assert all(lo <= v <= hi for v, (lo, hi) in zip(values, RANGES))
+    after = est.estimate()
+    assert after.friction == before.friction and after.restitution == before.restitution
+    assert after.updates == before.updates and sum(est.rejected.values()) == 20

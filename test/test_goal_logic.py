@@ -60,8 +60,9 @@ def test_pose_stream_falling_silent_mid_slide_fails_the_goal():
     t = r.still(0.0, 1.5)
     task = r.logic.on_goal(t, 'a', 0.3, 0.0, 0.0)
     assert task.state is GoalState.STRIKING and len(r.strikes) == 1
-    r.logic.on_pose(t + 0.02, Pose2D(0.01, 0.0, 0.0))   # moving...
-    r.logic.on_pose(t + 0.04, Pose2D(0.02, 0.0, 0.0))
+    for k in range(1, 6):                                 # moving...
+        r.logic.on_pose(t + 0.02 * k, Pose2D(0.01 * k, 0.0, 0.0))
+    t += 0.08
     assert task.state is GoalState.SLIDING
     for k in range(1, 11):                                # ...and then nothing
         r.logic.tick(t + 0.05 * k)
@@ -198,3 +199,104 @@ def test_a_new_model_prepares_its_policy_constants_before_the_next_goal(monkeypa
     vt.run_goal(0.0, 0.3, -1.0)
     assert planning and planning[0] == 0     # the first plan found its constants ready
     assert computed                          # (and the update after its strike made more)
+
+
+def test_a_plan_slower_than_the_strike_timeout_gets_every_outcome_right():
+    # The strike's clock starts when it is sent, not when the pose it was planned from
+    # arrived: a 3 s plan (strike_timeout 2 s) is not "moved nothing", poses queued
+    # while the planner was busy are not the strike's outcome, and every strike is learnt.
+    vt = VirtualTable(dict(DEFAULTS), dict(DEFAULTS, **TABLE, **NOISY), plan_latency=3.0)
+    vt.settle(0.5)
+    outcomes = [vt.run_goal(*g) for g in ((0.4, 0.1, 1.0), (0.0, 0.3, -2.0), (-0.2, 0.0, 0.5))]
+    assert all(o.state is GoalState.SUCCEEDED for o in outcomes), [o.reason for o in outcomes]
+    assert vt.refusals == []                   # never a strike at a sliding puck
+    est = vt.logic.estimator
+    assert est.updates == vt.puck.strikes and not est.rejected
+    assert not [s for s in vt.statuses if 'moved nothing' in s.reason]
+
+
+def test_an_exception_in_planning_ends_the_goal_and_the_logic_serves_on(monkeypatch):
+    from impulse_ros.goal import logic
+    real, calls = logic.plan_goal_for, []
+
+    def flaky(*a, **k):
+        calls.append(1)
+        if len(calls) == 1:
+            raise RuntimeError('slide did not settle')
+        return real(*a, **k)
+    monkeypatch.setattr(logic, 'plan_goal_for', flaky)
+    r = Recorder(learn=False)
+    t = r.still(0.0, 1.0)
+    first = r.logic.on_goal(t, 'a', 0.3, 0.0, 0.0)
+    assert first.state is GoalState.FAILED
+    assert 'internal error: RuntimeError: slide did not settle' in first.reason
+    second = r.logic.on_goal(t + 0.1, 'b', 0.3, 0.0, 0.0)
+    assert second.state is GoalState.STRIKING and len(r.strikes) == 1
+
+
+def test_an_exception_in_learning_is_a_rejected_observation(monkeypatch):
+    from impulse_ros.goal.estimator import TableEstimator
+
+    def broken(self, *a, **k):
+        raise RuntimeError('slide did not settle within 64 slip/stick phases')
+    monkeypatch.setattr(TableEstimator, 'predict', broken)
+    vt = VirtualTable(dict(DEFAULTS), dict(DEFAULTS, **TABLE))
+    vt.settle(0.5)
+    out = vt.run_goal(0.3, 0.1, 0.5)
+    assert out.state.terminal
+    assert vt.logic.estimator.rejected['model_failed'] >= 1
+    assert vt.logic.estimator.updates == 0
+
+
+def test_a_refused_strike_is_planned_again_at_once_and_not_a_third_time():
+    r = Recorder(strike_timeout=2.0, max_strikes=6, learn=False)
+    t = r.still(0.0, 1.0)
+    task = r.logic.on_goal(t, 'a', 0.3, 0.0, 0.0)
+    assert len(r.strikes) == 1
+    text = 'striker speed 1.2 m/s is above striker.max_speed 1 m/s'
+    r.logic.on_refusal(t + 0.01, 'speed', text)
+    assert task.state is GoalState.PLANNING and 'refused by the striker (speed)' in task.reason
+    t = r.still(t + 0.02, t + 1.5)            # re-found at rest: the same strike, once more
+    assert len(r.strikes) == 2
+    r.logic.on_refusal(t, 'speed', text)
+    r.still(t + 0.01, t + 1.5)
+    assert len(r.strikes) == 2                 # never a third identical try
+    assert task.state is GoalState.FAILED
+    assert 'moved nothing twice' in task.reason and text in task.reason
+
+
+def test_a_refusal_of_nothing_in_flight_changes_nothing():
+    r = Recorder(learn=False)
+    t = r.still(0.0, 1.0)
+    r.logic.on_refusal(t, 'stale', 'strike_pose stamp is 0.6 s old')
+    assert r.logic.task is None and not r.strikes
+
+
+def test_a_strike_that_only_seemed_to_move_is_not_learnt():
+    # Outliers in a row pass for motion; the puck then rests where it started.  That
+    # is no zero-distance slide to learn from (it once sent μ to 10.6).
+    r = Recorder(strike_timeout=2.0, max_strikes=2)
+    t = r.still(0.0, 1.0)
+    task = r.logic.on_goal(t, 'a', 0.3, 0.0, 0.0)
+    for k in range(6):         # (as many as the rest detector needs to call it motion)
+        r.logic.on_pose(t + 0.02 * (k + 1), Pose2D(0.05 * (k % 2), 0.05 * (1 - k % 2), 0.0))
+    assert task.state is GoalState.SLIDING
+    r.still(t + 0.06, t + 2.0)
+    est = r.logic.estimator
+    assert est.updates == 0 and est.rejected['moved_nothing'] == 1
+    assert est.estimate().friction == 0.25
+
+
+def test_the_wait_for_a_precise_rest_pose_has_a_deadline():
+    from impulse_ros.goal.logic import MAX_REST_WAIT
+    import numpy as np
+    rng = np.random.default_rng(3)
+    # Tolerance 0.1 mm: tolerance/60 is far below what 3 mm noise averages to in 2 s.
+    r = Recorder(learn=False, position_tolerance=1e-4)
+    t = 0.0
+    task = r.logic.on_goal(t, 'a', 0.3, 0.0, 0.0)
+    while not r.strikes and t < 10.0:
+        t += 0.05
+        r.logic.on_pose(t, Pose2D(*rng.normal(0.0, 3e-3, 2), 0.0))
+    assert r.strikes and t <= MAX_REST_WAIT + 1.5, t
+    assert task.state is GoalState.STRIKING

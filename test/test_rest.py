@@ -5,6 +5,7 @@ from impulse_ros.goal import RestDetector
 from impulse_ros.mechanics import Pose2D, SlidingObject
 import numpy as np
 import pytest
+import rest_streams
 
 PUCK = SlidingObject(0.17, 0.038, support='ring', friction=0.32)
 
@@ -104,3 +105,104 @@ def test_a_bump_ends_rest():
     assert det.at_rest                    # one sample off: an outlier
     det.add(1.02, Pose2D(0.02, 0.0, 0.0))
     assert not det.at_rest                # two: it moves
+
+
+# -- hostile streams: 20 % outliers 5 cm off, 30 % dropouts, 0.1 s latency (issue 15, item 5) --
+
+def _errors(est, rest):
+    """Per-axis errors of ``est`` over its σ: (x, y, θ)."""
+    return ((est.pose.x - rest.x) / est.position_sigma, (est.pose.y - rest.y) / est.position_sigma,
+            math.remainder(est.pose.theta - rest.theta, 2.0 * math.pi) / est.angle_sigma)
+
+
+@pytest.fixture(scope='module')
+def hostile():
+    """60 seeded slides at 50 Hz, 1 mm / 0.01 rad noise, fed to fresh detectors."""
+    out = []
+    for seed in range(60):
+        stream = rest_streams.slide_stream(seed, after=9.5)
+        out.append((stream, rest_streams.feed(stream)))
+    return out
+
+
+def test_outliers_do_not_inflate_the_noise_or_enter_the_rest_pose(hostile):
+    """The old 8σ gate on a scatter inflated by outliers let them in: 1.3 mm median error."""
+    errors = []
+    for stream, outcome in hostile:
+        est = outcome.at[200]
+        errors.append(est.pose.distance_to(stream.rest))
+        assert 0.85e-3 < est.position_noise < 1.15e-3 and 0.0085 < est.angle_noise < 0.0115
+        if outcome.start is not None:   # the pre-strike rest learns it too
+            assert outcome.start.position_noise < 1.2e-3
+    assert np.percentile(errors, 95) <= 0.2e-3 and np.median(errors) <= 0.1e-3
+
+
+def test_the_reported_sigma_is_the_standard_error(hostile):
+    """About 68 % of the per-axis errors within 1σ and 95 % within 2σ, at 40 and 200 samples."""
+    for n in (40, 200):
+        z = np.abs([_errors(o.at[n], s.rest) for s, o in hostile])
+        assert 0.58 <= np.mean(z <= 1.0) <= 0.78
+        assert 0.91 <= np.mean(z <= 2.0) <= 0.985
+
+
+def test_a_clean_slide_has_no_restart(hostile):
+    assert all(o.restarts == 0 and o.final_restarts == 0 for _, o in hostile)
+
+
+@pytest.mark.parametrize('rate', [10.0, 50.0, 200.0])
+def test_rest_is_declared_in_bounded_time_and_never_while_sliding(rate):
+    """The bound of the module docstring, on 40 hostile streams per rate."""
+    bound = {10.0: 2.0, 50.0: 0.6, 200.0: 0.4}[rate]
+    for seed in range(40):
+        stream = rest_streams.slide_stream(100 + seed, rate=rate, after=2.5)
+        outcome = rest_streams.feed(stream)
+        assert outcome.declared is not None and outcome.declared >= stream.moving_until
+        assert outcome.declared - stream.stop <= bound
+
+
+@pytest.mark.parametrize('v0, mu', [(3.0, 0.1), (3.0, 0.5), (0.5, 0.1), (1.5, 0.3)])
+def test_a_decelerating_slide_is_never_at_rest(v0, mu):
+    for seed in range(10):
+        stream = rest_streams.slide_stream(200 + seed, v0=v0, mu=mu, after=0.5)
+        outcome = rest_streams.feed(stream)
+        assert outcome.declared is None or outcome.declared >= stream.moving_until
+
+
+@pytest.mark.parametrize('bump', [0.01, 0.02])
+def test_a_bump_after_the_stop_is_a_restart(bump):
+    """A hand moves the puck 0.6 s after the stop: the learning code must see it."""
+    found = 0
+    for seed in range(20):
+        stream = rest_streams.slide_stream(300 + seed, bump=bump, bump_after=0.6, after=1.5)
+        outcome = rest_streams.feed(stream)
+        found += outcome.final_restarts >= 1
+        if outcome.estimate is not None:   # and the rest is found again where it now lies
+            assert outcome.estimate.pose.distance_to(stream.rest) < 1e-3
+    assert found == 20
+
+
+def test_a_small_bump_is_found_by_the_mean_shift():
+    """2 mm at 1 mm noise, inside the 5σ gate: found once enough samples lie on both sides."""
+    det = RestDetector()
+    det.reset(-math.inf)
+    rng = np.random.default_rng(4)
+    for t in np.arange(0.0, 2.0, 0.02):
+        shift = 0.002 if t >= 1.0 else 0.0
+        det.add(t, Pose2D(shift + rng.normal(0, 1e-3), rng.normal(0, 1e-3), rng.normal(0, 0.01)))
+    assert det.restarts == 1 and det.at_rest
+    assert abs(det.estimate().pose.x - 0.002) < 1e-3 and det.estimate().since >= 1.0
+
+
+def test_outliers_in_a_row_suspend_rest_without_losing_the_run():
+    det = RestDetector()
+    det.reset(-math.inf)
+    rng = np.random.default_rng(5)
+    for t in np.arange(0.0, 1.0, 0.02):
+        det.add(t, Pose2D(rng.normal(0, 1e-3), rng.normal(0, 1e-3), 0.0))
+    n = det.estimate().samples
+    det.add(1.0, Pose2D(0.05, 0.0, 0.0))
+    det.add(1.02, Pose2D(0.0, -0.05, 0.0))
+    assert det.suspended and not det.at_rest and det.estimate() is None
+    det.add(1.04, Pose2D(0.0, 0.0, 0.0))
+    assert det.at_rest and det.estimate().samples == n + 1 and det.estimate().outliers == 2
+    assert det.restarts == 0

@@ -1,35 +1,49 @@
 """
 The calibration file: what was learnt about the table, kept across runs.
 
-JSON with the estimator's state (:meth:`TableEstimator.to_dict`) plus the
-values and sigmas for people.  Written atomically (a temporary file in the
-same directory, then ``os.replace``), so a crash mid-write leaves the old file.
+JSON with the estimator's state (:meth:`TableEstimator.to_dict`), the values
+and sigmas for people, and what it calibrates (``calibrates``: the object's
+parameters and the nominal surface and striker it was learnt against).  Written
+atomically (a temporary file in the same directory, then ``os.replace``), so a
+crash mid-write leaves the old file.  Loading checks every value (finite, in
+range, σ above a floor: :meth:`TableEstimator.load_dict`) and that the file is
+for this object, surface and striker; anything else is ignored with one line.
 """
 from __future__ import annotations
 
 import json
+import math
 import os
 import tempfile
 
 __all__ = ['load_calibration', 'save_calibration']
 
+SAME_VALUE = 1e-9   #: relative difference below which two calibrated-for values agree
 
-def load_calibration(path, estimator):
+
+def load_calibration(path, estimator, subject=None):
     """
     Load ``path`` into ``estimator``; return one line saying what happened.
 
-    A missing, unreadable or corrupt file leaves the estimator as it was (the
+    ``subject`` (a dict of parameter name → value) is what the file must calibrate;
+    a file made for something else, or that does not say, is ignored.  A missing,
+    unreadable, corrupt or out-of-range file leaves the estimator as it was (the
     configured values) and says why; it never raises.
     """
     try:
         with open(path, encoding='utf-8') as fh:
-            data = json.load(fh)
+            data = json.load(fh, parse_constant=_no_constant)
+        if subject is not None:
+            other = _difference(data.get('calibrates'), subject)
+            if other:
+                return (f'calibration file {path} is for another setup ({other}); '
+                        'using the configured values')
         estimator.load_dict(data['state'])
     except FileNotFoundError:
         return f'no calibration file {path} yet; starting from the configured values'
     except OSError as exc:
         return f'cannot read calibration file {path} ({exc.strerror}); using the configured values'
-    except (ValueError, KeyError, TypeError) as exc:
+    except Exception as exc:  # noqa: B902 - any content at all: reported, never raised
         return f'calibration file {path} is corrupt ({exc}); using the configured values'
     est = estimator.estimate()
     return (f'loaded calibration {path}: μ {est.friction:.4g} ± {est.friction_sigma:.2g}, '
@@ -38,9 +52,10 @@ def load_calibration(path, estimator):
             f'({est.updates} strikes)')
 
 
-def save_calibration(path, estimator):
-    """Write ``estimator`` to ``path`` atomically; OSError propagates to the caller."""
-    data = {'values': estimator.estimate().as_values(), 'state': estimator.to_dict()}
+def save_calibration(path, estimator, subject=None):
+    """Write ``estimator`` (for ``subject``) to ``path`` atomically; OSError propagates."""
+    data = {'values': estimator.estimate().as_values(), 'state': estimator.to_dict(),
+            'calibrates': subject}
     folder = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(prefix='.calibration-', suffix='.json', dir=folder)
     try:
@@ -53,3 +68,28 @@ def save_calibration(path, estimator):
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+def _no_constant(name):
+    raise ValueError(f'{name} is not a number a calibration may hold')
+
+
+def _difference(calibrates, subject):
+    """Return the first parameter in which ``calibrates`` differs from ``subject``, or ''."""
+    if not isinstance(calibrates, dict):
+        return 'the file does not say what it calibrates'
+    for name, want in subject.items():
+        have = calibrates.get(name)
+        if not _same(have, want):
+            return f'{name} {have!r}, not {want!r}'
+    return ''
+
+
+def _same(a, b):
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
+    if isinstance(a, bool) or isinstance(b, bool):
+        return a == b
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        return math.isclose(a, b, rel_tol=SAME_VALUE, abs_tol=0.0)
+    return a == b

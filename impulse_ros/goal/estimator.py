@@ -25,21 +25,62 @@ tracker's latency.
 """
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import dataclass, replace
+import enum
 import math
 
 import numpy as np
+from scipy.optimize import brentq
+from scipy.stats import chi2, norm
 
-from ..mechanics import ErrorModel, Striker, wrap_angle
+from ..mechanics import ErrorModel, Pose2D, Striker, wrap_angle
 from ..mechanics.shapes import strike_outcome
 
-__all__ = ['ModelEstimate', 'Observation', 'TableEstimator', 'observe_slide']
+__all__ = ['ModelEstimate', 'Observation', 'Rejection', 'TableEstimator', 'observe_slide',
+           'RANGES', 'truncated_normal']
 
 NAMES = ('surface.friction', 'striker.restitution', 'striker.friction')
+#: the declared ranges of (μ, e, μ_s): no estimate leaves them
+RANGES = ((1e-3, 5.0), (0.0, 1.0), (0.0, 5.0))
+GATE_PROBABILITY = 0.999   #: χ² quantile of the innovation gate
+MIN_LOG_SIGMA = 1e-3       #: smallest σ of ln μ, ln(1 + e) a calibration file may claim
+MAX_UPDATES = 10 ** 9      #: largest update count a calibration file may claim
+STICK_RTOL = 1e-9          #: outcomes this close are the same regime (stuck at either μ_s)
+DECISIVE = 100.0           #: Bayes factor of a stick over a slip that sets the μ_s floor
+SLIP_MARGIN = 0.02         #: a slip's ln μ_s is linearised this far below its threshold
 #: d ln(gain)/dθ of a sticking strike, gain = (1 + e)² / μ (rest distance per striker speed²)
 GAIN_SENSITIVITY = np.array([-1.0, 2.0, 0.0])
 PROGRESS_RANGE = (0.05, 0.9)   #: slide progress used for the duration fit (the ends are flat)
 MAX_YAW_STEP = 0.25 * math.pi  #: [rad] largest yaw change between samples that counts turns
+
+
+class Rejection(enum.Enum):
+    """Why an observation was not learnt from (the value is the key counted)."""
+
+    UNINFORMATIVE = 'uninformative'
+    MOVED_NOTHING = 'moved_nothing'
+    BUMP = 'bump'
+    INNOVATION = 'innovation'
+    INCONSISTENT = 'inconsistent'
+    RANGE = 'out_of_range'
+    MODEL = 'model_failed'
+
+    @property
+    def description(self):
+        """One line for people."""
+        return _WHY[self]
+
+
+_WHY = {
+    Rejection.UNINFORMATIVE: 'nothing observed depends on the parameters',
+    Rejection.MOVED_NOTHING: 'the object came to rest where it started',
+    Rejection.BUMP: 'the track stopped and moved again: not one slide',
+    Rejection.INNOVATION: 'beyond the innovation gate; σ widened, the next strikes decide',
+    Rejection.INCONSISTENT: 'no change of μ, e or μ_s explains it (an outlier)',
+    Rejection.RANGE: 'the update would leave the declared parameter ranges',
+    Rejection.MODEL: 'the forward model failed on it',
+}
 
 
 @dataclass(frozen=True)
@@ -69,15 +110,18 @@ class ModelEstimate:
     restitution_sigma: float
     striker_friction_sigma: float
     updates: int
+    rejected: tuple = ()      #: (reason, count) pairs of observations not learnt from
 
     def as_values(self):
-        """Diagnostic key → value, with ``_sigma`` twins."""
+        """Diagnostic key → value, with ``_sigma`` twins and ``rejected_<reason>`` counts."""
         values = (self.friction, self.restitution, self.striker_friction)
         sigmas = (self.friction_sigma, self.restitution_sigma, self.striker_friction_sigma)
         out = {}
         for name, value, sigma in zip(NAMES, values, sigmas):
             out[name], out[name + '_sigma'] = value, sigma
         out['updates'] = self.updates
+        out['rejected'] = sum(n for _, n in self.rejected)
+        out.update((f'rejected_{reason}', n) for reason, n in self.rejected)
         return out
 
 
@@ -180,6 +224,17 @@ class TableEstimator:
     (0.3 ≈ ±30 %); ``process_sigma`` lets the estimate follow a slowly
     changing table.  ``model_floor`` is the relative scatter of a strike that
     no parameter explains (the striker's own repeatability).
+
+    Only what the models can explain is learnt (:meth:`update`): an observation
+    whose innovation lies beyond the χ² gate (``GATE_PROBABILITY``) moves no
+    estimate; it widens the covariance just enough to make it plausible, so a
+    changed table shows in σ first and the next strikes move the estimate
+    (covariance matching, Mehra 1972), while one that no parameter change could
+    explain is rejected outright.  Estimates never leave ``RANGES``.  A strike
+    that sticks says only that μ_s is above its stick threshold r*: that is kept
+    as a floor (the posterior of ln μ_s is the Gaussian truncated there), never
+    as a measurement; slipping strikes measure μ_s.  Rejections are counted by
+    reason in ``rejected``.
     """
 
     def __init__(self, friction, restitution, striker_friction, prior_sigma=0.3,
@@ -187,40 +242,71 @@ class TableEstimator:
         self.learn_striker_friction = striker_friction > 0.0
         self.mean = _pack(friction, restitution, striker_friction)
         self.cov = np.eye(3) * prior_sigma ** 2
+        self.prior_sigma = prior_sigma
         self.process_sigma, self.model_floor = process_sigma, model_floor
         self.updates = 0
+        self.stick_floor = 0.0          #: μ_s is at least this (the largest r* that stuck)
+        self.rejected = Counter()       #: Rejection.value → observations refused
 
     # -- state -----------------------------------------------------------------
     def values(self, mean=None):
-        """(μ, e, μ_s) of a log-parameter vector (default: the estimate)."""
+        """(μ, e, μ_s) of a log-parameter vector (default: the estimate, μ_s above its floor)."""
         m = self.mean if mean is None else mean
         e = min(max(math.expm1(m[1]), 0.0), 1.0)
-        return math.exp(m[0]), e, math.exp(m[2]) if self.learn_striker_friction else 0.0
+        if not self.learn_striker_friction:
+            return math.exp(m[0]), e, 0.0
+        log_mu_s = self._striker_friction_log()[0] if mean is None else m[2]
+        return math.exp(m[0]), e, math.exp(log_mu_s)
+
+    def _striker_friction_log(self):
+        """Mean and σ of ln μ_s: the Gaussian state truncated below at the stick floor."""
+        m, s = float(self.mean[2]), math.sqrt(max(float(self.cov[2, 2]), 0.0))
+        if self.stick_floor <= 0.0 or s <= 0.0:
+            return m, s
+        return truncated_normal(m, s, math.log(self.stick_floor))
 
     def estimate(self) -> ModelEstimate:
         """Return the current values and their standard deviations."""
         mu, e, mu_s = self.values()
         sd = np.sqrt(np.diag(self.cov))
         return ModelEstimate(mu, e, mu_s, mu * sd[0], (1.0 + e) * sd[1],
-                             mu_s * sd[2] if self.learn_striker_friction else 0.0, self.updates)
+                             mu_s * self._striker_friction_log()[1]
+                             if self.learn_striker_friction else 0.0,
+                             self.updates, tuple(sorted(self.rejected.items())))
 
     def to_dict(self):
         """JSON-ready state (for the calibration file)."""
         return {'mean': self.mean.tolist(), 'covariance': self.cov.tolist(),
-                'updates': self.updates, 'names': list(NAMES)}
+                'updates': self.updates, 'names': list(NAMES),
+                'striker_friction_floor': self.stick_floor}
 
     def load_dict(self, data):
-        """Restore :meth:`to_dict` output; ValueError when it does not describe a valid state."""
-        mean = np.asarray(data['mean'], dtype=float)
-        cov = np.asarray(data['covariance'], dtype=float)
-        if mean.shape != (3,) or cov.shape != (3, 3) or not np.all(np.isfinite(mean)):
-            raise ValueError('calibration state must have a 3-vector mean and a 3×3 covariance')
-        if not np.all(np.isfinite(cov)) or np.any(np.linalg.eigvalsh(0.5 * (cov + cov.T)) <= 0):
-            raise ValueError('calibration covariance must be finite and positive definite')
+        """
+        Restore :meth:`to_dict` output, value by value; ValueError naming what is wrong.
+
+        Every value must be finite, the parameters inside ``RANGES``, each σ at
+        least ``MIN_LOG_SIGMA`` (a file cannot claim more certainty than strikes give)
+        and the covariance positive definite; nothing changes unless all of it holds.
+        """
+        mean, cov = _state_arrays(data)
         if list(data.get('names', NAMES)) != list(NAMES):
             raise ValueError(f'calibration parameters must be {list(NAMES)}')
-        self.mean, self.cov = mean, 0.5 * (cov + cov.T)
-        self.updates = int(data.get('updates', 0))
+        values = (math.exp(mean[0]), math.expm1(mean[1]),
+                  math.exp(mean[2]) if self.learn_striker_friction else 0.0)
+        for name, value, (low, high) in zip(NAMES, values, RANGES):
+            if not low - 1e-12 <= value <= high + 1e-12:
+                raise ValueError(f'calibration {name} {value:.6g} is outside [{low:g}, {high:g}]')
+        updates = data.get('updates', 0)
+        if (isinstance(updates, bool) or not isinstance(updates, (int, float))
+                or not 0 <= updates <= MAX_UPDATES or updates != int(updates)):
+            raise ValueError(f'calibration updates must be a whole number 0–{MAX_UPDATES}; '
+                             f'got {updates!r}')
+        floor = data.get('striker_friction_floor', 0.0)
+        if not isinstance(floor, (int, float)) or not 0.0 <= floor <= RANGES[2][1]:
+            raise ValueError(f'calibration striker_friction_floor must be in [0, '
+                             f'{RANGES[2][1]:g}]; got {floor!r}')
+        self.mean, self.cov = mean, cov
+        self.updates, self.stick_floor = int(updates), float(floor)
 
     # -- what the planner uses ---------------------------------------------------
     def surface_friction(self):
@@ -232,7 +318,7 @@ class TableEstimator:
         Return the striker to plan with: the estimated e and μ_s.
 
         μ_s shows only in slipping strikes; while the planner's strikes stick
-        it stays at its configured value, which is what the cone is planned with.
+        it rises only as far as their stick thresholds say it must be.
         """
         _, e, mu_s = self.values()
         return Striker(mu_s, e, max_speed)
@@ -270,80 +356,305 @@ class TableEstimator:
         return np.array(strike_outcome(obj.with_friction(mu), Striker(mu_s, e, max_speed), start,
                                        strike, 0.05 * obj.radius))
 
-    def _jacobian(self, obj, mean, start, strike, max_speed, h0, step=1e-6):
+    def _jacobian(self, model, mean, h0, free, step=1e-6):
         jac = np.zeros((4, 3))
-        for j in range(3 if self.learn_striker_friction else 2):
+        for j in free:
             shifted = mean.copy()
             shifted[j] += step
-            dh = self.predict(obj, shifted, start, strike, max_speed) - h0
+            dh = model(shifted) - h0
             dh[2] = wrap_angle(dh[2])
             jac[:, j] = dh / step
         return jac
 
-    def _noise(self, obs: Observation, base: ErrorModel, radius):
+    def _noise(self, obs: Observation, base: ErrorModel):
         """
-        Measurement standard deviations of (x_f, θ_f, heading, t_f).
+        Measurement standard deviations of (x_f, θ_f, heading, t_f), start pose aside.
 
-        The tracker's error of the start and rest poses; the start pose's error
-        also moves the contact point on the real rim by ~σ, which turns the
-        impulse by ~σ/R and changes the spin in proportion; the configured
-        per-strike errors (uniform, so half-width/√3); and the model floor.
+        The tracker's error of the start and rest poses, the configured per-strike
+        errors (uniform, so half-width/√3) and the model floor.  What the start pose's
+        own error does through the impact (the contact moves on the real boundary) is
+        :meth:`_start_noise`.
         """
         d = max(obs.distance, 1e-9)
         k = self.model_floor
         spread = math.hypot(2.0 * base.speed_error, base.friction_spread) / math.sqrt(3.0)
-        turn = obs.position_sigma / radius          # impulse direction error from the contact
         return np.array([
             math.hypot(math.sqrt(2.0) * obs.position_sigma, (k + spread) * d),
-            math.hypot(math.sqrt(2.0) * obs.angle_sigma,
-                       (k + spread + turn) * abs(obs.rotation) + 1e-3),
-            math.hypot(math.sqrt(2.0) * obs.position_sigma / d, turn,
+            math.hypot(math.sqrt(2.0) * obs.angle_sigma, (k + spread) * abs(obs.rotation) + 1e-3),
+            math.hypot(math.sqrt(2.0) * obs.position_sigma / d,
                        base.direction_error / math.sqrt(3.0) + k),
             math.hypot(obs.duration_sigma, (k + spread) * obs.duration),
         ])
 
+    def _start_noise(self, h, h0, start, obs):
+        """
+        Covariance of (x_f, θ_f, heading, t_f) from the error of the start pose.
+
+        The strike was planned on a tracked pose: where the striker really meets the
+        object (and so its lever arm, the spin, the heading) moves with that pose's
+        error.  Linearised by moving the start by its σ along x, y and θ; a strike
+        near the centre line of a box turns by a large share of its small rotation.
+        """
+        jac = np.zeros((4, 3))
+        sigmas = (obs.position_sigma, obs.position_sigma, obs.angle_sigma)
+        for j, sigma in enumerate(sigmas):
+            if sigma <= 0.0:
+                continue
+            moved = [start.x, start.y, start.theta]
+            moved[j] += sigma
+            dh = h(Pose2D(*moved)) - h0
+            dh[1:3] = [wrap_angle(dh[1]), wrap_angle(dh[2])]
+            jac[:, j] = dh
+        return jac @ jac.T
+
+    def reject(self, reason: Rejection) -> Rejection:
+        """Count an observation refused for ``reason``; return the reason."""
+        self.rejected[reason.value] += 1
+        return reason
+
     def update(self, obj, start, strike, obs: Observation, max_speed,
                base: ErrorModel = ErrorModel(), iterations=4):
         """
-        Fold one completed strike into the estimate; False when it was not informative.
+        Fold one completed strike into the estimate; None when learnt, else the Rejection.
 
         ``obj`` is the planner's object (its μ is replaced by the estimate's),
         ``start`` the pose the strike was planned from, ``strike`` what was
         commanded.  Rows not observed (NaN) are left out, and so is the
-        heading of a slide too short to have one.
+        heading of a slide too short to have one.  The strike's regime (stuck or
+        slipped on the striker) is chosen by the evidence of each (:meth:`_regimes`).
         """
         z = np.array([obs.distance, obs.rotation, obs.heading, obs.duration])
-        sd = self._noise(obs, base, obj.radius)
+        sd = self._noise(obs, base)
         rows = np.isfinite(z) & np.isfinite(sd)
         if obs.distance < 20.0 * max(obs.position_sigma, 1e-6):
             rows[2] = False
         if not rows.any():
-            return False
-        prior_mean = self.mean
-        prior_cov = self.cov + np.eye(3) * self.process_sigma ** 2
-        if not self.learn_striker_friction:
-            prior_cov[2, :] = prior_cov[:, 2] = 0.0
-            prior_cov[2, 2] = 1e-12
-        noise = np.diag(sd[rows] ** 2)
-        mean = prior_mean.copy()
+            return self.reject(Rejection.UNINFORMATIVE)
         try:
-            for _ in range(iterations):
-                h = self.predict(obj, mean, start, strike, max_speed)
-                jac = self._jacobian(obj, mean, start, strike, max_speed, h)[rows]
-                innovation = z - h
-                innovation[2] = wrap_angle(innovation[2])
-                if not obs.turns_resolved:      # whole turns unseen: the nearest branch
-                    innovation[1] = wrap_angle(innovation[1])
-                innovation = innovation[rows] - jac @ (prior_mean - mean)
-                gain = prior_cov @ jac.T @ np.linalg.inv(jac @ prior_cov @ jac.T + noise)
-                mean = prior_mean + gain @ innovation
-                mean[1] = min(max(mean[1], 0.0), math.log(2.0))   # 0 ≤ e ≤ 1
-        except (ValueError, ArithmeticError, np.linalg.LinAlgError):
-            return False   # e.g. the learnt model would miss the rim: keep the estimate
-        if not np.all(np.isfinite(mean)):
-            return False
-        self.mean = mean
-        self.cov = (np.eye(3) - gain @ jac) @ prior_cov
-        self.cov = 0.5 * (self.cov + self.cov.T)
+            at = self.values()
+            mean = np.array([self.mean[0], self.mean[1], math.log(max(at[2], 1e-9))])
+
+            def from_start(pose):
+                return self.predict(obj, mean, pose, strike, max_speed)
+            start_cov = self._start_noise(from_start, from_start(start), start, obs)
+        except (ValueError, ArithmeticError, RuntimeError):
+            return self.reject(Rejection.MODEL)
+        noise = np.diag(sd ** 2) + start_cov
+        problem = _Problem(z, rows, noise[np.ix_(rows, rows)], not obs.turns_resolved,
+                           self.cov + np.eye(3) * self.process_sigma ** 2)
+        if not self.learn_striker_friction:
+            problem.cov[2, :] = problem.cov[:, 2] = 0.0
+            problem.cov[2, 2] = 1e-12
+
+        def model(mu_s_log):
+            def h(mean):
+                m = mean if mu_s_log is None else np.array([mean[0], mean[1], mu_s_log])
+                return self.predict(obj, m, start, strike, max_speed)
+            return h
+        try:
+            fits = [self._fit(problem, model(r.mu_s_log), r, iterations)
+                    for r in self._regimes(model)]
+        except (ValueError, ArithmeticError, RuntimeError, np.linalg.LinAlgError):
+            return self.reject(Rejection.MODEL)   # e.g. the model would miss the rim
+        fit = max(fits, key=lambda f: f.evidence)
+        if fit.d2 > chi2.ppf(GATE_PROBABILITY, int(rows.sum())):
+            return self.reject(self._widen(problem, fit))
+        values = (math.exp(fit.mean[0]), math.expm1(fit.mean[1]), math.exp(fit.mean[2]))
+        if not all(lo <= v <= hi for v, (lo, hi) in zip(values, RANGES)):
+            return self.reject(Rejection.RANGE)
+        self.mean, self.cov = fit.mean, fit.cov
         self.updates += 1
-        return True
+        self._new_floor(fit, fits)
+        return None
+
+    def _regimes(self, model):
+        """
+        Return the strike's possible regimes on the striker, with prior log-probabilities.
+
+        A strike sticks for μ_s ≥ r* (its outcome is then that of μ_s = ∞) and slips
+        below.  Where it sticks even at the low end of what μ_s may be, there is one
+        regime and μ_s is not observed; otherwise r* is found by bisection and both
+        are weighed: stick with μ_s unobserved, slip with μ_s measured below r*.
+        """
+        if not self.learn_striker_friction:
+            return [_Regime((0, 1), None, 0.0, None)]
+        m, s = float(self.mean[2]), math.sqrt(float(self.cov[2, 2]))
+        log_floor = math.log(self.stick_floor) if self.stick_floor > 0.0 else -math.inf
+        low = max(m - 3.0 * s, log_floor)
+        top = math.log(RANGES[2][1])
+        stuck = model(top)(self.mean)
+        if low >= top or _same(model(low)(self.mean), stuck):
+            return [_Regime((0, 1), top, 0.0, None)]
+        threshold = _stick_threshold(lambda lg: _same(model(lg)(self.mean), stuck), low, top)
+        # P(μ_s ≥ r* | μ_s ≥ floor) under the Gaussian state
+        log_tail = norm.logsf(threshold, m, s) - norm.logsf(log_floor, m, s)
+        regimes = [_Regime((0, 1, 2), None, math.log(-math.expm1(log_tail)) if log_tail < 0.0
+                           else -math.inf, threshold)]
+        if threshold < top:
+            regimes.append(_Regime((0, 1), top, log_tail, threshold))
+        return [r for r in regimes if r.log_prior > -math.inf]
+
+    def _fit(self, problem, h, regime, iterations):
+        """
+        Gauss–Newton on the regime's posterior (the iterated EKF), and its gate statistic.
+
+        The innovation linearised at the final iterate, ν = z − h(m) − J (m_prior − m)
+        with S = J P Jᵀ + R, gives d² = νᵀ S⁻¹ ν: the posterior cost at its minimum,
+        which a large prior uncertainty does not confuse with curvature of the model.
+        """
+        prior_mean, prior_cov = self.mean, problem.cov
+        mean = problem.start_for(prior_mean, regime)
+        for _ in range(iterations):
+            h0 = h(mean)
+            jac = self._jacobian(h, mean, h0, regime.free)[problem.rows]
+            nu = problem.innovation(h0, jac, prior_mean - mean)
+            s = jac @ prior_cov @ jac.T + problem.noise
+            gain = prior_cov @ jac.T @ np.linalg.inv(s)
+            mean = problem.clamp(prior_mean + gain @ nu, regime)
+        if not np.all(np.isfinite(mean)):
+            raise ArithmeticError('the update is not finite')
+        h0 = h(mean)
+        jac = self._jacobian(h, mean, h0, regime.free)[problem.rows]
+        nu = problem.innovation(h0, jac, prior_mean - mean)
+        s = jac @ prior_cov @ jac.T + problem.noise
+        d2 = float(nu @ np.linalg.solve(s, nu))
+        cov = (np.eye(3) - gain @ jac) @ prior_cov
+        evidence = regime.log_prior - 0.5 * d2 - 0.5 * np.linalg.slogdet(s)[1]
+        return _Fit(regime, jac, nu, d2, evidence, mean, 0.5 * (cov + cov.T))
+
+    def _widen(self, problem, fit):
+        """
+        Widen the covariance so that ``fit``'s innovation is a typical one; the Rejection.
+
+        P + q D (D: the regime's free parameters, q ≤ 1: at most an e-fold change in
+        one strike) with the q that makes d² equal its expectation, the number of
+        rows (covariance matching); where even q = 1 cannot bring d² inside the gate,
+        no change of the table explains the observation: it is an outlier.
+        """
+        rows = len(fit.innovation)
+        lift = np.diag([1.0 if j in fit.regime.free else 0.0 for j in range(3)])
+
+        def d2(q):
+            s = fit.jac @ (problem.cov + q * lift) @ fit.jac.T + problem.noise
+            return float(fit.innovation @ np.linalg.solve(s, fit.innovation))
+        if d2(1.0) > chi2.ppf(GATE_PROBABILITY, rows):
+            return Rejection.INCONSISTENT
+        q = 1.0 if d2(1.0) >= rows else brentq(lambda q: d2(q) - rows, 0.0, 1.0, xtol=1e-9)
+        self.cov = problem.cov + q * lift
+        return Rejection.INNOVATION
+
+    def _new_floor(self, fit, fits):
+        """
+        Raise the μ_s floor to the r* of a strike that stuck; end it on a slip far below.
+
+        Only a decisive stick counts (a Bayes factor of ``DECISIVE`` over the slip): just
+        below r* a slip's outcome differs from the stick's by less than the noise.
+        """
+        regime = fit.regime
+        if regime.threshold is None:
+            return
+        if regime.mu_s_log is not None:   # stuck
+            if all(f.evidence <= fit.evidence - math.log(DECISIVE) for f in fits if f is not fit):
+                self.stick_floor = max(self.stick_floor, math.exp(regime.threshold))
+        elif self.mean[2] + 3.0 * math.sqrt(self.cov[2, 2]) < math.log(max(self.stick_floor,
+                                                                           1e-300)):
+            self.stick_floor = 0.0   # the striker changed: the newer evidence wins
+
+
+@dataclass(frozen=True)
+class _Regime:
+    """A strike's regime on the striker: the free parameters, μ_s held, prior, r*."""
+
+    free: tuple
+    mu_s_log: float           #: ln μ_s the prediction uses (stick: the top of the range)
+    log_prior: float
+    threshold: float          #: ln r*, the stick threshold (None: not located)
+
+
+@dataclass(frozen=True)
+class _Fit:
+    """A regime's posterior, its innovation at the posterior, d² and log-evidence."""
+
+    regime: _Regime
+    jac: np.ndarray
+    innovation: np.ndarray
+    d2: float
+    evidence: float
+    mean: np.ndarray          #: the regime's posterior mean ...
+    cov: np.ndarray           #: ... and covariance
+
+
+@dataclass
+class _Problem:
+    """One observation: z, the rows observed, their noise, the wrap flag, the prior P."""
+
+    z: np.ndarray
+    rows: np.ndarray
+    noise: np.ndarray
+    wrap_rotation: bool
+    cov: np.ndarray
+
+    def innovation(self, h0, jac, offset):
+        """Return z − h − J (m_prior − m) on the observed rows, angles on the nearest branch."""
+        nu = self.z - h0
+        nu[2] = wrap_angle(nu[2])
+        if self.wrap_rotation:      # whole turns unseen: the nearest branch
+            nu[1] = wrap_angle(nu[1])
+        return nu[self.rows] - jac @ offset
+
+    def start_for(self, mean, regime):
+        """Return the linearisation point of a regime: the prior, a slip kept below its r*."""
+        return self.clamp(mean.copy(), regime)
+
+    @staticmethod
+    def clamp(mean, regime):
+        """Keep 0 ≤ e ≤ 1, and a slip's μ_s a step below its stick threshold."""
+        mean[1] = min(max(mean[1], 0.0), math.log(2.0))
+        if regime.mu_s_log is None and regime.threshold is not None:
+            mean[2] = min(mean[2], regime.threshold - SLIP_MARGIN)
+        return mean
+
+
+def _same(h, ref):
+    return bool(np.allclose(h, ref, rtol=STICK_RTOL, atol=1e-12))
+
+
+def _stick_threshold(sticks, low, high, tol=1e-3):
+    """Bisect for ln r* between ``low`` (slips) and ``high`` (sticks, if anything does)."""
+    if not sticks(high):
+        return high
+    while high - low > tol:
+        mid = 0.5 * (low + high)
+        low, high = (low, mid) if sticks(mid) else (mid, high)
+    return high
+
+
+def truncated_normal(m, s, low):
+    """Mean and σ of N(m, s²) truncated to [low, ∞) (moments of the truncated normal)."""
+    a = (low - m) / s
+    if a < -8.0:
+        return m, s
+    lam = math.exp(norm.logpdf(a) - norm.logsf(a))
+    var = s * s * max(1.0 + a * lam - lam * lam, 1e-12)
+    return m + s * lam, math.sqrt(var)
+
+
+def _state_arrays(data):
+    """Return the mean and covariance of a calibration state, checked finite, well posed."""
+    try:
+        mean = np.asarray(data['mean'], dtype=float)
+        cov = np.asarray(data['covariance'], dtype=float)
+    except (OverflowError, TypeError) as exc:
+        raise ValueError(f'calibration state is not numeric ({exc})') from None
+    if mean.shape != (3,) or cov.shape != (3, 3):
+        raise ValueError('calibration state must have a 3-vector mean and a 3×3 covariance')
+    if not (np.all(np.isfinite(mean)) and np.all(np.isfinite(cov))):
+        raise ValueError('calibration state must be finite')
+    if np.any(np.abs(mean) > 50.0):
+        raise ValueError('calibration mean is far outside every parameter range')
+    cov = 0.5 * (cov + cov.T)
+    if np.any(np.diag(cov)[:2] < MIN_LOG_SIGMA ** 2) or np.any(np.diag(cov) > 100.0):
+        raise ValueError(f'calibration σ must lie between {MIN_LOG_SIGMA:g} and 10 (log units)')
+    if np.any(np.linalg.eigvalsh(cov) <= 0):
+        raise ValueError('calibration covariance must be positive definite')
+    return mean, cov

@@ -9,18 +9,30 @@ state change to report) and ``model(estimate)`` (the table was re-estimated).
 Every goal ends (``GoalState``): succeeded, failed, rejected or preempted.
 A goal fails when the pose stream falls silent for ``pose_timeout``, when a
 slide does not come to rest within a bound derived from its plan, or when the
-strikes run out; a strike that moves nothing within ``strike_timeout`` is
-reported and planned again.  The planner never plans from a pose older than
-``pose_timeout`` and never strikes a puck that is not at rest (see
-:mod:`.rest`).  Physical durations (rest windows, slide times) are clock
-seconds times ``time_scale``, so a faster-than-real-time sim is understood.
+strikes run out; a strike that moves nothing within ``strike_timeout`` (or
+that the striker refused, :meth:`GoalLogic.on_refusal`) is reported and planned
+again, and a goal whose same strike moved nothing twice fails naming why.  The
+planner never plans from a pose older than ``pose_timeout`` and never strikes a
+puck that is not at rest (see :mod:`.rest`).  Physical durations (rest windows,
+slide times) are clock seconds times ``time_scale``, so a faster-than-real-time
+sim is understood.
+
+Time is honest: a strike's clock starts when it is sent, read from ``clock``
+after the plan is made, and the rest detector then counts only motion away
+from the pose the plan started from, so poses queued while the planner was
+busy never pass for the strike's outcome.  Nothing raised inside planning,
+learning or the machine ends the node: it ends the goal, with the reason.
+Learning takes only what the models can explain (:meth:`TableEstimator.update`
+gates it); a strike whose track shows it moved nothing, or moved again after it
+had stopped (a bump), is not learnt from, and the rejection is counted.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 import math
+import traceback
 
-from .estimator import observe_slide, TableEstimator
+from .estimator import observe_slide, Rejection, TableEstimator
 from .rest import RestDetector
 from .states import GoalState
 from ..mechanics import ErrorModel, InfeasibleStrike, Pose2D, wrap_angle
@@ -38,7 +50,11 @@ E12 = (1.0, 1.2, 1.5, 1.8, 2.2, 2.7, 3.3, 3.9, 4.7, 5.6, 6.8, 8.2, 10.0)
 NEGLIGIBLE_TURN = 1e-5     #: [rad] a start-pose error this small moves nothing (10 µm at 1 m)
 STALL = 0.2                #: [s] a gap between steps this long means the planner was busy
 REST_PRECISION = 60.0      #: plan once the rest pose is known to tolerance / this ...
-MAX_REST_SAMPLES = 200     #: ... or from this many still samples at the most
+MAX_REST_SAMPLES = 200     #: ... or from this many still samples at the most ...
+MAX_REST_WAIT = 5.0        #: [s] ... or after this long at rest, with the σ it has then
+LEARN_AFTER = 0.3          #: [s] at rest before a slide is learnt from: a bump shows by then
+STILL_SIGMAS = 6.0         #: a rest this close to the start (in σ, + 0.5 mm) moved nothing
+SAME_STRIKE = (2e-3, 0.02)  #: [m], relative speed: a strike this close repeats another
 
 
 @dataclass(frozen=True)
@@ -83,6 +99,9 @@ class GoalTask:
     deadline: float = None
     pose: Pose2D = None             #: latest rest-pose estimate (or raw pose)
     extra: dict = field(default_factory=dict)
+    #: strikes of this goal that moved nothing, each with why (a refusal's text, or '')
+    no_motion: list = field(default_factory=list)
+    refusal: str = ''               #: the striker's refusal of the strike in flight
 
 
 @dataclass
@@ -98,8 +117,11 @@ class GoalLogic:
     """See the module docstring; ``obj``, ``striker`` are the configured models."""
 
     def __init__(self, obj, striker, config: GoalConfig, strike, status, model=None, log=None,
-                 estimator: TableEstimator = None):
+                 estimator: TableEstimator = None, clock=None):
         self._strike_cb, self._status_cb = strike, status
+        #: reads the clock [s] when a strike is sent: a plan takes time, and the strike's
+        #: clock starts when it leaves, not when the pose it was planned from arrived
+        self._clock = clock
         self._model_cb = model or (lambda estimate: None)
         self._log = log or (lambda level, text: None)
         self.task = None
@@ -174,9 +196,38 @@ class GoalLogic:
         """Advance timeouts without a new pose (call a few times per second)."""
         self.step(t)
 
+    def on_refusal(self, t, key, text):
+        """
+        Take the striker's refusal of the strike in flight (``key``: the reason's name).
+
+        The strike moved nothing: it is reported and planned again at once, without
+        waiting for ``strike_timeout``; a refusal with no strike in flight is logged only.
+        """
+        task = self.task
+        if task is None or task.state is not GoalState.STRIKING or self.rest.motion_seen:
+            self._log('warn', f'striker refused a command ({key}): {text}')
+            return
+        task.refusal = f'refused by the striker ({key}): {text}'
+        self._no_motion(t, task, task.refusal)
+        self.step(t)
+
     # -- the machine ---------------------------------------------------------------
     def step(self, t):
-        """Move the current goal as far as the observations allow."""
+        """Move the current goal as far as the observations allow; never raises."""
+        try:
+            self._step(t)
+        except Exception as exc:  # noqa: B902 - a fault of ours ends the goal, never the node
+            self._internal_error(exc)
+
+    def _internal_error(self, exc):
+        self._experiment = None
+        self._log('error', 'internal error: ' + ''.join(
+            traceback.format_exception(type(exc), exc, exc.__traceback__)))
+        task = self.task
+        if task is not None and not task.state.terminal:
+            self._set(task, GoalState.FAILED, f'internal error: {type(exc).__name__}: {exc}')
+
+    def _step(self, t):
         if t - self._last_step > STALL:   # the planner itself was busy: poses are queued
             self._resumed = t
         self._last_step = t
@@ -214,11 +265,19 @@ class GoalLogic:
             self._set(task, GoalState.SLIDING, f'strike {task.strikes} moving the puck')
             return
         if t - task.strike_time > self.config.strike_timeout:
-            self._experiment = None
-            self.rest.reset(t * self.config.time_scale)   # at rest where it was: find it again
-            self._set(task, GoalState.PLANNING,
-                      f'strike {task.strikes} moved nothing within '
-                      f'{self.config.strike_timeout} s (planner.strike_timeout); planning again')
+            self._no_motion(t, task, '')
+
+    def _no_motion(self, t, task, why):
+        """Report that the strike in flight moved nothing, and plan again from where it was."""
+        self._experiment = None
+        task.no_motion.append((task.plan.strike, why))
+        self.estimator.reject(Rejection.MOVED_NOTHING)
+        # The puck lies where the plan started: only poses from now on find its rest again
+        # (the strike's clock started at its send, so queued poses are older than this).
+        self.rest.reset(t * self.config.time_scale)
+        what = why or (f'moved nothing within {self.config.strike_timeout} s '
+                       '(planner.strike_timeout)')
+        self._set(task, GoalState.PLANNING, f'strike {task.strikes} {what}; planning again')
 
     def _check_slide(self, t, task):
         if self.rest.at_rest:
@@ -235,8 +294,8 @@ class GoalLogic:
         rest = self.rest.estimate() if self.rest.at_rest else None
         if rest is None or t - rest.last / self.config.time_scale > self.config.pose_timeout:
             return   # never plan from a moving puck or from an old pose
-        if not self._precise(rest):
-            return   # a few more still samples make the start pose (and the strike) precise
+        if not self._precise(rest) or self._experiment is not None:
+            return   # more still samples make the start pose precise; learn before planning
         task.pose = rest.pose
         cfg = self.config
         pos_err, ang_err = rest.pose.distance_to(task.goal), rest.pose.angle_error(task.goal)
@@ -259,10 +318,13 @@ class GoalLogic:
 
         The start pose's error turns the impulse by ~σ/R and so moves the rest
         pose by ~σ d/R: a noisy tracker is averaged down to a fraction of the
-        tolerance first (at 0.5 mm noise and 5 mm tolerance, ~40 samples).
+        tolerance first (at 0.5 mm noise and 5 mm tolerance, ~40 samples), but
+        never waited for longer than ``MAX_REST_WAIT``: the plan then takes the
+        σ it has into its error model (:meth:`_planning_model`).
         """
         cfg = self.config
         return (rest.samples >= MAX_REST_SAMPLES
+                or rest.last - rest.since >= MAX_REST_WAIT
                 or (rest.position_sigma <= cfg.position_tolerance / REST_PRECISION
                     and rest.angle_sigma <= cfg.angle_tolerance / REST_PRECISION))
 
@@ -296,16 +358,23 @@ class GoalLogic:
             self._set(task, GoalState.FAILED,
                       f'internal: strike speed {plan.strike.speed:.3f} m/s above max_speed')
             return
+        repeated = _repeats(plan.strike, task.no_motion)
+        if repeated is not None:
+            self._set(task, GoalState.FAILED,
+                      f'strike {task.strikes + 1} would repeat a strike that moved nothing '
+                      f'twice: {repeated or "no motion within planner.strike_timeout"}')
+            return
+        sent = t if self._clock is None else self._clock()   # planning took time
         task.plan, task.bounds, task.verdict = plan, goal_plan.bounds, goal_plan.verdict
         task.planned_strikes = task.strikes + len(goal_plan.strikes)
         task.strikes += 1
-        task.strike_time = t
+        task.strike_time, task.refusal = sent, ''
         scale = self.config.time_scale
-        task.deadline = t + (SLIDE_BOUND_FACTOR * plan.duration) / scale + SLIDE_BOUND_MARGIN \
-            + self.config.strike_timeout
+        task.deadline = sent + (SLIDE_BOUND_FACTOR * plan.duration) / scale \
+            + SLIDE_BOUND_MARGIN + self.config.strike_timeout
         if self.learning:   # the normalised path maps the slide's progress to its duration
             self._experiment = _Experiment(rest, plan, progress_trajectory(self.obj, plan))
-        self.rest.reset(t * scale, reference=rest.pose)
+        self.rest.reset(sent * scale, reference=rest.pose)
         self._strike_cb(StrikeCommand(task.id, plan))
         self._set(task, GoalState.STRIKING,
                   f'strike {task.strikes} of {task.planned_strikes} planned')
@@ -315,12 +384,19 @@ class GoalLogic:
         exp = self._experiment
         if exp is None or not (self.rest.motion_seen and self.rest.at_rest):
             return
-        self._experiment = None
         rest = self.rest.estimate()
-        obs = observe_slide(list(self.rest.track), exp.start, rest, exp.predicted)
-        ok = self.estimator.update(self.base_obj, exp.start.pose, exp.plan.strike, obs,
-                                   self.base_striker.max_speed, self.config.error_model)
-        if ok:
+        if rest.last - rest.since < LEARN_AFTER:
+            return   # a hand that bumps the object just after it stops shows as a restart
+        self._experiment = None
+        rejection = _track_problem(exp, rest, self.rest.restarts)
+        if rejection is not None:
+            self.estimator.reject(rejection)
+        else:
+            obs = observe_slide(list(self.rest.track), exp.start, rest, exp.predicted)
+            rejection = self.estimator.update(self.base_obj, exp.start.pose, exp.plan.strike,
+                                              obs, self.base_striker.max_speed,
+                                              self.config.error_model)
+        if rejection is None:
             self._refresh_models()
             self._model_cb(self.estimator.estimate())
             if not is_planar(self.obj) and not self.model.is_exact:
@@ -328,11 +404,48 @@ class GoalLogic:
                 # still: the next goal's first strike then need not wait for them.
                 policy_constants(self.obj, self.striker, self._planning_model(rest))
         else:
-            self._log('warn', 'strike outcome not informative; model estimate unchanged')
+            self._log('warn', f'strike outcome not learnt from ({rejection.value}): '
+                              f'{rejection.description}; model estimate unchanged')
+            self._model_cb(self.estimator.estimate())
 
     def _set(self, task, state, reason):
         task.state, task.reason = state, reason
         self._status_cb(task)
+
+
+def _track_problem(exp, rest, restarts):
+    """
+    Why the track of a finished slide is not one slide of the planned strike, or None.
+
+    A rest within the noise of the start moved nothing (two tracker outliers in a row
+    passed for motion, or a refused strike); a track that stopped and moved again was
+    bumped (a slide decelerates monotonically and never restarts).
+    """
+    start, pose = exp.start, rest.pose
+    noise = math.hypot(start.position_sigma, rest.position_sigma) + rest.position_noise
+    angle_noise = math.hypot(start.angle_sigma, rest.angle_sigma) + rest.angle_noise
+    moved = (start.pose.distance_to(pose) > STILL_SIGMAS * noise + 5e-4
+             or start.pose.angle_error(pose) > STILL_SIGMAS * angle_noise + 5e-3)
+    if not moved:
+        return Rejection.MOVED_NOTHING
+    if restarts:
+        return Rejection.BUMP
+    return None
+
+
+def _repeats(strike, no_motion):
+    """
+    Why ``strike`` would be the third try of a strike that moved nothing twice, else None.
+
+    ``no_motion``: [(strike, why)] of the goal.  One retry is allowed (a refusal can
+    be passing: a late stamp); the same refusal twice is the striker's final word.
+    """
+    tol_position, tol_speed = SAME_STRIKE
+    same = [why for other, why in no_motion
+            if math.dist(strike.contact, other.contact) <= tol_position
+            and math.dist(strike.velocity, other.velocity)
+            <= tol_speed * max(strike.speed, other.speed)]
+    return same[-1] if len(same) >= 2 else None
 
 
 def _round_up(value):

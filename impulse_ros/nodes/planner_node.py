@@ -1,10 +1,11 @@
 """
 Planner: turns goal poses into striker commands, closing the loop on the observed pose.
 
-Subscribes ``puck/pose`` and ``goal_pose``; publishes ``striker/strike_pose``
-and ``striker/cmd_vel`` (equal stamps), one ``diagnostics`` status per goal
-and state change ("impulse_planner: goal") and the learnt table
-("impulse_planner: model"), and RViz ``markers``.  The goal logic lives in
+Subscribes ``puck/pose``, ``goal_pose`` and ``diagnostics`` (a striker
+driver's refusal of the strike it sent, by stamp); publishes
+``striker/strike_pose`` and ``striker/cmd_vel`` (equal stamps), one
+``diagnostics`` status per goal and state change ("impulse_planner: goal")
+and the learnt table ("impulse_planner: model"), and RViz ``markers``.  The goal logic lives in
 :mod:`impulse_ros.goal` and the physics in :mod:`impulse_ros.mechanics`; this
 node translates messages, parameters and timers.
 """
@@ -22,7 +23,7 @@ from rclpy.node import Node
 from visualization_msgs.msg import MarkerArray
 
 from . import markers, params
-from .msgs import pose_from_msg, run, yaw_to_quaternion
+from .msgs import pose_from_msg, run, stamp_nanoseconds, yaw_to_quaternion
 from ..goal import (
     GoalConfig,
     GoalLogic,
@@ -39,6 +40,8 @@ _LEVEL = {GoalState.SUCCEEDED: DiagnosticStatus.OK, GoalState.PLANNING: Diagnost
           GoalState.PREEMPTED: DiagnosticStatus.WARN, GoalState.FAILED: DiagnosticStatus.ERROR,
           GoalState.REJECTED: DiagnosticStatus.ERROR}
 _PRIOR_KEYS = ('object.', 'surface.', 'striker.', 'planner.prior_sigma')
+#: what a calibration file calibrates: the object, and the nominal surface and striker
+_CALIBRATES = ('object.', 'surface.', 'striker.friction', 'striker.restitution')
 
 
 @dataclass(frozen=True)
@@ -61,6 +64,8 @@ class PlannerNode(Node):
         self._ids = itertools.count(1)
         self.setup = None
         self.logic = None
+        self._strike_stamp = None            #: [ns] stamp of the last strike sent
+        self._refusals_seen = {}             #: driver status name → its refused count
         self.strike_pose_pub = self.create_publisher(PoseStamped, 'striker/strike_pose', 10)
         self.cmd_vel_pub = self.create_publisher(TwistStamped, 'striker/cmd_vel', 10)
         self.diag_pub = self.create_publisher(DiagnosticArray, 'diagnostics', 10)
@@ -69,6 +74,7 @@ class PlannerNode(Node):
         params.declare(self, self._specs, build=self._build, apply=self._apply)
         self.create_subscription(Pose2DMsg, 'puck/pose', self._on_pose, 10)
         self.create_subscription(Pose2DMsg, 'goal_pose', self._on_goal, 10)
+        self.create_subscription(DiagnosticArray, 'diagnostics', self._on_diagnostics, 10)
         self.create_timer(0.05, self._tick)   # timeouts advance without new poses
         self.create_timer(0.1, self._publish_markers)
         s = self.setup
@@ -101,10 +107,11 @@ class PlannerNode(Node):
                                        prior_sigma=setup.values['planner.prior_sigma'])
             path = setup.values['planner.calibration_file']
             if path:
-                self.get_logger().info(load_calibration(path, estimator))
+                self.get_logger().info(load_calibration(path, estimator, _subject(setup.values)))
         if self.logic is None:
             self.logic = GoalLogic(setup.obj, setup.striker, setup.config, self._publish_strike,
-                                   self._publish_status, self._on_model, self._log, estimator)
+                                   self._publish_status, self._on_model, self._log, estimator,
+                                   clock=self._now)
         else:
             self.logic.configure(setup.obj, setup.striker, setup.config, estimator)
         self._publish_model()
@@ -125,6 +132,19 @@ class PlannerNode(Node):
     def _tick(self):
         self.logic.tick(self._now())
 
+    def _on_diagnostics(self, msg):
+        """Pass on a striker driver's refusal of the strike this planner sent last."""
+        for status in msg.status:
+            if not status.name.endswith(': commands'):
+                continue
+            values = {kv.key: kv.value for kv in status.values}
+            count, key = values.get('refused'), values.get('last_refusal', '')
+            if not key or self._refusals_seen.get(status.name) == count:
+                continue
+            self._refusals_seen[status.name] = count
+            if values.get('last_refused_stamp') == str(self._strike_stamp):
+                self.logic.on_refusal(self._now(), key, status.message)
+
     # -- outputs ---------------------------------------------------------------------
     def _publish_strike(self, command):
         plan = command.plan
@@ -137,11 +157,14 @@ class PlannerNode(Node):
         tw = TwistStamped()
         tw.header.stamp, tw.header.frame_id = stamp, frame
         tw.twist.linear.x, tw.twist.linear.y = plan.strike.velocity
+        self._strike_stamp = stamp_nanoseconds(stamp)
         self.strike_pose_pub.publish(ps)
         self.cmd_vel_pub.publish(tw)
 
     def _log(self, level, text):
-        if level == 'warn':
+        if level == 'error':
+            self.get_logger().error(text)
+        elif level == 'warn':
             self.get_logger().warning(text)
         else:
             self.get_logger().info(text)
@@ -151,7 +174,7 @@ class PlannerNode(Node):
         path = self.setup.values['planner.calibration_file']
         if path:
             try:
-                save_calibration(path, self.logic.estimator)
+                save_calibration(path, self.logic.estimator, _subject(self.setup.values))
             except OSError as exc:
                 self.get_logger().warning(f'cannot write calibration file {path}: {exc}',
                                           throttle_duration_sec=10.0)
@@ -219,6 +242,11 @@ class PlannerNode(Node):
         arr = DiagnosticArray(status=statuses)
         arr.header.stamp = self.get_clock().now().to_msg()
         self.diag_pub.publish(arr)
+
+
+def _subject(values):
+    """Return what a calibration file made with these parameter values calibrates."""
+    return {k: v for k, v in sorted(values.items()) if k.startswith(_CALIBRATES)}
 
 
 def _text(value):

@@ -1,0 +1,100 @@
+"""The calibration file: round trip, atomic write, and files that must not be believed."""
+import json
+import math
+
+from impulse_ros.goal import load_calibration, save_calibration, TableEstimator
+import pytest
+
+SUBJECT = {'object.mass': 0.17, 'object.radius': 0.038, 'object.support': 'ring',
+           'surface.friction': 0.25, 'striker.friction': 0.3, 'striker.restitution': 0.5}
+
+
+def learnt():
+    """Return an estimator that has learnt something (μ 0.32 ± 0.003, e 0.35 ± 0.01)."""
+    est = TableEstimator(0.25, 0.5, 0.3)
+    est.mean = est.mean + [math.log(0.32 / 0.25), math.log(1.35 / 1.5), 0.0]
+    est.cov = est.cov * 1e-3
+    est.updates = 12
+    return est
+
+
+def test_round_trip_is_atomic_and_exact(tmp_path):
+    path = tmp_path / 'table.json'
+    est = learnt()
+    save_calibration(str(path), est, SUBJECT)
+    data = json.loads(path.read_text())
+    assert data['values']['surface.friction'] == pytest.approx(0.32)
+    assert data['calibrates'] == SUBJECT
+    again = TableEstimator(0.25, 0.5, 0.3)
+    assert 'loaded' in load_calibration(str(path), again, SUBJECT)
+    assert again.estimate() == est.estimate()
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith('.calibration-')]
+
+
+def _state(mean=(math.log(0.3), math.log(1.4), math.log(0.3)), sigma=0.01, **extra):
+    cov = [[sigma * sigma if i == j else 0.0 for j in range(3)] for i in range(3)]
+    return dict({'mean': list(mean), 'covariance': cov, 'updates': 3}, **extra)
+
+
+@pytest.mark.parametrize('text, says', [
+    ('{not json', 'corrupt'),
+    ('{"state": {"mean": [1, 2], "covariance": []}, "calibrates": null}', 'another setup'),
+    ('[1, 2]', 'corrupt'),
+    ('{"state": {"mean": [0, 0, 0], "covariance": [[1,0,0],[0,-1,0],[0,0,1]]}}', 'another'),
+])
+def test_corrupt_or_unattributed_files_are_reported(tmp_path, text, says):
+    path = tmp_path / 'table.json'
+    path.write_text(text)
+    fresh = TableEstimator(0.25, 0.5, 0.3)
+    line = load_calibration(str(path), fresh, SUBJECT)
+    assert says in line and 'configured values' in line
+    assert fresh.estimate().friction == pytest.approx(0.25) and fresh.updates == 0
+
+
+@pytest.mark.parametrize('state, says', [
+    (_state(mean=(1e300, 0.0, 0.0)), 'far outside'),            # finite, but exp overflows
+    (dict(_state(), updates='1e999'), 'updates'),               # json reads 1e999 as inf
+    (dict(_state(), updates=-1), 'updates'),
+    (dict(_state(), updates=2.5), 'updates'),
+    (_state(mean=(math.log(1e-6), 0.0, 0.0)), 'surface.friction'),
+    (_state(mean=(math.log(50.0), 0.0, 0.0)), 'surface.friction'),
+    (_state(mean=(0.0, math.log(2.5), 0.0)), 'striker.restitution'),
+    (_state(sigma=1e-150), 'σ'),
+    (_state(sigma=1e3), 'σ'),
+    (dict(_state(), striker_friction_floor=7.0), 'floor'),
+    (dict(_state(), mean=[0.0, 'x', 0.0]), 'corrupt'),
+])
+def test_values_out_of_range_are_refused_and_loading_never_raises(tmp_path, state, says):
+    path = tmp_path / 'table.json'
+    text = json.dumps({'state': state, 'calibrates': SUBJECT})
+    path.write_text(text.replace('"1e999"', '1e999'))
+    fresh = TableEstimator(0.25, 0.5, 0.3)
+    line = load_calibration(str(path), fresh, SUBJECT)
+    assert 'corrupt' in line and says in line, line
+    assert fresh.estimate().friction == pytest.approx(0.25) and fresh.updates == 0
+
+
+def test_non_numbers_json_allows_are_refused(tmp_path):
+    path = tmp_path / 'table.json'
+    path.write_text('{"state": {"mean": [NaN, 0, 0], "covariance": []}, "calibrates": {}}')
+    assert 'corrupt' in load_calibration(str(path), TableEstimator(0.25, 0.5, 0.3), {})
+
+
+@pytest.mark.parametrize('other', [
+    dict(SUBJECT, **{'object.mass': 0.2}),          # another object
+    dict(SUBJECT, **{'surface.friction': 0.9}),     # made against another table's nominal
+    dict(SUBJECT, **{'striker.friction': 0.5}),
+    {k: v for k, v in SUBJECT.items() if k != 'object.radius'},
+])
+def test_a_file_for_something_else_is_ignored_with_one_line(tmp_path, other):
+    path = tmp_path / 'table.json'
+    save_calibration(str(path), learnt(), other)
+    fresh = TableEstimator(0.25, 0.5, 0.3)
+    line = load_calibration(str(path), fresh, SUBJECT)
+    assert 'another setup' in line and '\n' not in line
+    assert fresh.estimate().friction == pytest.approx(0.25)
+
+
+def test_a_missing_file_starts_from_the_configured_values(tmp_path):
+    fresh = TableEstimator(0.25, 0.5, 0.3)
+    assert 'no calibration file' in load_calibration(str(tmp_path / 'none.json'), fresh)
