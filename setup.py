@@ -25,8 +25,8 @@ setup(
     extras_require={'plot': ['matplotlib']},
     entry_points={
         'console_scripts': [
-            'planner_node = impulse_ros.nodes.planner_node:main',
-            'sim_puck_node = impulse_ros.nodes.sim_puck_node:main',
+            'planner_node = impulse_ros.nodes.entry:planner_main',
+            'sim_puck_node = impulse_ros.nodes.entry:sim_puck_main',
             'impulse-demo = impulse_ros.demo:main',
             'impulse-plan = impulse_ros.plan:main',
             'impulse-plot = impulse_ros.plot:main',

@@ -20,16 +20,32 @@ whose goals often need two strikes even on a known table: the targets are then �
 reached with learning on, and after 5 goals a mean within 10 % of the strikes the same goals
 take with the true table known (measured in the same run).
 
+``--hostile`` (issue 15) runs instead, for each of ring, barbell and box, 50 goals on a hostile
+table: a bad tracker (20 % outliers, 30 % dropouts, 0.1 s latency, σ 1 mm / 0.01 rad at
+50 Hz), an unknown table (μ 0.36, e 0.28 against the planner's 0.25 / 0.5), a bump every ten
+goals (the object teleported a few cm, any yaw, as ``sim/set_pose`` does) and the friction
+raised ×1.25 (0.36 → 0.45) before goal 25, none of it told to the planner.  It prints per
+object the share reached (target ≥ 95 %), strikes per goal, strikes that reached a moving
+object (from the sim's truth), refusals by reason, exceptions (targets: none escaping the goal
+logic, none caught by it), the learnt μ, e, μ_s with σ and their z-scores against the truth,
+the estimator's rejected observations, and for μ the share of goals (from the fourth after the
+change on) at which the truth lies within 1σ / 2σ / 3σ; then one PASS/FAIL line.
+
     python benchmarks/bench_real_table.py [--goals N] [--seed S] [--object ring|box|barbell]
+    python benchmarks/bench_real_table.py --hostile [--goals N] [--seed S] [--object ...]
+                                          [--plan-latency S]
 """
 from __future__ import annotations
 
 import argparse
+from collections import Counter
 import math
 import statistics
 import time
+import traceback
 
 from impulse_ros import config
+from impulse_ros.mechanics import Pose2D
 from impulse_ros.virtual_table import VirtualTable
 import numpy as np
 
@@ -127,12 +143,142 @@ def report(name, learn, outcomes, gain_errors, vt, wall):
     return figures
 
 
+# -- the hostile table (issue 15) -------------------------------------------------------------
+HOSTILE_TRACKER = {'sim.pose_noise.position': 1e-3, 'sim.pose_noise.angle': 0.01,
+                   'sim.pose_dropout': 0.3, 'sim.pose_latency': 0.1, 'sim.pose_outliers': 0.2,
+                   'sim.publish_rate': 50.0}
+HOSTILE_TABLE = {'surface.friction': 0.36, 'striker.restitution': 0.28}
+HOSTILE_GOALS = 50
+BUMP_EVERY = 10               #: goals between bumps
+BUMP = (0.02, 0.05)           #: [m] range of a bump's displacement (its yaw: any)
+CHANGE_AT = 25                #: the friction changes before this goal (1-based)
+CHANGE_FACTOR = 1.25          #: ... by this factor
+SETTLE_AFTER_CHANGE = 3       #: goals after the change before μ's coverage counts
+HOSTILE_REACHED = 0.95        #: target share reached
+
+
+def bump(vt, rng):
+    """Teleport the object a few cm in a random direction, to a random yaw."""
+    pose = vt.puck.pose
+    heading, dist = rng.uniform(-math.pi, math.pi), rng.uniform(*BUMP)
+    target = Pose2D(pose.x + dist * math.cos(heading), pose.y + dist * math.sin(heading),
+                    rng.uniform(-math.pi, math.pi))
+    vt.bump(target)
+    return target
+
+
+def hostile_goal(vt, goal, record):
+    """Run one goal; an exception out of the loop is recorded (and the run goes on)."""
+    try:
+        out = vt.run_goal(*goal)
+    except Exception as exc:  # noqa: B902 - counted and reported, never swallowed silently
+        record['escaped'].append(''.join(traceback.format_exception_only(type(exc), exc)))
+        record['traces'].append(traceback.format_exc())
+        return None
+    if out.reason.startswith('internal error'):
+        record['internal'].append(out.reason)
+    return out
+
+
+def run_hostile(shape, goals, seed, plan_latency):
+    """One object on the hostile table; returns the figures."""
+    planner = dict(DEFAULTS, **shape)
+    sim = dict(DEFAULTS, **shape, **HOSTILE_TRACKER, **HOSTILE_TABLE)
+    vt = VirtualTable(planner, sim, plan_latency=plan_latency)
+    vt.settle(0.5)
+    rng = np.random.default_rng(seed + 1)
+    record = {'escaped': [], 'internal': [], 'traces': []}
+    outcomes, estimates, truths = [], [], []
+    mu = sim['surface.friction']
+    for i, goal in enumerate(goals, start=1):
+        if i == CHANGE_AT:
+            mu *= CHANGE_FACTOR
+            vt.set_table(friction=mu)
+        if i > 1 and (i - 1) % BUMP_EVERY == 0:
+            bump(vt, rng)
+        outcomes.append(hostile_goal(vt, goal, record))
+        estimates.append(vt.logic.estimator.estimate())
+        truths.append(mu)
+    truth = {'μ': mu, 'e': sim['striker.restitution'], 'μ_s': sim['striker.friction']}
+    return {'vt': vt, 'outcomes': outcomes, 'estimates': estimates, 'truths': truths,
+            'truth': truth, **record}
+
+
+def coverage(estimates, truths, start):
+    """Shares of the goals from ``start`` (0-based) at which the true μ is within 1, 2, 3 σ."""
+    z = [abs(e.friction - t) / e.friction_sigma if e.friction_sigma > 0 else math.inf
+         for e, t in zip(estimates[start:], truths[start:])]
+    return [sum(x <= k for x in z) / max(len(z), 1) for k in (1, 2, 3)]
+
+
+def report_hostile(name, fig, wall):
+    """Print one object's block; returns whether it met the targets."""
+    vt, outcomes = fig['vt'], fig['outcomes']
+    n = len(outcomes)
+    done = [o for o in outcomes if o is not None]
+    reached = sum(o.state.value == 'succeeded' for o in done)
+    strikes = statistics.mean(o.strikes for o in done) if done else math.nan
+    by_key = Counter(r.key for r in vt.refusals)
+    exceptions = len(fig['escaped']) + len(fig['internal'])
+    print(f'{name}: reached {reached}/{n} ({reached / n:.0%}), strikes per goal {strikes:.2f}, '
+          f'strikes at a moving object {vt.moving_strikes}, refusals '
+          f'{dict(sorted(by_key.items())) or 0}, exceptions {len(fig["escaped"])} escaped + '
+          f'{len(fig["internal"])} internal; {wall:.0f} s')
+    est, truth = fig['estimates'][-1], fig['truth']
+    rows = (('μ', est.friction, est.friction_sigma), ('e', est.restitution,
+            est.restitution_sigma), ('μ_s', est.striker_friction, est.striker_friction_sigma))
+    print('    learnt ' + '; '.join(
+        f'{k} {v:.4f} ± {sd:.4f} (truth {truth[k]:.3g}, z {(v - truth[k]) / sd:+.2f})'
+        if sd > 0 else f'{k} {v:.4f} (not learnt)' for k, v, sd in rows)
+        + f'; {est.updates} updates')
+    rejected = getattr(vt.logic.estimator, 'rejected', None)
+    if rejected is not None:
+        print(f'    rejected observations: {dict(sorted(rejected.items())) or 0}')
+    start = CHANGE_AT - 1 + SETTLE_AFTER_CHANGE
+    if n > start:
+        c1, c2, c3 = coverage(fig['estimates'], fig['truths'], start)
+        print(f'    μ after the change (goals {start + 1}–{n}): truth within 1σ {c1:.0%}, '
+              f'2σ {c2:.0%}, 3σ {c3:.0%}')
+    for key in sorted(by_key):
+        print(f'    refused ({key}), e.g.: {next(r.text for r in vt.refusals if r.key == key)}')
+    for reason in [o.reason for o in done if o.state.value != 'succeeded'][:3]:
+        print(f'    not reached: {reason}')
+    for text in (fig['escaped'] + fig['internal'])[:3]:
+        print(f'    exception: {text.strip()[:300]}')
+    return reached / n >= HOSTILE_REACHED and exceptions == 0
+
+
+def main_hostile(args):
+    """Run ``--hostile``: every object (or ``--object``) on the hostile table."""
+    goals = random_goals(args.goals or HOSTILE_GOALS, args.seed)
+    names = [args.object] if args.object else ['ring', 'barbell', 'box']
+    print(f'hostile table: {HOSTILE_TABLE}, tracker {HOSTILE_TRACKER}; bump every '
+          f'{BUMP_EVERY} goals, μ ×{CHANGE_FACTOR} before goal {CHANGE_AT}; plan latency '
+          f'{args.plan_latency:g} s; {len(goals)} goals, seed {args.seed}')
+    verdicts = {}
+    for name in names:
+        t0 = time.perf_counter()
+        fig = run_hostile(OBJECTS[name], goals, args.seed, args.plan_latency)
+        verdicts[name] = report_hostile(name, fig, time.perf_counter() - t0)
+    ok = all(verdicts.values())
+    print(('PASS' if ok else 'FAIL') + f': reached ≥ {HOSTILE_REACHED:.0%} and no exception — '
+          + ', '.join(f'{k} {"met" if v else "NOT met"}' for k, v in verdicts.items()))
+    return 0 if ok else 1
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[1])
-    ap.add_argument('--goals', type=int, default=100)
+    ap.add_argument('--goals', type=int, default=None)
     ap.add_argument('--seed', type=int, default=7)
-    ap.add_argument('--object', choices=sorted(OBJECTS), default='ring')
+    ap.add_argument('--object', choices=sorted(OBJECTS), default=None)
+    ap.add_argument('--hostile', action='store_true', help='the hostile table of issue 15')
+    ap.add_argument('--plan-latency', type=float, default=0.0,
+                    help='[s] of clock time each plan takes (--hostile only)')
     args = ap.parse_args(argv)
+    if args.hostile:
+        return main_hostile(args)
+    args.goals = 100 if args.goals is None else args.goals
+    args.object = args.object or 'ring'
     goals = random_goals(args.goals, args.seed)
     shape = OBJECTS[args.object]
     planar = bool(shape)

@@ -7,11 +7,17 @@ classes (:class:`goal.GoalLogic`, :class:`sim.CommandGate`,
 same questions as the nodes over DDS, thousands of times faster and
 reproducibly: the real-table benchmark and the goal-logic tests run on it.
 Clock: simulated seconds, stepped by ``1 / sim.rate``; the tracker samples
-at ``sim.publish_rate``; timers tick at 20 Hz as the planner's do.
+at ``sim.publish_rate``; timers tick at 20 Hz as the planner's do.  With
+``plan_latency`` each plan takes that much clock time, as a slow planner's does
+in a node: the table goes on meanwhile, and the tracker samples that arrive
+queue up and reach the planner, stamped when it reads them, once it is back.
+The sim's refusals reach the planner the same way (``GoalLogic.on_refusal``, if
+it has one), as the node's ``diagnostics`` do.  :meth:`VirtualTable.bump` and
+:meth:`VirtualTable.set_table` change the truth behind the planner's back.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import math
 
 from . import config
@@ -45,9 +51,10 @@ class VirtualTable:
     """
 
     def __init__(self, planner, sim, estimator: TableEstimator = None,
-                 command_delay=0.0):
+                 command_delay=0.0, plan_latency=0.0):
         self.t = 0.0
         self.command_delay = command_delay     #: [s] from the planner's send to the striker
+        self.plan_latency = plan_latency       #: [s] of clock time each plan takes
         self._in_flight = []
         self.dt = 1.0 / sim['sim.rate']
         self.sample_period = 1.0 / sim['sim.publish_rate']
@@ -55,10 +62,13 @@ class VirtualTable:
         self._next_tick = 0.0
         self.statuses = []
         self.refusals = []
+        self._unread_refusals = []             #: refusals the planner has not read yet
+        self._strike_stamp = None              #: [ns] of the command the planner sent last
+        self.moving_strikes = 0                #: commands that reached a sliding object
         self.logic = GoalLogic(config.make_object(planner), config.make_striker(planner),
                                config.make_goal_config(planner), self._on_strike,
                                self.statuses.append,
-                               estimator=estimator)
+                               estimator=estimator, clock=self._planner_clock)
         start = Pose2D(sim['sim.initial_x'], sim['sim.initial_y'], sim['sim.initial_theta'])
         self.puck = SimulatedPuck(config.make_object(sim), config.make_striker(sim), start,
                                   config.make_error_model(sim, 'sim.noise.'),
@@ -72,6 +82,7 @@ class VirtualTable:
 
     def _on_strike(self, command):
         """Send a command: it reaches the striker ``command_delay`` later, stamped now."""
+        self._strike_stamp = round(self.t * NS)
         self._in_flight.append((self.t + self.command_delay, self.t, command))
 
     def _deliver(self, stamp, command):
@@ -79,21 +90,66 @@ class VirtualTable:
         s = command.plan.strike
         q = (0.0, 0.0, math.sin(0.5 * s.heading), math.cos(0.5 * s.heading))
         now, stamp = round(self.t * NS), round(stamp * NS)
+        if self.puck.sliding:   # the truth: this strike reached a moving object
+            self.moving_strikes += 1
         _, refused = self.gate.offer_pose(now, stamp, 'odom', s.contact, q,
                                           self.puck.inward_normal)
         request, more = self.gate.offer_velocity(now, stamp, 'odom',
                                                  (s.velocity[0], s.velocity[1], 0.0),
                                                  (0.0, 0.0, 0.0))
-        self.refusals += refused + more
+        refusals = refused + more
         if request is not None:
             try:
                 self.puck.strike(self.t, request.contact, request.velocity)
                 self.gate.accept()
             except ValueError as exc:
-                self.refusals.append(self.gate.refuse('physics', str(exc)))
+                refusals.append(self.gate.refuse('physics', str(exc), request.stamp))
+        self.refusals += refusals
+        self._unread_refusals += refusals
 
-    def step(self):
-        """Advance the fake clock by one sim step."""
+    def bump(self, pose: Pose2D):
+        """Teleport the object to ``pose`` at rest, as the sim node's ``sim/set_pose`` does."""
+        self.puck.teleport(pose)
+        self.tracker.clear()
+        self.tracker.observe(self.t, pose)   # the node publishes at once
+
+    def set_table(self, friction=None, restitution=None, striker_friction=None):
+        """
+        Change the true table at run time, behind the planner's back (None keeps a value).
+
+        ``friction``: the surface's μ; ``restitution`` e and ``striker_friction`` μ_s: the
+        striker's.  A slide under way ends with the old models.
+        """
+        obj, striker = self.puck.obj, self.puck.striker
+        if friction is not None:
+            obj = obj.with_friction(friction)
+        changes = {k: v for k, v in (('restitution', restitution),
+                                     ('friction', striker_friction)) if v is not None}
+        self.puck.configure(obj, replace(striker, **changes) if changes else striker)
+
+    def _read_refusals(self):
+        """
+        Feed the refusals that reached the planner to its logic (if it takes them).
+
+        As the planner node does: only a refusal of the strike it sent last (by stamp).
+        """
+        unread, self._unread_refusals = self._unread_refusals, []
+        on_refusal = getattr(self.logic, 'on_refusal', None)
+        if on_refusal is None:
+            return
+        for refusal in unread:
+            if refusal.stamp == self._strike_stamp:
+                on_refusal(self.t, refusal.key, refusal.text)
+
+    def _planner_clock(self):
+        """Read the planner's clock after a plan: ``plan_latency`` of table time has passed."""
+        end = self.t + self.plan_latency
+        while self.t < end:   # the planner is busy: nothing reaches it
+            self._advance_table()
+        return self.t
+
+    def _advance_table(self):
+        """One sim step of the table alone: the puck, commands arriving, the tracker sampling."""
         self.t += self.dt
         self.puck.advance(self.t)
         while self._in_flight and self._in_flight[0][0] <= self.t:
@@ -102,6 +158,11 @@ class VirtualTable:
         if self.t >= self._next_sample:
             self._next_sample += self.sample_period
             self.tracker.observe(self.t, self.puck.pose)
+
+    def step(self):
+        """Advance the fake clock by one sim step."""
+        self._advance_table()
+        self._read_refusals()
         for seen in self.tracker.due(self.t):
             self.logic.on_pose(self.t, seen)
         if self.t >= self._next_tick:

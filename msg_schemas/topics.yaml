@@ -48,7 +48,7 @@ topics:
   diagnostics:
     type: diagnostic_msgs/msg/DiagnosticArray
     publishers: [impulse_planner, sim_puck]
-    subscribers: []
+    subscribers: [impulse_planner]
     frame: none
     units: {values: SI strings}
     semantics: >-
@@ -59,10 +59,16 @@ topics:
       predicted_x|y|theta, striker_speed [m/s], error_bound_position [m], error_bound_angle [rad],
       performability_single (no|maybe|yes), performability_multi, strikes_bound; and after every
       learnt strike "impulse_planner: model" with surface.friction, striker.restitution,
-      striker.friction, each with a _sigma twin, and updates.  sim_puck: "sim_puck: commands"
-      after every command, message = the last refusal (or accepted), values accepted, refused,
-      refused_<reason> (speed | stale | future | replay | frame | orientation | unpaired |
-      malformed | physics).
+      striker.friction, each with a _sigma twin, updates, rejected and rejected_<reason> (observations
+      not learnt from: uninformative | moved_nothing | bump | innovation | inconsistent |
+      out_of_range | model_failed); the planner reads the "<driver>: commands" statuses to learn, by
+      last_refused_stamp, that the strike it sent was refused.  sim_puck: "sim_puck: commands"
+      after every command, at once, message = "refused (<reason>): <text>" for a refusal (or
+      accepted), values accepted, refused, refused_<reason> (speed | stale | future | replay |
+      frame | orientation | unpaired | malformed | flood | physics), last_refusal (the latest
+      refusal's reason, '' before any) and last_refused_stamp (that command's header.stamp in
+      integer ns, '' when unknown).  One command is one refusal: a refused half takes the other
+      half of its stamp with it, uncounted.
   markers:
     type: visualization_msgs/msg/MarkerArray
     publishers: [impulse_planner]

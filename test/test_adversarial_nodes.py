@@ -15,17 +15,34 @@ import subprocess
 import sys
 import time
 
+from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import PoseStamped
 from impulse_ros.nodes import params
+from impulse_ros.nodes.sim_puck_node import SimPuckNode
 import pytest
 from rclpy.parameter import Parameter
-from rogue import NS, Rig, stamp_of
+import rogue
+from rogue import COMMANDS, NS, stamp_of
 
 SIM, PLANNER = 'sim_puck', 'impulse_planner'
 GOAL_ID = re.compile(r'^(\d+)-(\d+)$')
 
 
 pytestmark = pytest.mark.usefixtures('ros')
+LAST = ('last_refusal', 'last_refused_stamp')   #: the status values that are not counts
+
+
+class Rig(rogue.Rig):
+    """The rogue rig, reading the last refusal's key and stamp apart from the counts."""
+
+    def _on_diag(self, msg):
+        for st in msg.status:
+            if st.name == COMMANDS:
+                values = {k.key: k.value for k in st.values}
+                last = {k: values.pop(k) for k in LAST if k in values}
+                self.sim_statuses.append(
+                    (st.message, {k: int(v) for k, v in values.items()}, st.level))
+                self.sim_last = getattr(self, 'sim_last', []) + [last]
 
 
 @pytest.fixture
@@ -77,6 +94,7 @@ def test_clean_command_is_executed_and_counted(rig):
     assert rig.spin_until(lambda: rig.count('accepted') == 1, 3.0), rig.sim_statuses
     message, counts, level = rig.sim_statuses[-1]
     assert message == 'accepted' and counts == {'accepted': 1, 'refused': 0}
+    assert rig.sim_last[-1] == {'last_refusal': '', 'last_refused_stamp': ''}
     rest = rig.wait_rest()
     assert rig.sim.puck.strikes == 1 and rest.x - start.x > 0.05   # struck along +x
     rig.spin_for(0.1)
@@ -99,16 +117,41 @@ def test_striker_speed_above_max_speed_is_refused(rig, speed, capfd):
         assert 'striker.max_speed' in lines[0] and 'striker.max_speed' in rig.messages()[0]
 
 
-def test_speed_refused_whichever_half_arrives_first(rig):
+@pytest.mark.parametrize('vel_first', [True, False], ids=['vel-first', 'pose-first'])
+def test_speed_refused_whichever_half_arrives_first(rig, vel_first):
     pose = rig.sim.puck.pose
     contact, quaternion, velocity = rig.geometry(100.0)
     stamp = rig.stamp()
-    rig.send_vel(stamp, velocity)
-    rig.spin_for(0.1)
-    rig.send_pose(stamp, contact, quaternion)
-    counts = _refused(rig, 'speed')
-    assert counts['refused_speed'] == 1 and counts['refused'] == 2   # the pose half goes too
+    halves = [lambda: rig.send_vel(stamp, velocity),
+              lambda: rig.send_pose(stamp, contact, quaternion)]
+    for send in (halves if vel_first else halves[::-1]):
+        send()
+        rig.spin_for(0.1)
+    counts = _refused(rig, 'speed', settle=1.0)   # past sim.command_timeout: nothing expires
+    assert counts == {'accepted': 0, 'refused': 1, 'refused_speed': 1}   # one command, one
+    assert len(rig.sim_statuses) == 1 and rig.sim.gate.partners_dropped == 1
     _at_rest_where_it_was(rig, pose)
+
+
+@pytest.mark.parametrize('rig', [{'sim.time_scale': 1.0}], indirect=True)
+def test_each_refusal_is_published_with_its_reason_text_and_stamp(rig):
+    stamp = rig.strike(speed=5.0, settle=0.0)
+    assert rig.spin_until(lambda: rig.count('speed') == 1, 3.0), rig.sim_statuses
+    message, _, level = rig.sim_statuses[-1]
+    assert re.fullmatch(r'refused \(speed\): striker speed 5 m/s is above striker\.max_speed '
+                        r'3 m/s', message), message
+    assert rig.sim_last[-1] == {'last_refusal': 'speed',
+                                'last_refused_stamp': str(stamp.sec * NS + stamp.nanosec)}
+    assert level == DiagnosticStatus.WARN
+    rig.strike(speed=2.5, settle=0.05)                     # accepted: the last refusal stays
+    assert rig.spin_until(lambda: rig.count('accepted') == 1, 3.0), rig.sim_statuses
+    assert rig.sim_statuses[-1][0] == 'accepted' and rig.sim_last[-1]['last_refusal'] == 'speed'
+    assert rig.sim.puck.sliding
+    later = rig.strike(speed=1.0, settle=0.05)             # at a sliding puck: physics
+    assert rig.spin_until(lambda: rig.count('physics') == 1, 3.0), rig.sim_statuses
+    assert rig.sim_statuses[-1][0].startswith('refused (physics): ')
+    assert rig.sim_last[-1] == {'last_refusal': 'physics',
+                                'last_refused_stamp': str(later.sec * NS + later.nanosec)}
 
 
 @pytest.mark.parametrize('offset, key', [(None, 'stale'), (-2.0, 'stale'), (-0.8, 'stale'),
@@ -315,7 +358,13 @@ def test_goal_with_no_pose_ever_fails_within_pose_timeout(rig):
 @pytest.mark.parametrize('rig', [{'sim': False, 'planner': True, 'planner.strike_timeout': 0.3,
                                   'planner.max_strikes': 2}], indirect=True)
 def test_strike_timeout_transition_is_published(rig):
-    rig.start_sim(frame_id='map')            # refuses every command of the planner (odom)
+    # A striker that never hears the velocity halves: each strike_pose waits for its partner
+    # (sim.command_timeout 3 s) far longer than the planner waits for motion (0.3 s).
+    rig.sim = SimPuckNode(cli_args=['--ros-args', '-r', 'striker/cmd_vel:=striker/lost'],
+                          parameter_overrides=rogue.overrides(
+                              dict(rig.values, **{'sim.command_timeout': 3.0})))
+    rig.executor.add_node(rig.sim)
+    assert rig.spin_until(lambda: rig.odoms, 10.0), 'sim did not start'
     _ready(rig)
     rig.client.send(0.3, 0.0, 0.0)
     out = _outcome(rig, 20.0)
@@ -324,8 +373,28 @@ def test_strike_timeout_transition_is_published(rig):
                 if s['state'] == 'planning' and 'planner.strike_timeout' in s['reason']]
     assert len(timeouts) >= 1, [(s['state'], s['reason']) for s in history]
     assert out['state'] == 'failed' and int(out['strike']) >= 1 and out['reason'], out
-    assert rig.count('accepted') == 0 and rig.count('frame') >= 2
+    assert rig.spin_until(lambda: rig.count('unpaired') >= 1, 5.0), rig.sim_statuses[-1:]
+    assert rig.count('accepted') == 0
     assert rig.sim.puck.strikes == 0 and rig.sim.puck.pose.x == 0.0
+
+
+@pytest.mark.parametrize('rig', [{'sim': False, 'planner': True, 'planner.strike_timeout': 5.0,
+                                  'planner.max_strikes': 2}], indirect=True)
+def test_a_refusal_reaches_the_planner_by_its_stamp(rig):
+    rig.start_sim(frame_id='map')            # refuses every command of the planner (odom)
+    _ready(rig)
+    sent = time.monotonic()
+    rig.client.send(0.3, 0.0, 0.0)
+    out = _outcome(rig, 20.0)
+    reasons = [s['reason'] for s in rig.client.history()]
+    assert time.monotonic() - sent < 5.0, reasons       # long before planner.strike_timeout
+    assert any("frame_id 'odom' is not 'map'" in r for r in reasons), reasons
+    assert not any('planner.strike_timeout' in r for r in reasons), reasons
+    assert out['state'] == 'failed' and rig.count('accepted') == 0
+    stamps = {int(last['last_refused_stamp']) for last in rig.sim_last}
+    sent_stamps = {c.header.stamp.sec * NS + c.header.stamp.nanosec for c in rig.cmd_vels}
+    assert stamps and stamps <= sent_stamps             # each refusal names a strike it was
+    assert rig.count('refused') == len(sent_stamps)     # one refusal per command
 
 
 @pytest.mark.parametrize('rig', [{'planner': True}], indirect=True)

@@ -89,3 +89,95 @@ def test_replays_stay_refused_after_a_flood_and_old_stamps_are_forgotten():
     later = 20 * NS                           # ten seconds on: the memory is by age
     assert offer(g, now=later, stamp=later)[0] is not None
     assert len(g._used) < 10
+
+
+# -- one command, one refusal (issue 15) --------------------------------------------------------
+
+def pose_half(g, now=10 * NS, stamp=10 * NS, q=yaw_q(0.0), frame='odom'):
+    return g.offer_pose(now, stamp, frame, (-R, 0.0), q, normal)
+
+
+def vel_half(g, now=10 * NS, stamp=10 * NS, v=(1.0, 0.0, 0.0), frame='odom'):
+    return g.offer_velocity(now, stamp, frame, v, (0.0, 0.0, 0.0))
+
+
+def refused_total(g):
+    return sum(n for k, n in g.counts.items() if k != 'accepted')
+
+
+@pytest.mark.parametrize('order', ['pose-first', 'vel-first'])
+def test_a_refused_half_takes_its_partner_without_a_second_count(order):
+    g = gate()
+    halves = [lambda: pose_half(g), lambda: vel_half(g, now=10 * NS + 1000, v=(3.5, 0.0, 0.0))]
+    if order == 'vel-first':
+        halves.reverse()
+    first, second = (half() for half in halves)
+    refusals = first[1] + second[1]
+    assert first[0] is None and second[0] is None
+    assert [r.key for r in refusals] == ['speed'] and refusals[0].stamp == 10 * NS
+    assert g.partners_dropped == 1
+    assert g.expire(12 * NS) == []                 # nothing left to expire as unpaired
+    assert g.counts == {'speed': 1} and refused_total(g) == 1
+
+
+@pytest.mark.parametrize('partner', [
+    {'q': yaw_q(0.5)},                     # a partner with a problem of its own
+    {'frame': 'map'},
+    {},                                    # a clean partner
+])
+def test_a_late_partner_goes_uncounted_whatever_it_holds(partner):
+    g = gate()
+    _, refused = vel_half(g, v=(3.5, 0.0, 0.0))
+    req, more = pose_half(g, now=10 * NS + NS // 5, **partner)
+    assert req is None and more == [] and [r.key for r in refused] == ['speed']
+    assert refused_total(g) == 1 and g.expire(12 * NS) == []
+
+
+def test_a_third_half_of_a_refused_command_is_judged_anew():
+    g = gate()
+    vel_half(g, v=(3.5, 0.0, 0.0))
+    pose_half(g, now=10 * NS + 100)                # the partner: taken along
+    req, refusals = pose_half(g, now=10 * NS + 200)  # one more: a replay, counted
+    assert req is None and [r.key for r in refusals] == ['replay']
+    assert g.counts == {'speed': 1, 'replay': 1}
+
+
+def test_a_partner_after_the_timeout_is_counted_as_what_it_is():
+    g = gate()
+    vel_half(g, v=(3.5, 0.0, 0.0))
+    req, refusals = pose_half(g, now=10 * NS + 6 * NS // 10)
+    assert req is None and [r.key for r in refusals] == ['stale']
+
+
+def test_a_duplicate_of_a_pending_half_leaves_the_command_be():
+    g = gate()
+    pose_half(g)
+    _, dup = pose_half(g, now=10 * NS + 100)
+    req, refusals = vel_half(g, now=10 * NS + 200)
+    assert [r.key for r in dup] == ['replay'] and req is not None and refusals == []
+
+
+def test_a_partner_of_an_expired_half_goes_uncounted():
+    g = gate()
+    pose_half(g, stamp=10 * NS + 4 * NS // 10)     # 0.4 s ahead: waits, then expires
+    (late,) = g.expire(10 * NS + 6 * NS // 10)
+    assert late.key == 'unpaired' and late.stamp == 10 * NS + 4 * NS // 10
+    req, refusals = vel_half(g, now=10 * NS + 7 * NS // 10, stamp=10 * NS + 4 * NS // 10)
+    assert req is None and refusals == [] and refused_total(g) == 1
+
+
+def test_refusals_found_after_pairing_carry_the_stamp():
+    g = gate()
+    req, _ = offer(g)
+    refusal = g.refuse('physics', 'the puck is still sliding', req.stamp)
+    assert refusal.stamp == 10 * NS and g.counts['physics'] == 1
+
+
+def test_the_memory_of_refused_halves_is_bounded_and_forgotten_by_age():
+    g = gate()
+    for k in range(5000):                     # a flood of refused lone halves
+        pose_half(g, now=10 * NS + k, stamp=10 * NS + k, frame='map')
+    assert len(g._refused) <= 4096
+    later = 11 * NS                           # a timeout on: all of them are forgotten
+    pose_half(g, now=later, stamp=later, frame='map')
+    assert len(g._refused) == 1

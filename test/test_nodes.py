@@ -251,8 +251,9 @@ def test_executable_exits_nonzero_on_invalid_file(tmp_path):
             timeout=60,
             env=dict(os.environ),
         )
-        assert proc.returncode != 0
-        assert 'object.mass' in proc.stderr
+        lines = [ln for ln in proc.stderr.splitlines() if 'invalid configuration' in ln]
+        assert proc.returncode == 1 and 'Traceback' not in proc.stderr, proc.stderr
+        assert len(lines) == 1 and 'object.mass' in lines[0], proc.stderr   # one line
 
 
 TRACKER = {'sim.pose_noise.position': 5e-4, 'sim.pose_noise.angle': 5e-3,

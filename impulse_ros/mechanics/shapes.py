@@ -104,16 +104,20 @@ def strike_outcome(obj, striker, start: Pose2D, strike, rim_tolerance):
 
     Returns (distance [m] from the start position, rotation [rad], heading [rad] of the
     displacement, duration [s]) — what a tracker sees of a slide, and what the estimator
-    predicts.  ``rim_tolerance`` [m] is how far off the rim a symmetric object's contact
-    may be.  Raises ValueError when the strike misses.
+    predicts.  ``rim_tolerance`` [m] is how far off the boundary the contact may be: a
+    non-symmetric object is then struck, as a real striker strikes it, at the boundary
+    point nearest the contact, with the normal there.  Raises ValueError when the strike
+    misses.
     """
     if not is_planar(obj):
         hit = impact(obj, striker, (start.x, start.y), strike.contact, strike.velocity,
                      rim_tolerance=rim_tolerance)
         rest = obj.slide_full(hit.speed, hit.omega)
         return rest.distance, rest.rotation, hit.heading, rest.duration
-    _, _, rest, duration = _planar_strike(obj, striker, start, strike.contact, strike.heading,
-                                          strike.velocity)
+    found = obj.boundary_point(start, strike.contact, max(rim_tolerance, 1e-6 * obj.radius))
+    if found is None:
+        raise ValueError(f'the contact is more than {rim_tolerance:.3g} m off the boundary')
+    _, _, rest, duration = _planar_strike(obj, striker, start, *found, strike.velocity)
     dx, dy = rest.x - start.x, rest.y - start.y
     return math.hypot(dx, dy), rest.theta - start.theta, math.atan2(dy, dx), duration
 

@@ -10,6 +10,7 @@ import rclpy
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
 
+from .entry import StopSignals
 from ..mechanics import Pose2D
 
 CONFIGURATION_ERRORS = (ValueError, TypeError, InvalidParameterValueException,
@@ -36,27 +37,75 @@ def stamp_nanoseconds(stamp):
     return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
 
 
-def run(node_factory, args=None):
+def _stopping(stop):
+    """Whether a stop was requested (a signal, or rclpy's handler shut the context down)."""
+    return bool(stop.received) or not rclpy.ok()
+
+
+def run(node_factory, args=None, stop=None):
     """
-    Run an executable's node: spin until Ctrl-C or shutdown, then clean up.
+    Run an executable's node: spin until SIGINT, SIGTERM or shutdown, then clean up.
 
     Only a failure to *construct* the node (an invalid parameter file or
     override) is an invalid configuration: it prints one line and exits 1.
+    A stop signal at any time (while the node is built, spinning or being
+    destroyed) ends it quietly with exit code 0, as a requested stop: the
+    handlers installed here only record it, and rclpy's own (installed by
+    ``rclpy.init``, chained to these) shut the context down, which wakes the
+    executor and makes whatever was under way give up; errors raised by that
+    give-up are the stop, not a failure; further stop signals are then ignored
+    while the process exits.  ``stop``: the :class:`entry.StopSignals` an entry
+    point installed before its imports (default: installed here).
     """
-    rclpy.init(args=args)
+    stop = stop or StopSignals().install()
     try:
+        return 0 if stop.received else _run(node_factory, args, stop)
+    finally:
+        stop.restore()
+
+
+def _run(node_factory, args, stop):
+    """:func:`run` from ``rclpy.init`` on; returns the exit code."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        if stop.received:   # arrived during init, before rclpy's handlers
+            return 0
         try:
             node = node_factory()
         except CONFIGURATION_ERRORS as exc:
+            if _stopping(stop):
+                return 0
             print(f'[{node_factory.__name__}] invalid configuration: {exc}', file=sys.stderr)
             return 1
-        try:
-            rclpy.spin(node)
-        except (KeyboardInterrupt, ExternalShutdownException):
-            pass
-        finally:
-            node.destroy_node()
+        except Exception:   # noqa: B902 - a stop under construction is no failure
+            if _stopping(stop):
+                return 0
+            raise
+        if not _stopping(stop):
+            _spin(node, stop)
     finally:
-        if rclpy.ok():
-            rclpy.shutdown()
+        if node is not None:
+            _destroy(node, stop)
+        rclpy.try_shutdown()
     return 0
+
+
+def _spin(node, stop):
+    """Spin ``node`` until the context is shut down; errors of a stop are the stop."""
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except Exception:   # noqa: B902 - e.g. a publish racing the shutdown of the context
+        if not _stopping(stop):
+            raise
+
+
+def _destroy(node, stop):
+    """Destroy ``node``; a stop signal that shut the context down meanwhile is no failure."""
+    try:
+        node.destroy_node()
+    except Exception:   # noqa: B902
+        if not _stopping(stop):
+            raise

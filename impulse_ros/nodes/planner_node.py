@@ -143,7 +143,8 @@ class PlannerNode(Node):
                 continue
             self._refusals_seen[status.name] = count
             if values.get('last_refused_stamp') == str(self._strike_stamp):
-                self.logic.on_refusal(self._now(), key, status.message)
+                text = status.message.split(': ', 1)[-1]   # 'refused (<key>): <text>'
+                self.logic.on_refusal(self._now(), key, text)
 
     # -- outputs ---------------------------------------------------------------------
     def _publish_strike(self, command):

@@ -4,10 +4,13 @@ Simulated puck: a striker driver that refuses unsafe commands, the table, and a 
 Subscribes ``striker/strike_pose`` + ``striker/cmd_vel`` (paired by equal
 stamp) and ``sim/set_pose``; publishes ``puck/pose`` (what a camera tracker
 reports: optional noise, dropouts, latency, outliers), ``puck/odom`` (the
-truth) and ``diagnostics`` ("sim_puck: commands", counts of accepted and
-refused commands).  Commands are vetted by :class:`sim.CommandGate`, the
-impulse and slide come from :class:`sim.SimulatedPuck`, the camera from
-:class:`sim.Tracker`; this node wires them to topics, parameters and timers.
+truth) and ``diagnostics`` ("sim_puck: commands" after every command: counts
+of accepted and refused commands, and the last refusal, its key and its
+command's stamp, so a planner can tie a refusal to the strike it sent).
+Commands are vetted by :class:`sim.CommandGate`, the impulse and slide come
+from :class:`sim.SimulatedPuck` (its models warmed up before the timers start
+and whenever the object changes), the camera from :class:`sim.Tracker`; this
+node wires them to topics, parameters and timers.
 """
 from __future__ import annotations
 
@@ -25,6 +28,8 @@ from .msgs import pose_from_msg, pose_to_msg, run, stamp_nanoseconds, yaw_to_qua
 from ..goal.logic import ANGLE_LIMIT, WORKSPACE_LIMIT
 from ..mechanics import Pose2D, rotate
 from ..sim import CommandGate, SimulatedPuck, Tracker
+
+MODEL_PREFIXES = ('object.', 'surface.')   #: the parameters the sim's object is built from
 
 
 @dataclass(frozen=True)
@@ -47,6 +52,7 @@ class SimPuckNode(Node):
         self.gate = None
         self.tracker = None
         self.sim_time = 0.0
+        self._last_refusal = None
         self._last_tick = self.get_clock().now()
         self._tick_timer = self._publish_timer = None
         self.pose_pub = self.create_publisher(Pose2DMsg, 'puck/pose', 10)
@@ -63,7 +69,11 @@ class SimPuckNode(Node):
 
     # -- parameters ------------------------------------------------------------------
     def _build(self, values):
-        obj = params.make_object(values)
+        previous = self.setup
+        same = previous is not None and all(
+            previous.values.get(k) == v for k, v in values.items() if k.startswith(MODEL_PREFIXES))
+        # An unchanged object keeps its built tables; a new one is warmed up when applied.
+        obj = previous.obj if same else params.make_object(values)
         return _SimSetup(dict(values), obj, params.make_striker(values),
                          params.make_error_model(values, 'sim.noise.'))
 
@@ -78,8 +88,7 @@ class SimPuckNode(Node):
             self.tracker = Tracker(seed=seed + 1)
         else:
             self._advance()
-            self.puck.obj, self.puck.striker, self.puck.noise = (setup.obj, setup.striker,
-                                                                 setup.noise)
+            self.puck.configure(setup.obj, setup.striker, setup.noise)   # warms a new object up
         if 'sim.noise.seed' in names:   # a seed set at run time restarts both sequences
             self.puck.rng = np.random.default_rng(seed)
             self.tracker.rng = np.random.default_rng(seed + 1)
@@ -127,7 +136,7 @@ class SimPuckNode(Node):
         try:
             hit, duration = self.puck.strike(self.sim_time, request.contact, request.velocity)
         except ValueError as exc:
-            self._refused(self.gate.refuse('physics', str(exc)))
+            self._refused(self.gate.refuse('physics', str(exc), request.stamp))
             return
         self.gate.accept()
         self.get_logger().info(
@@ -136,10 +145,20 @@ class SimPuckNode(Node):
         self._publish_counts('accepted')
 
     def _refused(self, refusal):
-        self.get_logger().warning(f'strike refused ({refusal.key}): {refusal.text}')
-        self._publish_counts(refusal.text)
+        """Log one refusal and publish it at once (message ``refused (<key>): <text>``)."""
+        line = f'refused ({refusal.key}): {refusal.text}'
+        self.get_logger().warning(f'strike {line}')
+        self._last_refusal = refusal
+        self._publish_counts(line)
 
     def _publish_counts(self, last):
+        """
+        Publish "sim_puck: commands": ``last`` as the message, the counts, the last refusal.
+
+        Values: ``accepted``, ``refused``, ``refused_<key>`` (counts), ``last_refusal`` (the
+        key of the latest refusal) and ``last_refused_stamp`` (its command's stamp [ns]),
+        both '' before any refusal (and the stamp when the refusal has none).
+        """
         counts = self.gate.counts
         refused = sum(n for k, n in counts.items() if k != 'accepted')
         status = DiagnosticStatus(level=DiagnosticStatus.WARN if refused else DiagnosticStatus.OK,
@@ -147,6 +166,10 @@ class SimPuckNode(Node):
                                   hardware_id='impulse_ros')
         fields = {'accepted': counts['accepted'], 'refused': refused}
         fields.update({f'refused_{k}': n for k, n in sorted(counts.items()) if k != 'accepted'})
+        last_refusal = self._last_refusal
+        stamp = None if last_refusal is None else last_refusal.stamp
+        fields['last_refusal'] = '' if last_refusal is None else last_refusal.key
+        fields['last_refused_stamp'] = '' if stamp is None else stamp
         status.values = [KeyValue(key=k, value=str(n)) for k, n in fields.items()]
         arr = DiagnosticArray(status=[status])
         arr.header.stamp = self.get_clock().now().to_msg()

@@ -6,6 +6,9 @@ normal) and a striker velocity with the same stamp.  A real striker must not
 act on a command that is stale, from the future, replayed, in another frame,
 faster than its limit, geometrically inconsistent or half missing, so each is
 refused with a reason and counted; a refused command never moves the puck.
+One command is one count: a refused half takes its partner (the other half of
+its stamp, pending or arriving within the timeout) with it, uncounted, and so
+does a half that expired unpaired.
 Times and stamps are integer nanoseconds on the sim's clock (a float second resolves
 only ~240 ns today: two stamps 50 ns apart must not pair or pass as one).
 """
@@ -40,10 +43,11 @@ class StrikeRequest:
 
 @dataclass(frozen=True)
 class Refusal:
-    """Why a command was refused: a short key (counted) and one line for people."""
+    """Why a command was refused: a short key (counted), one line for people, its stamp."""
 
     key: str
     text: str
+    stamp: int = None         #: [ns] of the refused command; None when not known
 
 
 class CommandGate:
@@ -60,8 +64,10 @@ class CommandGate:
         self.frame_id, self.max_speed = frame_id, max_speed
         self.timeout, self.orientation_tolerance = timeout, orientation_tolerance
         self.counts = Counter()
+        self.partners_dropped = 0   #: halves taken with a refused partner (not counted)
         self._pending = {'pose': {}, 'vel': {}}
         self._used = {}
+        self._refused = {}          #: stamp → (when refused [ns], kind of the refused half)
 
     def offer_pose(self, now, stamp, frame_id, contact, quaternion, normal):
         """
@@ -104,10 +110,11 @@ class CommandGate:
             for stamp in late:
                 del pending[stamp]
                 self._remember(stamp, now)
+                self._mark_refused(stamp, now, kind)   # a partner arriving now goes with it
                 other = 'cmd_vel' if kind == 'pose' else 'strike_pose'
                 out.append(self._count(Refusal(
                     'unpaired', f'{self._name(kind)} of stamp {stamp / NS:.3f} s had no '
-                                f'{other} within {self.timeout:g} s')))
+                                f'{other} within {self.timeout:g} s', stamp)))
         return out
 
     # -- rules ---------------------------------------------------------------------
@@ -154,34 +161,61 @@ class CommandGate:
     # -- pairing ---------------------------------------------------------------------
     def _pair(self, now, stamp, kind, payload, problem):
         other = 'vel' if kind == 'pose' else 'pose'
-        refusals = []
+        if self._taken_with_partner(now, stamp, kind):
+            return None, []
         if problem is not None:
-            refusals.append(self._count(problem))
-            if stamp in self._pending[other]:   # its partner goes too
-                del self._pending[other][stamp]
-                refusals.append(self._count(Refusal(
-                    'unpaired', f'{self._name(other)} of stamp {stamp / NS:.3f} s lost its '
-                                f'partner ({problem.key})')))
+            refusal = self._count(Refusal(problem.key, problem.text, stamp))
+            duplicate = problem.key == 'replay' and stamp in self._pending[kind]
+            if not duplicate:   # (a duplicate of a pending half leaves the command be)
+                if self._pending[other].pop(stamp, None) is not None:
+                    self.partners_dropped += 1     # its partner goes too, uncounted
+                else:
+                    self._mark_refused(stamp, now, kind)   # and so does a later one
             if problem.key not in ('replay', 'flood', 'stale', 'future'):
                 self._remember(stamp, now)
-            return None, refusals
+            return None, [refusal]
         if stamp not in self._pending[other]:
             self._pending[kind][stamp] = (now, payload)
-            return None, refusals
+            return None, []
         _, partner = self._pending[other].pop(stamp)
         self._remember(stamp, now)
         pose_half, velocity = (payload, partner) if kind == 'pose' else (partner, payload)
         contact, quaternion = pose_half
         yaw = 2.0 * math.atan2(quaternion[2], quaternion[3])
-        return StrikeRequest(stamp, contact, yaw, tuple(velocity)), refusals
+        return StrikeRequest(stamp, contact, yaw, tuple(velocity)), []
+
+    def _taken_with_partner(self, now, stamp, kind):
+        """Whether this half's partner was refused (or expired) lately: it goes uncounted."""
+        entry = self._refused.get(stamp)
+        if entry is None or now - entry[0] > self._timeout_ns or entry[1] == kind:
+            return False
+        del self._refused[stamp]   # the command is complete: a third half is judged anew
+        self.partners_dropped += 1
+        return True
+
+    def _mark_refused(self, stamp, now, kind):
+        """
+        Remember a refused half for its partner (bounded as the replay memory is).
+
+        Kept in arrival order, so forgetting those older than the timeout is O(1) each.
+        """
+        refused = self._refused
+        while refused:
+            oldest = next(iter(refused))
+            if now - refused[oldest][0] <= self._timeout_ns:
+                break
+            del refused[oldest]
+        refused.pop(stamp, None)
+        if len(refused) < USED_STAMPS:   # (beyond, in a flood, a partner is counted)
+            refused[stamp] = (now, kind)
 
     def accept(self):
         """Count a paired command that was executed."""
         self.counts['accepted'] += 1
 
-    def refuse(self, key, text):
-        """Count a refusal found after pairing (by the physics); returns it."""
-        return self._count(Refusal(key, text))
+    def refuse(self, key, text, stamp=None):
+        """Count a refusal found after pairing (by the physics) of ``stamp``; returns it."""
+        return self._count(Refusal(key, text, stamp))
 
     def _remember(self, stamp, now):
         self._used[stamp] = now

@@ -5,6 +5,11 @@ The impulse comes from :func:`mechanics.impact` (friction cone, slip,
 restitution) with the sim's own object, striker and noise, never from the
 planner's intent; the slide interpolates the exact coupled trajectory
 (:meth:`SlidingObject.trajectory`).  Times are simulated seconds.
+
+Everything the mechanics build lazily (a polygon's far-field wrench table, a
+planar object's equivalent disc, a symmetric object's master trajectories) is
+built by :func:`warm_up` when the puck gets its models, so a strike never pays
+for it: the first strike of a barbell or polygon costs what any strike does.
 """
 from __future__ import annotations
 
@@ -15,9 +20,38 @@ import numpy as np
 from ..mechanics import ErrorModel, impact, Pose2D, pose_after_slide, rotate
 from ..mechanics.shapes import is_planar, planar_outcome
 
-__all__ = ['SimulatedPuck']
+__all__ = ['SimulatedPuck', 'warm_up']
 
 RIM_TOLERANCE = 0.05   #: contacts this far off the rim (relative to R) still hit it
+WARM_UP_SPEED = 0.5    #: [m/s] of the rehearsal strike (at most the striker's limit)
+
+
+def warm_up(obj, striker):
+    """
+    Build what a strike of ``obj`` needs now rather than on the first strike; returns ``obj``.
+
+    A symmetric object builds its master trajectories (:meth:`SlidingObject.warm_up`).  A
+    planar object builds, through :meth:`PlanarObject.with_friction` (which builds them once
+    on ``obj`` and shares them with every copy, as the friction noise makes one per strike),
+    its far-field wrench table and equivalent disc, then rehearses one off-centre strike (the
+    impact and the whole slide) on that copy, so nothing is left to build in a strike.
+    """
+    if not is_planar(obj):
+        return obj.warm_up()
+    surface = obj.with_friction(obj.friction)
+    at = Pose2D(0.0, 0.0, 0.0)
+    found = obj.boundary_point(at, (-obj.radius, 0.3 * obj.radius), 2.0 * obj.radius)
+    if found is None:   # cannot happen for a closed boundary; the tables are built anyway
+        return obj
+    contact, normal = found
+    speed = min(WARM_UP_SPEED, striker.max_speed)
+    velocity = (speed * math.cos(normal), speed * math.sin(normal))
+    try:
+        _, twist, _ = planar_outcome(surface, striker, at, contact, normal, velocity)
+        surface.trajectory(*twist)
+    except ValueError:   # a rehearsal the physics refuses has still built the tables
+        pass
+    return obj
 
 
 class _Slide:
@@ -70,16 +104,30 @@ class SimulatedPuck:
 
     ``obj`` (SlidingObject or PlanarObject) and ``striker`` are the *true* models; ``noise``
     (ErrorModel) draws per-strike errors (surface μ, striker speed and direction) from ``rng``.
+    The models are warmed up (:func:`warm_up`) here and in :meth:`configure`.
     """
 
     def __init__(self, obj, striker, pose: Pose2D, noise=ErrorModel(), seed=0):
-        self.obj = obj if is_planar(obj) else obj.warm_up()
-        self.striker, self.noise = striker, noise
+        self.obj = self.striker = self.noise = None
+        self.configure(obj, striker, noise)
         self.rng = np.random.default_rng(seed)
         self.pose = pose
         self.velocity, self.omega = (0.0, 0.0), 0.0
         self.slide = None
         self.strikes = 0
+
+    def configure(self, obj, striker, noise=None):
+        """
+        Take new true models (a slide under way goes on with the old ones); warm a new one up.
+
+        ``noise`` None keeps the current error model.  The next strike costs no more than
+        any other (:func:`warm_up`).
+        """
+        if obj is not self.obj:
+            self.obj = warm_up(obj, striker)
+        self.striker = striker
+        if noise is not None:
+            self.noise = noise
 
     @property
     def sliding(self):
