@@ -235,17 +235,20 @@ def report_hostile(name, fig, wall):
     if rejected is not None:
         print(f'    rejected observations: {dict(sorted(rejected.items())) or 0}')
     start = CHANGE_AT - 1 + SETTLE_AFTER_CHANGE
+    c3 = 1.0
     if n > start:
         c1, c2, c3 = coverage(fig['estimates'], fig['truths'], start)
         print(f'    μ after the change (goals {start + 1}–{n}): truth within 1σ {c1:.0%}, '
               f'2σ {c2:.0%}, 3σ {c3:.0%}')
+    honest = c3 == 1.0 and all(abs(v - truth[k]) <= 3.0 * sd for k, v, sd in rows if sd > 0)
     for key in sorted(by_key):
         print(f'    refused ({key}), e.g.: {next(r.text for r in vt.refusals if r.key == key)}')
     for reason in [o.reason for o in done if o.state.value != 'succeeded'][:3]:
         print(f'    not reached: {reason}')
     for text in (fig['escaped'] + fig['internal'])[:3]:
         print(f'    exception: {text.strip()[:300]}')
-    return reached / n >= HOSTILE_REACHED and exceptions == 0
+    return (reached / n >= HOSTILE_REACHED and exceptions == 0 and vt.moving_strikes == 0
+            and honest)
 
 
 def main_hostile(args):
@@ -261,7 +264,9 @@ def main_hostile(args):
         fig = run_hostile(OBJECTS[name], goals, args.seed, args.plan_latency)
         verdicts[name] = report_hostile(name, fig, time.perf_counter() - t0)
     ok = all(verdicts.values())
-    print(('PASS' if ok else 'FAIL') + f': reached ≥ {HOSTILE_REACHED:.0%} and no exception — '
+    print(('PASS' if ok else 'FAIL') + f': reached ≥ {HOSTILE_REACHED:.0%}, no exception, no '
+          'strike at a moving object, learnt values within 3σ at the end and μ within 3σ '
+          f'from {SETTLE_AFTER_CHANGE} goals after the change on — '
           + ', '.join(f'{k} {"met" if v else "NOT met"}' for k, v in verdicts.items()))
     return 0 if ok else 1
 

@@ -1,9 +1,8 @@
 """Multi-strike planning, inward normals and re-slip of non-symmetric planar objects."""
-import importlib
 import math
 
 from impulse_ros.mechanics import Pose2D
-from impulse_ros.mechanics.impact import InfeasibleStrike, Striker
+from impulse_ros.mechanics.impact import InfeasibleStrike, Strike, Striker
 from impulse_ros.mechanics.planar import _dop853_step, PlanarObject
 from impulse_ros.mechanics.planar_impact import (
     approach_blocked, plan_planar_strike, plan_planar_strikes, planar_impact, strike_for_twist)
@@ -153,18 +152,19 @@ def test_after_an_imperfect_strike_one_near_strike_ends_the_goal():
     # run that failed) lies just outside it: after the first strike of its two-strike chain
     # lands 1 % long, no exact last strike exists, and exact re-planning prepended another
     # small strike every time until the budget ran out.  With the tolerance, one strike that
-    # lands within a quarter of it ends the goal.
-    importlib.import_module('impulse_ros.mechanics.planar_impact')._RECENT.clear()
+    # lands within a quarter of it ends the goal.  The first strike is that of the chain
+    # planned then (the planner now finds a cheaper chain, whose first strike leaves an
+    # exact last strike after a 1 % error): the re-plan has no memory of it.
     bar = PlanarObject.barbell(0.2, 0.12, 0.3, 0.02, friction=0.36)
     striker = Striker(0.3, 0.28, 3.0)
     start = Pose2D(-0.16151338834024712, -0.30939452884731594, 18.047273250906205)
     goal = Pose2D(-0.3200758477338609, -0.3398380212691005, 2.9351789289236114)
     chain = plan_planar_strikes(bar, striker, start, goal, max_strikes=4)
     assert len(chain) == 2
-    pose = _play(bar, start, chain[0].strike, 1.01, striker)
+    first = Strike((-0.16662245794109076, -0.28537215042726205), 3.048476841387605,
+                   (-0.6202470748951829, 0.018777759837503127))
+    pose = _play(bar, start, first, 1.01, striker)
     assert len(plan_planar_strikes(bar, striker, pose, goal, max_strikes=4)) == 2
-    importlib.import_module('impulse_ros.mechanics.planar_impact')._RECENT.clear()
-    plan_planar_strikes(bar, striker, start, goal, max_strikes=4)    # remembered again
     tol = (5e-3, 0.05)
     near = plan_planar_strikes(bar, striker, pose, goal, max_strikes=4, tolerance=tol)
     assert len(near) == 1
@@ -257,3 +257,24 @@ def test_reslip_after_a_stick_matches_brute_force():
     assert (got.x, got.y) == pytest.approx(ref[:2], abs=1e-7 * scale)
     assert got.theta == pytest.approx(ref[2], abs=5e-8)
     assert got.pivot == 2
+
+
+def test_a_plan_depends_on_its_arguments_alone():
+    # Issue 15: warm starts keyed by id() made a plan depend on earlier calls (a freed
+    # object's id reused).  The same call gives the same chain after other plans, on other
+    # objects (created and freed) and to other goals.
+    bar = PlanarObject.barbell(0.17, 0.12, 0.5, end_radius=0.038)
+    start, goal = Pose2D(0.0, 0.0, 0.0), Pose2D(0.1, 0.2, -1.2)
+    first = plan_planar_strikes(bar, STRIKER, start, goal, max_strikes=4, tolerance=(5e-3, 0.05))
+    for k in range(3):
+        other = PlanarObject.barbell(0.17, 0.12, 0.5, end_radius=0.038)
+        plan_planar_strikes(other, STRIKER, start, goal, max_strikes=4)
+        plan_planar_strikes(other, STRIKER, first[0].predicted, goal, max_strikes=4,
+                            tolerance=(5e-3, 0.05))
+        del other
+    again = plan_planar_strikes(bar, STRIKER, start, goal, max_strikes=4, tolerance=(5e-3, 0.05))
+    assert [p.strike for p in again] == [p.strike for p in first]
+    assert [p.twist for p in again] == [p.twist for p in first]
+    # The cold search keeps the least energy among the chains it refines: 0.415 J before,
+    # 0.179 J only from a warm start.
+    assert sum(p.energy for p in first) <= 0.18

@@ -537,8 +537,13 @@ class PlanarObject:
         x = y = th = t = 0.0
         tw = (vx, vy, omega)
         steps, pivot = 0, -1
-        ignore = -1
-        for _ in range(64):         # slip / pivot phases (in practice ≤ 3)
+        ignore, last = -1, math.inf
+        # Slip / pivot phases.  Usually ≤ 3, but a fast-spinning barbell on a slippery surface
+        # touches zero slip at an end every half turn and slips through (the centripetal
+        # demand exceeds the friction), so the count grows like the number of turns (~1000
+        # for μ = 0.001): no cap.  Every cycle ends the slide or lowers λ (an entry into a
+        # pivot without a lower λ than the last one holds the point, see _pivot_phase).
+        while True:
             lam = math.sqrt(tw[0] ** 2 + tw[1] ** 2 + (self.rho * tw[2]) ** 2)
             if lam == 0.0:
                 break
@@ -554,7 +559,11 @@ class PlanarObject:
                 pivot = -1
                 break
             i, d_end, lam_end = stuck
-            out = self._pivot_phase(i, d_end, lam_end, record, tol)
+            # A re-slip that re-sticks its own point without one integrator step: at this
+            # tolerance the slip cannot grow, so the point holds (no zero-progress cycle).
+            hold = (i == ignore and res[5] == 0) or lam_end >= last
+            last = lam_end
+            out = self._pivot_phase(i, d_end, lam_end, record, tol, hold)
             c, s = math.cos(th), math.sin(th)
             x, y = x + c * out[0] - s * out[1], y + s * out[0] + c * out[1]
             th += out[2]
@@ -564,8 +573,6 @@ class PlanarObject:
                 break
             tw = out[4]
             ignore = i          # the nudged point slips away: do not re-stick it at once
-        else:
-            raise RuntimeError('slide did not settle within 64 slip/stick phases')
         return PlanarSlide(x, y, th, t, pivot, steps)
 
     def _slip_phase(self, accel, d, lam0, record, ignore=-1, tol=_TOL):
@@ -865,12 +872,22 @@ class PlanarObject:
         s0 = s * alpha * zr + s * np.sum(w[:, None] * zd, axis=0)
         return alpha, s0, rp
 
-    def _pivot_phase(self, i, d, lam, record, tol=_TOL):
+    def _pivot_phase(self, i, d, lam, record, tol=_TOL, hold=False):
         """
         Exact rotation about the stuck point i; re-slip when its static force saturates.
 
         Returns (x, y, θ, t, twist) in the frame of the phase start; twist is None when the
         object comes to rest pivoting, else the body twist at re-slip (nudged to slip).
+
+        Marginal sticks.  With x = ω²/μg the static force per unit μMg is S(x) = S0 + x r_p
+        (module docstring).  If at entry |S| exceeds the friction μ w_p M g by a relative
+        excess e0 while |S| falls with ω (d|S|²/dx > 0, always for the barbell), the point
+        slips only until ω has fallen by ∝ e0, at a slip speed ∝ e0², then sticks for good:
+        pinning it at once moves the twist by O(e0²) and the rest pose by O(e0³) of the slide
+        scale.  So for e0 ≤ √tol (the integrator tolerance) or ``hold`` (the slip phase could
+        not make the slip grow at all) the point is held; slipping through instead would
+        hand the slip phase a slip below its own stick threshold, which re-sticks it at
+        once: a cycle with no progress (issue 15).
         """
         mg = self._mu_g
         omega = lam * d[2] / self.rho
@@ -882,7 +899,11 @@ class PlanarObject:
         def force(xv):
             return s0 + xv * rp
         x_end, twist = 0.0, None
-        if np.hypot(*force(xe)) > wp * (1.0 + 1e-12):
+        falling = float(s0 @ rp) + xe * float(rp @ rp) > 0.0
+        margin = 1e-12
+        if falling:
+            margin = math.inf if hold else max(margin, math.sqrt(tol))
+        if np.hypot(*force(xe)) > wp * (1.0 + margin):
             x_end = xe           # cannot stick: slip through at once
         elif np.hypot(*s0) > wp:
             a2, b2 = float(rp @ rp), float(s0 @ rp)

@@ -9,8 +9,12 @@ rest pose depend on the energy itself, not only on the twist's direction, and th
 (:meth:`ErrorModel.box`, ±3σ for a normal model) is visited at every combination of
 μ ∈ μ̂ {1 − f, 1, 1 + f}, striker speed factor {1 − s, 1, 1 + s} and direction offsets
 δ ∈ [−d, d] (a uniform grid, refined where the contact switches between stick and slip, where
-the outcome has a kink), each played through the planar Routh impact and the exact slide.  The
-tests check the bounds against Monte Carlo over the same box.
+the outcome has a kink), each played through the planar Routh impact and the exact slide;
+μ and the speed enter only through k = s²/f, so the box is the plane (k, δ), and every
+extreme is then refined by local search and widened by a small margin, and the angle bound is
+π wherever the rotation's range over the box holds the antipode of the goal's
+(:func:`planar_error_bounds`).  The tests check the bounds against Monte Carlo over the
+same box.
 
 The verdicts follow §5.4 as for a symmetric object: single strike *yes* when the bounds fit
 the tolerances and the errors are bounded, *maybe (a)* when they do not, *maybe (b)* when the
@@ -23,6 +27,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.optimize import minimize_scalar
 
 from . import validate as check
 from .errors import ErrorBounds, ErrorModel, Performability
@@ -74,28 +79,8 @@ def _check(obj, striker, plan, model):
     check.instance('model', model, ErrorModel)
 
 
-def planar_error_bounds(obj, striker, plan: StrikePlan, model: ErrorModel,
-                        samples=5, target: Pose2D = None) -> ErrorBounds:
-    """
-    Bound the rest pose of a planar ``plan`` under ``model`` by sampling (module docstring).
-
-    ``samples`` ≥ 3 is the direction grid (odd counts include δ = 0); a stick/slip switch
-    between neighbours is located by bisection and both sides are played.  Distances [m] in
-    ``distance_range`` are from the start position; rotations [rad] are θ − θ_start.  A draw
-    in which the turned striker misses counts as the object not moving.  Deviations are
-    measured from ``target`` (default the plan's predicted rest; the goal itself for a last
-    strike that was planned to land near it, not on it).
-    """
-    _check(obj, striker, plan, model)
-    samples = check.count('samples', samples, low=3)
-    box = model.box()
-    f, s, d = box.friction_spread, box.speed_error, box.direction_error
-    frictions = sorted({1.0 - f, 1.0, 1.0 + f})
-    speeds = sorted({1.0 - s, 1.0, 1.0 + s})
-    deltas = list(np.linspace(-d, d, samples)) if d > 0.0 else [0.0]
-    # Stick/slip switches along δ: the impact ignores μ and is homogeneous in the striker
-    # speed, so they are the same for every draw.
-
+def _switches(obj, striker, plan, deltas):
+    """Direction offsets either side of each stick/slip switch of the impact along δ."""
     def sticks(x):
         hit = _twist(obj, striker, plan, 1.0, x)
         return None if hit is None else hit[1]
@@ -111,19 +96,150 @@ def planar_error_bounds(obj, striker, plan: StrikePlan, model: ErrorModel,
                 else:
                     hi = mid
             extra += [lo, hi]
+    return extra
+
+
+class _Outcomes:
+    """
+    Rest poses over the error box in the plane (k, δ), k = (speed factor)² / (μ/μ̂).
+
+    The impact ignores μ and is homogeneous of degree one in the striker speed, and a rest
+    pose depends on the twist and μ g only through v²/(μ g) and ω/v (the scaling of
+    :meth:`StrikeTable.speed_factor`), so a draw (μ/μ̂ = f, speed factor s, δ) rests where the
+    twist √(s²/f) × twist(δ) does on μ̂: the box is two-dimensional.  Memoised per point.
+    """
+
+    def __init__(self, obj, striker, plan):
+        self.obj, self.striker, self.plan = obj, striker, plan
+        self.twists, self.poses = {}, {}
+
+    def pose(self, k, delta):
+        """World rest pose at (k, δ), the start on a miss."""
+        key = (k, delta)
+        if key not in self.poses:
+            if delta not in self.twists:
+                self.twists[delta] = _twist(self.obj, self.striker, self.plan, 1.0, delta)
+            hit = self.twists[delta]
+            start = self.plan.start
+            if hit is None:
+                self.poses[key] = start
+            else:
+                root = math.sqrt(k)
+                x, y, theta = self.obj.slide(*(root * v for v in hit[0]))
+                wx, wy = rotate((x, y), start.theta)
+                self.poses[key] = Pose2D(start.x + wx, start.y + wy, start.theta + theta)
+        return self.poses[key]
+
+    def hit(self, delta):
+        """Whether the strike turned by δ meets the object."""
+        self.pose(1.0, delta)
+        return self.twists[delta] is not None
+
+
+def _refine(value, grid_d, best):
+    """
+    Largest ``value(k, δ)`` found by a local search along δ from the grid point ``best``.
+
+    A bounded Brent search within the two direction cells next to the best δ, at its k:
+    an extremum between direction samples (a kink of the impact, a barbell struck at its
+    end) is found, not only the grid's largest sample.  Along k (a ±(2s + f) band of the
+    energy) the outcome is smooth and nearly linear, its extremes at the corners of the
+    band; the curvature that is left is in ``MARGIN``.
+    """
+    k, d = best
+    top = value(k, d)
+    i = int(np.searchsorted(grid_d, d))
+    lo, hi = grid_d[max(i - 1, 0)], grid_d[min(i + 1, len(grid_d) - 1)]
+    if hi <= lo:
+        return top
+    res = minimize_scalar(lambda x: -value(k, x), bounds=(lo, hi), method='bounded',
+                          options={'xatol': 1e-2 * (hi - lo)})
+    return max(top, -res.fun)
+
+
+#: Margin on the refined extremes, relative to the bound (position) or to the spread (ranges):
+#: the local search's tolerance (second order at a smooth extremum: ~1e-4 of the variation
+#: across a cell), the curvature along k inside the narrow energy band, and the integrator's
+#: (~1e-11), with room to spare.  An exact model keeps zero bounds.
+MARGIN = 1e-3
+
+
+def planar_error_bounds(obj, striker, plan: StrikePlan, model: ErrorModel,
+                        samples=5, target: Pose2D = None) -> ErrorBounds:
+    """
+    Bound the rest pose of a planar ``plan`` under ``model`` by sampling (module docstring).
+
+    ``samples`` ≥ 3 is the direction grid (odd counts include δ = 0); a stick/slip switch
+    between neighbours is located by bisection and both sides are played.  The error box is
+    visited in (k, δ) (:class:`_Outcomes`) at the k of every corner of (μ, speed) and at the
+    directions; then every extreme — largest position error, least and largest distance and
+    rotation — is refined by local search around the best grid point (:func:`_refine`: an
+    extremum inside a grid cell, e.g. a barbell struck at its end, is found, not only the
+    corners) and widened by ``MARGIN``.  Conservative but tight: no derivative bound is
+    assumed; the refined extremes are local ones, found where the grid points to them.
+
+    The angle bound: the rotation θ − θ_start is continuous over the box, so it takes every
+    value between its extremes; when that interval holds the antipode of the goal's
+    rotation (θ_goal − θ_start + π + 2πj: e.g. a rotation that varies by ≥ π over the box)
+    the wrapped angle error reaches π inside the box and the bound is π.
+
+    Distances [m] in ``distance_range`` are from the start position; rotations [rad] are
+    θ − θ_start.  A draw in which the turned striker misses counts as the object not moving.
+    Deviations are measured from ``target`` (default the plan's predicted rest; the goal
+    itself for a last strike that was planned to land near it, not on it).
+    """
+    _check(obj, striker, plan, model)
+    samples = check.count('samples', samples, low=3)
+    box = model.box()
+    f, s, d = box.friction_spread, box.speed_error, box.direction_error
+    # The ends and the middle of the energy band k = s²/f: the outcome is smooth in k.
+    ks = sorted({(1.0 - s) ** 2 / (1.0 + f), 1.0, (1.0 + s) ** 2 / (1.0 - f)})
+    deltas = [float(x) for x in np.linspace(-d, d, samples)] if d > 0.0 else [0.0]
+    out = _Outcomes(obj, striker, plan)
+    # δ = 0 always: the plan's own strike, which hits.
+    deltas = sorted(set(deltas + [0.0] + _switches(obj, striker, plan, deltas)))
     goal, start = plan.goal if target is None else target, plan.start
-    pos = ang = 0.0
-    dists, rots = [], []
-    surfaces = [_surface(obj, ff) for ff in frictions]
-    for delta in sorted(deltas + extra):
-        for surface in surfaces:
-            for sf in speeds:
-                pose = _rest(surface, striker, plan, sf, float(delta))
-                pos = max(pos, math.hypot(pose.x - goal.x, pose.y - goal.y))
-                ang = max(ang, abs(math.remainder(pose.theta - goal.theta, 2.0 * math.pi)))
-                dists.append(start.distance_to(pose))
-                rots.append(pose.theta - start.theta)
-    return ErrorBounds(pos, ang, (min(dists), max(dists)), (min(rots), max(rots)))
+    grid_k = np.array(ks)
+    hits = [x for x in deltas if out.hit(x)]
+    miss = len(hits) < len(deltas)
+
+    def err(k, x):
+        p = out.pose(k, x)
+        return math.hypot(p.x - goal.x, p.y - goal.y)
+
+    def dist(k, x):
+        return start.distance_to(out.pose(k, x))
+
+    def rot(k, x):
+        return out.pose(k, x).theta - start.theta
+    pos = (1.0 + MARGIN) * max(_extreme(err, grid_k, hits),
+                               math.hypot(start.x - goal.x, start.y - goal.y) if miss else 0.0)
+    d_hi = _extreme(dist, grid_k, hits)
+    d_lo = -_extreme(lambda k, x: -dist(k, x), grid_k, hits)
+    pad = MARGIN * (d_hi - d_lo)
+    d_lo, d_hi = d_lo - pad, d_hi + pad
+    r_hi = _extreme(rot, grid_k, hits)
+    r_lo = -_extreme(lambda k, x: -rot(k, x), grid_k, hits)
+    pad = MARGIN * (r_hi - r_lo)
+    r_lo, r_hi = r_lo - pad, r_hi + pad
+    g_rel = goal.theta - start.theta
+    # The antipodes g_rel + π + 2πj: is one inside [r_lo, r_hi]?
+    j = math.ceil((r_lo - g_rel - math.pi) / (2.0 * math.pi))
+    if g_rel + math.pi + 2.0 * math.pi * j <= r_hi:
+        ang = math.pi
+    else:
+        ang = max(abs(math.remainder(r - g_rel, 2.0 * math.pi)) for r in (r_lo, r_hi))
+    if miss:
+        d_lo = 0.0
+        r_lo, r_hi = min(r_lo, 0.0), max(r_hi, 0.0)
+        ang = max(ang, abs(math.remainder(start.theta - goal.theta, 2.0 * math.pi)))
+    return ErrorBounds(pos, ang, (max(d_lo, 0.0), d_hi), (r_lo, r_hi))
+
+
+def _extreme(value, grid_k, hits):
+    """Largest ``value`` over the hitting part of the box: grid, then local refinement."""
+    best = max(((value(k, x), k, x) for k in grid_k for x in hits))
+    return _refine(value, np.array(hits), best[1:])
 
 
 def planar_monte_carlo(obj, striker, plan: StrikePlan, model: ErrorModel, n=200, seed=0):

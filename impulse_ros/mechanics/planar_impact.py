@@ -85,7 +85,12 @@ def _on_boundary(obj, c, n, tol):
 
 
 def _routh(k_matrix, n, t, vel, mu, e):
-    """Impulse (P_n, P_t) and final stick flag of Routh's process (object at rest)."""
+    """
+    Impulse (P_n, P_t) [N s] and final stick flag of Routh's process (object at rest).
+
+    Piecewise linear in the (P_n, P_t) plane (module docstring): at most a slip, a stick or
+    a reversal, the end of compression (g_n = 0) and the end of restitution (Poisson).
+    """
     knn, knt, ktt = n @ k_matrix @ n, n @ k_matrix @ t, t @ k_matrix @ t
     gn, gt = float(vel @ n), float(vel @ t)
     pn = pt = 0.0
@@ -100,10 +105,11 @@ def _routh(k_matrix, n, t, vel, mu, e):
         dgt = -(knt + ktt * ratio)            # dg_t / dP_n
         limits = []
         if pn_end is None:
-            if dgn >= 0.0:
-                raise InfeasibleStrike('the contact jams: friction drives the striker into the '
-                                       'object (normal approach speed never falls)')
-            limits.append((gn / -dgn, 'compressed'))
+            # A slip may drive the striker in (dg_n/dP_n ≥ 0, μ_s |k_nt| ≥ k_nn), but with K
+            # positive definite w·K w > 0 for w = (1, μ_s s), so the slip then falls and ends
+            # after a finite impulse (a stick or a reversal, where g_n falls): no jam.
+            if dgn < 0.0:
+                limits.append((gn / -dgn, 'compressed'))
         else:
             limits.append((pn_end - pn, 'end'))
         if mode == 'slip' and dgt * sg < 0.0:
@@ -234,11 +240,45 @@ def approach_blocked(obj, contact, normal):
     return False
 
 
+def _edge_velocity(k_matrix, n, t, pn, pt, mu, e):
+    """
+    Least-speed striker velocity V [m/s] whose impulse (P_n, P_t) lies on the cone's edge.
+
+    An impulse with |P_t| = μ_s P_n comes only from a contact that slips the whole impact one
+    way, s = sign(P_t): P = P_n w, w = (1, μ_s s) in (n, t), and g = V − K w P_n.  Compression
+    ends at g_n = 0 and Poisson ends the impact at P_n = (1 + e) V_n / (K w)_n, which fixes
+    V_n = P_n (K w)_n / (1 + e) (none when (K w)_n ≤ 0: such a slip never ends compression).
+    The slip persists while s g_t ≥ 0 over the impulse (linear in P_n), so the least |V| takes
+    the least s V_t ≥ max(0, s (K w)_t P_n), 1e-12 relative above it so that the slip
+    direction is decided (a frictionless contact, μ_s = 0, takes V_t = 0).  Returns None when
+    no striker gives the impulse.
+    """
+    s = 0.0 if mu == 0.0 else math.copysign(1.0, pt)
+    kw = k_matrix @ (n + mu * s * t)
+    kwn, kwt = float(kw @ n), float(kw @ t)
+    if kwn <= 0.0:
+        return None
+    vn = pn * kwn / (1.0 + e)
+    vt = s * (max(s * kwt * pn, 0.0) * (1.0 + 1e-12) + 1e-12 * vn)
+    return vn * n + vt * t
+
+
 def _striker_velocity(obj, striker, c, n, p_target):
-    """Least-speed striker velocity V (body frame) whose Routh impulse at (c, n) is p_target."""
+    """
+    Least-speed striker velocity V (body frame) whose Routh impulse at (c, n) is p_target.
+
+    Inside the friction cone a 1-D root search on the direction of V (the map is positively
+    homogeneous in |V|), then a scale; on the cone's edge (within 1e-12 of it) the closed
+    form of :func:`_edge_velocity`, where the impulse direction is the same for a whole
+    interval of striker directions.
+    """
     t = np.array([-n[1], n[0]])
     k_matrix = contact_matrix(obj, c)
-    target = math.atan2(float(p_target @ t), float(p_target @ n))
+    pn, pt = float(p_target @ n), float(p_target @ t)
+    mu = striker.friction
+    if pn > 0.0 and abs(pt) >= mu * pn * (1.0 - 1e-12):
+        return _edge_velocity(k_matrix, n, t, pn, pt, mu, striker.restitution)
+    target = math.atan2(pt, pn)
 
     def impulse(phi):
         vel = math.cos(phi) * n + math.sin(phi) * t
@@ -353,14 +393,8 @@ def _plan_from_twist(obj, striker, start, tw):
                             math.hypot(x, y))
 
 
-def plan_planar_strike(obj: PlanarObject, striker: Striker, start_pose, goal_pose):
-    """
-    Least-energy single strike sliding the object from ``start_pose`` to rest at ``goal_pose``.
-
-    Poses are world-frame :class:`Pose2D` (x, y [m], θ [rad]); the rotation is taken modulo 2π
-    and both the least-energy branch and the opposite turn are tried.  Raises InfeasibleStrike
-    (with the reasons) when neither can be produced by one strike.
-    """
+def _single(obj, striker, start_pose, goal_pose):
+    """(single-strike plans, reasons of failure) over the rotation branches (see below)."""
     gx, gy, gth = _relative_goal(start_pose, goal_pose)
     base = math.remainder(gth, 2.0 * math.pi)
     if gx == 0.0 and gy == 0.0 and base == 0.0:
@@ -377,49 +411,32 @@ def plan_planar_strike(obj: PlanarObject, striker: Striker, start_pose, goal_pos
                 break
         except (InfeasibleStrike, ValueError) as exc:
             reasons.append(str(exc))
+    return plans, reasons
+
+
+def plan_planar_strike(obj: PlanarObject, striker: Striker, start_pose, goal_pose):
+    """
+    Least-energy single strike sliding the object from ``start_pose`` to rest at ``goal_pose``.
+
+    Poses are world-frame :class:`Pose2D` (x, y [m], θ [rad]); the rotation is taken modulo 2π
+    and both the least-energy branch and the opposite turn are tried.  Raises InfeasibleStrike
+    (with the reasons) when neither can be produced by one strike.
+    """
+    plans, reasons = _single(obj, striker, start_pose, goal_pose)
     if not plans:
         raise InfeasibleStrike('no single strike reaches the goal: ' + '; '.join(reasons))
     return min(plans, key=lambda p: p.energy)
 
 
-_RECENT = []        # warm starts: (shape key, μ g, goal, [(pose, features, parameters)])
-
-
-def _shape(obj):
-    """Key of an object's geometry, shared by its :meth:`PlanarObject.with_friction` copies."""
-    return id(obj.vertices if obj.kind == 'polygon' else obj.points), obj.mass, obj.inertia
-
-
-def _warm_seeds(obj, start, goal, max_strikes):
-    """
-    Seeds from an earlier plan to the same goal whose remaining legs start near ``start``.
-
-    The same geometry on another μ (a learnt model) or with another striker still seeds: its
-    speeds are scaled exactly (:meth:`StrikeTable.speed_factor`).
-    """
-    out = []
-    key, mu_g = _shape(obj), obj.friction * obj.gravity
-    for k0, mg, g, legs in _RECENT:
-        if k0 != key or (g.x, g.y, g.theta) != (goal.x, goal.y, goal.theta):
-            continue
-        factor = math.sqrt(mu_g / mg)
-        for k, (pose, feats, us) in enumerate(legs):
-            if len(feats) <= max_strikes and pose.distance_to(start) < 0.5 * obj.radius + 0.05 \
-                    and abs(math.remainder(pose.theta - start.theta, 2 * math.pi)) < 0.5:
-                out.append((feats, [[u[0], u[1], factor * u[2]] for u in us]))
-    return out
-
-
-def _remember(obj, goal, plans, feats, us):
-    legs = [(p.start, feats[k:], us[k:]) for k, p in enumerate(plans)]
-    key = _shape(obj)
-    _RECENT[:] = [e for e in _RECENT if not (e[0] == key and e[2] == goal)]
-    _RECENT.insert(0, (key, obj.friction * obj.gravity, goal, legs))
-    del _RECENT[8:]
-
-
 #: Goals smaller than this many of the table's shortest slides get scaled seeds first.
 SMALL_GOAL = 2.0
+#: Table seeds considered per chain length, refined in order of their own energy.
+SEEDS = 16
+#: A seed whose own energy exceeds the best converged chain's by this factor is not refined
+#: (a refined chain's energy stays within ~15 % of its seed's on the tables here).
+SEED_MARGIN = 1.0
+#: At most this many seeds are refined per chain length once one has converged.
+REFINE = 2
 
 
 def _blow_up(obj, rel):
@@ -435,6 +452,129 @@ def _blow_up(obj, rel):
 
 #: A last strike may miss the goal by this fraction of the tolerance when no exact one exists.
 NEAR_FRACTION = 0.25
+#: Gauss–Newton iterations allowed to a near single strike (it lands near or it does not).
+NEAR_ITER = 4
+#: ... and gives up as soon as a step keeps more than this fraction of the residual.
+NEAR_DROP = 0.9
+
+
+def _check_tolerance(tolerance):
+    """Return the (position [m], angle [rad]) tolerance as floats, or None."""
+    if tolerance is None:
+        return None
+    try:
+        tol_pair = [check_real('tolerance', t) for t in tolerance]
+    except TypeError:
+        raise TypeError(f'tolerance must be (position [m], angle [rad]); got {tolerance!r}')
+    if len(tol_pair) != 2 or min(tol_pair) <= 0.0:
+        raise ValueError(f'tolerance must be two numbers > 0 (position [m], angle [rad]); '
+                         f'got {tolerance!r}')
+    return tol_pair
+
+
+class _Search:
+    """
+    The seeds, refinements and checks of one :func:`plan_planar_strikes` call.
+
+    Built per call and dropped with it: no state outlives the call.
+    """
+
+    def __init__(self, obj, striker, start, goal):
+        from .planar_plan import strike_table
+        self.obj, self.striker, self.start, self.goal = obj, striker, start, goal
+        self.table = strike_table(obj, striker.friction)
+        self.factor = self.table.speed_factor(obj)
+        self.rel = _relative_goal(start, goal)
+        self.blow = _blow_up(obj, self.rel)
+
+    def build(self, tws):
+        """Plans of the body twists played in turn from the start (raise if infeasible)."""
+        plans, pose = [], self.start
+        for tw in tws:
+            plan = _plan_from_twist(self.obj, self.striker, pose, tw)
+            plans.append(plan)
+            pose = plan.predicted
+        return plans
+
+    def seeds(self, legs, count):
+        """
+        Seeds [(energy [J], features, parameters)], least energy first (ties: nearest first).
+
+        The scaled seeds of a small goal (:func:`_blow_up`), then the table's own.
+        """
+        from .planar_plan import leg_twist
+        out = []
+        if self.blow is not None:
+            root = math.sqrt(self.blow)
+            out = [(f, [[v[0], v[1], v[2] / root] for v in u])
+                   for f, u in self.table.seeds(tuple(self.blow * g for g in self.rel), legs,
+                                                self.striker, count // 2, self.factor)]
+        out += self.table.seeds(self.rel, legs, self.striker, count, self.factor)
+        feats = self.table.features
+        rated = []
+        for rank, (f, u) in enumerate(out):
+            tws = [leg_twist(self.obj, feats[k], v, self.table.phi_max) for k, v in zip(f, u)]
+            energy = sum(0.5 * self.obj.mass * (t[0] ** 2 + t[1] ** 2)
+                         + 0.5 * self.obj.inertia * t[2] ** 2 for t in tws)
+            rated.append((energy, rank, f, u))
+        return [(e, f, u) for e, _, f, u in sorted(rated)]
+
+    def attempt(self, feats, seed, bound=math.inf, accept=None, within=None, max_iter=30,
+                min_drop=None):
+        """Refine a seed; (plans, energy) when its chain ends within ``within`` of the goal."""
+        from .planar_plan import solve_legs
+        got = solve_legs(self.obj, self.table, feats, seed, self.rel, bound=bound,
+                         accept=accept, max_iter=max_iter, min_drop=min_drop)
+        if got is None:
+            return None
+        try:
+            plans = self.build(got[1])
+        except (InfeasibleStrike, ValueError):
+            return None         # over the speed limit, or the contact choice changed
+        end, goal = plans[-1].predicted, self.goal
+        if within is None:
+            within = (1e-8 * max(1.0, self.start.distance_to(goal)), 1e-8)
+        if math.hypot(end.x - goal.x, end.y - goal.y) > within[0] \
+                or abs(math.remainder(end.theta - goal.theta, 2 * math.pi)) > within[1]:
+            return None
+        return plans, sum(p.energy for p in plans)
+
+    def near(self, tol_pair):
+        """Find the least-energy single strike landing within NEAR_FRACTION of the tolerance."""
+        tol_p, tol_a = (NEAR_FRACTION * t for t in tol_pair)
+        weight = self.table.weight
+
+        def close(r):
+            return math.hypot(r[0], r[1]) <= tol_p and abs(r[2]) <= tol_a * weight
+        best = None
+        for _, feats, seed in self.seeds(1, 1):
+            got = self.attempt(feats, seed, math.inf if best is None else best[1], close,
+                               (tol_p, tol_a), NEAR_ITER, NEAR_DROP)
+            if got is not None and (best is None or got[1] < best[1]):
+                best = got
+        return best
+
+    def chains(self, max_strikes):
+        """
+        Least-energy exact chain of the fewest strikes (2 or 3) among the seeds refined.
+
+        Seeds go cheapest first (their own energy); each is refined against the best chain so
+        far (a dearer one is given up early); after the first converged chain at most REFINE
+        more are refined, none dearer than SEED_MARGIN × the best.
+        """
+        for legs in range(2, min(max_strikes, 3) + 1):
+            best, extra = None, 0
+            for energy, feats, seed in self.seeds(legs, SEEDS):
+                if best is not None:
+                    if energy > SEED_MARGIN * best[1] or extra >= REFINE:
+                        break
+                    extra += 1
+                got = self.attempt(feats, seed, math.inf if best is None else best[1])
+                if got is not None and (best is None or got[1] < best[1]):
+                    best = got
+            if best is not None:
+                return best[0]
+        return None
 
 
 def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_strikes=4,
@@ -443,15 +583,17 @@ def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_st
     Strikes from ``start`` to ``goal`` (world Pose2D), the fewest that reach it.
 
     One strike when :func:`plan_planar_strike` finds one (least energy, exact).  Otherwise
-    chains of 1, 2, … ``max_strikes`` strikes that are feasible by construction (contact on
-    an end disc or edge, impulse inside the striker's friction cone with a margin, approach
-    not blocked, within ``striker.max_speed``): seeded from the object's table of strike rest
-    poses and their pair compositions and refined by Gauss–Newton (see
-    :mod:`impulse_ros.mechanics.planar_plan`); the least total energy among the converged
-    chains with the fewest strikes wins.  Re-planning to the same goal from the predicted
-    (or a nearby, perturbed) intermediate pose starts from the remaining legs of the earlier
-    plan.  Raises InfeasibleStrike, with the reason, when no chain within ``max_strikes``
-    reaches the goal.
+    chains of 2 or 3 (≤ ``max_strikes``) strikes that are feasible by construction (contact
+    on an end disc or edge, impulse inside the striker's friction cone with a margin,
+    approach not blocked, within ``striker.max_speed``): seeded from the object's table of
+    strike rest poses and their pair compositions (for a goal much smaller than the table's
+    slides, also from the chains of the goal blown up K-fold with speeds divided by √K:
+    small slides are homogeneous of degree two in the twist) and refined by Gauss–Newton
+    (:mod:`impulse_ros.mechanics.planar_plan`).  Every seed is refined (one dearer than the
+    best chain so far is given up early) and the least total kinetic energy [J] among the
+    converged chains with the fewest strikes wins.  The answer depends on the arguments
+    alone: nothing is remembered between calls.  Raises InfeasibleStrike, with the reason,
+    when no chain within ``max_strikes`` reaches the goal.
 
     ``tolerance`` (position [m], angle [rad]) also accepts one strike that lands within
     ``NEAR_FRACTION`` of it when no strike reaches the goal exactly.  That ends a goal on a
@@ -459,105 +601,21 @@ def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_st
     imperfect strike the exact remaining strike may no longer exist, and exact re-planning
     would then go on prepending small correcting strikes.
     """
-    from .planar_plan import solve_legs, strike_table
     max_strikes = int(max_strikes)
     if max_strikes < 1:
         raise ValueError(f'max_strikes must be ≥ 1; got {max_strikes}')
-    if tolerance is not None:
-        try:
-            tol_pair = [check_real('tolerance', t) for t in tolerance]
-        except TypeError:
-            raise TypeError(f'tolerance must be (position [m], angle [rad]); got {tolerance!r}')
-        if len(tol_pair) != 2 or min(tol_pair) <= 0.0:
-            raise ValueError(f'tolerance must be two numbers > 0 (position [m], angle [rad]); '
-                             f'got {tolerance!r}')
-    try:
-        return [plan_planar_strike(obj, striker, start, goal)]
-    except InfeasibleStrike as exc:
-        first = str(exc)
-        if 'coincide' in first:
-            raise
-    table = strike_table(obj, striker.friction)
-    factor = table.speed_factor(obj)
-    rel = _relative_goal(start, goal)
-
-    def build(tws):
-        plans, pose = [], start
-        for tw in tws:
-            plan = _plan_from_twist(obj, striker, pose, tw)
-            plans.append(plan)
-            pose = plan.predicted
-        return plans
-
-    def attempt(feats, seed, bound=math.inf):
-        got = solve_legs(obj, table, feats, seed, rel, bound=bound)
-        if got is None:
-            return None
-        us, tws = got
-        try:
-            plans = build(tws)
-        except (InfeasibleStrike, ValueError):
-            return None         # over the speed limit, or the contact choice changed
-        end = plans[-1].predicted
-        if math.hypot(end.x - goal.x, end.y - goal.y) > 1e-8 * max(1.0, start.distance_to(goal)) \
-                or abs(math.remainder(end.theta - goal.theta, 2 * math.pi)) > 1e-8:
-            return None
-        return plans, feats, us
-
-    best = None
-    warm = _warm_seeds(obj, start, goal, max_strikes)
-    if tolerance is not None:
-        tol_p, tol_a = (NEAR_FRACTION * t for t in tol_pair)
-
-        def near(r):
-            return math.hypot(r[0], r[1]) <= tol_p and abs(r[2]) <= tol_a * table.weight
-        # From the last leg of a remembered chain (a re-plan after its earlier strikes):
-        # where a near strike is likely, and the first plan of a goal pays nothing.
-        for feats, seed in [(f, u) for f, u in warm if len(f) == 1]:
-            got = solve_legs(obj, table, feats, seed, rel, accept=near)
-            if got is None:
-                continue
-            try:
-                plans = build(got[1])
-            except (InfeasibleStrike, ValueError):
-                continue
-            end = plans[-1].predicted
-            if math.hypot(end.x - goal.x, end.y - goal.y) <= tol_p and \
-                    abs(math.remainder(end.theta - goal.theta, 2 * math.pi)) <= tol_a:
-                return plans
-    for feats, seed in warm:
-        got = attempt(feats, seed)
-        if got is not None:
-            best = got
-            break
-    # A goal much smaller than the table's strikes (a residual after an imperfect strike):
-    # the nearest table chains are large excursions that nearly cancel, whose errors would
-    # swamp the residual.  Slides of small strikes are homogeneous of degree two in the twist
-    # and compose additively, so chains for the goal blown up K-fold, slowed by √K, are seeds
-    # for small chains, whose energy (and error) scales with the residual.
-    blow = _blow_up(obj, rel)
-    legs = 2                # one strike: plan_planar_strike above, or a warm start
-    while best is None and legs <= max_strikes and legs <= 3:
-        found = []
-        if blow is not None:    # every scaled seed: the least energy among them is wanted
-            for feats, seed in table.seeds(tuple(blow * g for g in rel), legs, striker, 4,
-                                           factor):
-                least = min((sum(p.energy for p in f[0]) for f in found), default=math.inf)
-                got = attempt(feats, [[v[0], v[1], v[2] / math.sqrt(blow)] for v in seed],
-                              least)
-                if got is not None:
-                    found.append(got)
-        for feats, seed in [] if found else table.seeds(rel, legs, striker, 8, factor):
-            got = attempt(feats, seed)
-            if got is not None:
-                found.append(got)
-                break           # the nearest converging seed (more would double the cost)
-        if found:
-            best = min(found, key=lambda f: sum(p.energy for p in f[0]))
-        legs += 1
-    if best is None:
+    tol_pair = _check_tolerance(tolerance)
+    plans, reasons = _single(obj, striker, start, goal)
+    if plans:
+        return [min(plans, key=lambda p: p.energy)]
+    first = 'no single strike reaches the goal: ' + '; '.join(reasons)
+    search = _Search(obj, striker, start, goal)
+    if tol_pair is not None:
+        near = search.near(tol_pair)
+        if near is not None:
+            return near[0]
+    plans = search.chains(max_strikes)
+    if plans is None:
         raise InfeasibleStrike(f'goal not reachable within {max_strikes} strikes: no feasible '
                                f'chain of strikes converged (single strike: {first})')
-    plans, feats, us = best
-    _remember(obj, goal, plans, feats, us)
     return plans

@@ -285,7 +285,8 @@ def _twist_jacobian(obj, feat, u, phi_max):
     return jac
 
 
-def solve_legs(obj, table, feats, u0, goal, max_iter=30, bound=math.inf, accept=None):
+def solve_legs(obj, table, feats, u0, goal, max_iter=30, bound=math.inf, accept=None,
+               min_drop=None):
     """
     Refine the strike parameters of a chain (see module docstring) to reach ``goal``.
 
@@ -296,9 +297,11 @@ def solve_legs(obj, table, feats, u0, goal, max_iter=30, bound=math.inf, accept=
     differences reuse the residual's slides as their base) down to 1e-7 of the goal scale,
     then chord iterations on accurate slides (the default tolerance) to 1e-10 of it.  A chain
     whose kinetic energy [J] stays above ``bound`` (one already found) by more than its
-    residual could account for is given up after two iterations.  ``accept(r)``, given the
+    residual could account for is given up at once.  ``accept(r)``, given the
     residual (x [m], y [m], R × θ [m]), may end the iteration early on accurate slides: a chain
     that comes near enough (a last strike within tolerance, where no exact one exists).
+    ``min_drop`` (a fraction) gives up as soon as an accepted step leaves more than that
+    fraction of the residual (a chain stalling short of an unreachable goal).
     """
     fs = [table.features[k] for k in feats]
     phi = table.phi_max
@@ -372,7 +375,7 @@ def solve_legs(obj, table, feats, u0, goal, max_iter=30, bound=math.inf, accept=
             return u, cur[1]
         if it == 5 and nr > 0.05 * start_nr:
             return None             # not converging from this seed: let the next one try
-        if it >= 2 and _energy(obj, cur[1]) > bound * (1.0 + 3.0 * nr / scale):
+        if _energy(obj, cur[1]) > bound * (1.0 + 3.0 * nr / scale):
             return None             # dearer than the chain already found
         fresh = jac is None
         if fresh:
@@ -420,6 +423,8 @@ def solve_legs(obj, table, feats, u0, goal, max_iter=30, bound=math.inf, accept=
             jac = None
             continue
         nn = float(np.linalg.norm(new[0]))
+        if min_drop is not None and nn > min_drop * nr:
+            return None             # stalling: this goal is out of the chain's reach
         if nn > 0.1 * nr:
             jac = None              # slow progress: refresh the Jacobian
         lm *= 0.3
