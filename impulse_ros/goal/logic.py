@@ -101,7 +101,6 @@ class GoalTask:
     extra: dict = field(default_factory=dict)
     #: strikes of this goal that moved nothing, each with why (a refusal's text, or '')
     no_motion: list = field(default_factory=list)
-    refusal: str = ''               #: the striker's refusal of the strike in flight
 
 
 @dataclass
@@ -207,8 +206,7 @@ class GoalLogic:
         if task is None or task.state is not GoalState.STRIKING or self.rest.motion_seen:
             self._log('warn', f'striker refused a command ({key}): {text}')
             return
-        task.refusal = f'refused by the striker ({key}): {text}'
-        self._no_motion(t, task, task.refusal)
+        self._no_motion(t, task, f'refused by the striker ({key}): {text}')
         self.step(t)
 
     # -- the machine ---------------------------------------------------------------
@@ -368,7 +366,7 @@ class GoalLogic:
         task.plan, task.bounds, task.verdict = plan, goal_plan.bounds, goal_plan.verdict
         task.planned_strikes = task.strikes + len(goal_plan.strikes)
         task.strikes += 1
-        task.strike_time, task.refusal = sent, ''
+        task.strike_time = sent
         scale = self.config.time_scale
         task.deadline = sent + (SLIDE_BOUND_FACTOR * plan.duration) / scale \
             + SLIDE_BOUND_MARGIN + self.config.strike_timeout
@@ -417,16 +415,18 @@ def _track_problem(exp, rest, restarts):
     """
     Why the track of a finished slide is not one slide of the planned strike, or None.
 
-    A rest within the noise of the start moved nothing (two tracker outliers in a row
-    passed for motion, or a refused strike); a track that stopped and moved again was
-    bumped (a slide decelerates monotonically and never restarts).
+    A rest within the noise of the start, where the plan moved the object well beyond it,
+    moved nothing (tracker outliers in a row passed for motion, or a refused strike); a
+    track that stopped and moved again was bumped (a slide decelerates monotonically and
+    never restarts).
     """
     start, pose = exp.start, rest.pose
-    noise = math.hypot(start.position_sigma, rest.position_sigma) + rest.position_noise
-    angle_noise = math.hypot(start.angle_sigma, rest.angle_sigma) + rest.angle_noise
-    moved = (start.pose.distance_to(pose) > STILL_SIGMAS * noise + 5e-4
-             or start.pose.angle_error(pose) > STILL_SIGMAS * angle_noise + 5e-3)
-    if not moved:
+    near = STILL_SIGMAS * math.hypot(start.position_sigma, rest.position_sigma) + 5e-4
+    turn = STILL_SIGMAS * math.hypot(start.angle_sigma, rest.angle_sigma) + 5e-3
+    planned = (float(exp.predicted.x[-1]) > 3.0 * near
+               or abs(float(exp.predicted.theta[-1])) > 3.0 * turn)
+    still = start.pose.distance_to(pose) <= near and start.pose.angle_error(pose) <= turn
+    if planned and still:
         return Rejection.MOVED_NOTHING
     if restarts:
         return Rejection.BUMP
