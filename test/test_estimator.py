@@ -202,15 +202,17 @@ def _strikes(est, truths, seed, spin=1.5):
 
 def test_a_changed_table_shows_in_sigma_before_the_estimate():
     # μ 0.30 → 0.45 after ten strikes (the issue's run-time change): the first strike on the
-    # new table is gated out and widens σ instead; from then on the truth stays within 3σ,
-    # and e (which could absorb μ's change through the gain) stays within 3σ throughout.
+    # new table is gated out and widens σ instead (as far as an outlier would need), the
+    # second confirms the change; from the third on the truth stays within 3σ, and e (which
+    # could absorb μ's change through the gain) stays within 3σ throughout.
     before, after = (0.30, 0.5, 0.42), (0.45, 0.5, 0.42)
     for seed in range(6):
         est = TableEstimator(0.25, 0.5, 0.3)
         rows = _strikes(est, [before] * 10 + [after] * 10, seed)
         z_mu, z_e = [r[0] for r in rows], [r[1] for r in rows]
         assert rows[10][3] is Rejection.INNOVATION, rows[10]
-        assert max(abs(z) for z in z_mu[10:]) <= 3.0, (seed, z_mu)
+        assert abs(z_mu[10]) < 10.0, (seed, z_mu)   # a σ that stayed put: z ≈ 57 (the issue)
+        assert max(abs(z) for z in z_mu[12:]) <= 3.0, (seed, z_mu)
         assert max(abs(z) for z in z_e) <= 3.0, (seed, z_e)
         assert est.estimate().friction == pytest.approx(0.45, rel=0.02)
         assert est.rejected['innovation'] >= 1

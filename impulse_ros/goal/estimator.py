@@ -247,6 +247,7 @@ class TableEstimator:
         self.updates = 0
         self.stick_floor = 0.0          #: μ_s is at least this (the largest r* that stuck)
         self.rejected = Counter()       #: Rejection.value → observations refused
+        self.suspect = False            #: the last observation was beyond the gate
 
     # -- state -----------------------------------------------------------------
     def values(self, mean=None):
@@ -459,6 +460,7 @@ class TableEstimator:
         fit = max(fits, key=lambda f: f.evidence)
         if fit.d2 > chi2.ppf(GATE_PROBABILITY, int(rows.sum())):
             return self.reject(self._widen(problem, fit))
+        self.suspect = False
         values = (math.exp(fit.mean[0]), math.expm1(fit.mean[1]), math.exp(fit.mean[2]))
         if not all(lo <= v <= hi for v, (lo, hi) in zip(values, RANGES)):
             return self.reject(Rejection.RANGE)
@@ -524,22 +526,29 @@ class TableEstimator:
 
     def _widen(self, problem, fit):
         """
-        Widen the covariance so that ``fit``'s innovation is a typical one; the Rejection.
+        Widen the covariance so that ``fit``'s innovation is plausible; the Rejection.
 
         P + q D (D: the regime's free parameters, q ≤ 1: at most an e-fold change in
-        one strike) with the q that makes d² equal its expectation, the number of
-        rows (covariance matching); where even q = 1 cannot bring d² inside the gate,
-        no change of the table explains the observation: it is an outlier.
+        one strike).  A first observation beyond the gate may be an outlier: q makes
+        d² equal the gate, so σ grows only as far as that observation needs to be
+        possible.  A second in a row says the table changed: q makes d² equal its
+        expectation, the number of rows (covariance matching), and the next strike
+        moves the estimate.  Where even q = 1 cannot bring d² inside the gate, no
+        change of the table explains the observation: it is an outlier, and σ stays.
         """
         rows = len(fit.innovation)
+        gate = chi2.ppf(GATE_PROBABILITY, rows)
         lift = np.diag([1.0 if j in fit.regime.free else 0.0 for j in range(3)])
 
         def d2(q):
             s = fit.jac @ (problem.cov + q * lift) @ fit.jac.T + problem.noise
             return float(fit.innovation @ np.linalg.solve(s, fit.innovation))
-        if d2(1.0) > chi2.ppf(GATE_PROBABILITY, rows):
+        if d2(1.0) > gate:
             return Rejection.INCONSISTENT
-        q = 1.0 if d2(1.0) >= rows else brentq(lambda q: d2(q) - rows, 0.0, 1.0, xtol=1e-9)
+        target = rows if self.suspect else gate
+        self.suspect = True
+        q = 1.0 if d2(1.0) >= target else brentq(lambda q: d2(q) - target, 0.0, 1.0,
+                                                 xtol=1e-9)
         self.cov = problem.cov + q * lift
         return Rejection.INNOVATION
 
