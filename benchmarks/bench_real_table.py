@@ -231,9 +231,8 @@ def report_hostile(name, fig, wall):
         f'{k} {v:.4f} ± {sd:.4f} (truth {truth[k]:.3g}, z {(v - truth[k]) / sd:+.2f})'
         if sd > 0 else f'{k} {v:.4f} (not learnt)' for k, v, sd in rows)
         + f'; {est.updates} updates')
-    rejected = getattr(vt.logic.estimator, 'rejected', None)
-    if rejected is not None:
-        print(f'    rejected observations: {dict(sorted(rejected.items())) or 0}')
+    rejected = vt.logic.estimator.rejected
+    print(f'    rejected observations: {dict(sorted(rejected.items())) or 0}')
     start = CHANGE_AT - 1 + SETTLE_AFTER_CHANGE
     c3 = 1.0
     if n > start:

@@ -11,8 +11,8 @@ at ``sim.publish_rate``; timers tick at 20 Hz as the planner's do.  With
 ``plan_latency`` each plan takes that much clock time, as a slow planner's does
 in a node: the table goes on meanwhile, and the tracker samples that arrive
 queue up and reach the planner, stamped when it reads them, once it is back.
-The sim's refusals reach the planner the same way (``GoalLogic.on_refusal``, if
-it has one), as the node's ``diagnostics`` do.  :meth:`VirtualTable.bump` and
+The sim's refusals reach the planner the same way (``GoalLogic.on_refusal``), as
+the node's ``diagnostics`` do.  :meth:`VirtualTable.bump` and
 :meth:`VirtualTable.set_table` change the truth behind the planner's back.
 """
 from __future__ import annotations
@@ -129,17 +129,14 @@ class VirtualTable:
 
     def _read_refusals(self):
         """
-        Feed the refusals that reached the planner to its logic (if it takes them).
+        Feed the refusals that reached the planner to its logic.
 
         As the planner node does: only a refusal of the strike it sent last (by stamp).
         """
         unread, self._unread_refusals = self._unread_refusals, []
-        on_refusal = getattr(self.logic, 'on_refusal', None)
-        if on_refusal is None:
-            return
         for refusal in unread:
             if refusal.stamp == self._strike_stamp:
-                on_refusal(self.t, refusal.key, refusal.text)
+                self.logic.on_refusal(self.t, refusal.key, refusal.text)
 
     def _planner_clock(self):
         """Read the planner's clock after a plan: ``plan_latency`` of table time has passed."""

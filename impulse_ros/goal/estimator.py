@@ -53,6 +53,9 @@ SLIP_MARGIN = 0.02         #: a slip's ln μ_s is linearised this far below its 
 GAIN_SENSITIVITY = np.array([-1.0, 2.0, 0.0])
 PROGRESS_RANGE = (0.05, 0.9)   #: slide progress used for the duration fit (the ends are flat)
 MAX_YAW_STEP = 0.25 * math.pi  #: [rad] largest yaw change between samples that counts turns
+#: relative error of a slide's duration read off unstamped poses timed on arrival (a busy
+#: process, transport jitter): 2 % of 0.5 s, a few samples at 200 Hz
+TIMING_FLOOR = 0.02
 
 
 class Rejection(enum.Enum):
@@ -372,7 +375,8 @@ class TableEstimator:
         Measurement standard deviations of (x_f, θ_f, heading, t_f), start pose aside.
 
         The tracker's error of the start and rest poses, the configured per-strike
-        errors (uniform, so half-width/√3) and the model floor.  What the start pose's
+        errors (uniform, so half-width/√3), the model floor and, for the duration,
+        ``TIMING_FLOOR`` (a pose is timed when it arrives).  What the start pose's
         own error does through the impact (the contact moves on the real boundary) is
         :meth:`_start_noise`.
         """
@@ -384,7 +388,8 @@ class TableEstimator:
             math.hypot(math.sqrt(2.0) * obs.angle_sigma, (k + spread) * abs(obs.rotation) + 1e-3),
             math.hypot(math.sqrt(2.0) * obs.position_sigma / d,
                        base.direction_error / math.sqrt(3.0) + k),
-            math.hypot(obs.duration_sigma, (k + spread) * obs.duration),
+            math.hypot(obs.duration_sigma, (k + spread) * obs.duration,
+                       TIMING_FLOOR * obs.duration),
         ])
 
     def _start_noise(self, h, h0, start, obs):
