@@ -238,8 +238,10 @@ def test_slipping_strikes_measure_mu_s():
 
 
 def test_observations_no_table_explains_never_leave_the_declared_ranges():
-    # A refused strike counted as moved (a zero-length slide) once sent μ to 10.6: each is
-    # refused now, and the estimate stays where it was and inside its ranges.
+    # A refused strike counted as moved (a zero-length slide) once sent μ to 10.6: a slide
+    # 0–5 % of the predicted one would need μ beyond its range; each is refused, and the
+    # estimate stays where it was.  A slide 20× too long is what μ/20 does: in range, it may
+    # be learnt once it repeats (a table that changed), but no estimate leaves the ranges.
     from impulse_ros.goal.estimator import RANGES
     rng = np.random.default_rng(5)
     start = Pose2D(0.0, 0.0, 0.0)
@@ -247,13 +249,16 @@ def test_observations_no_table_explains_never_leave_the_declared_ranges():
     est = learn((0.36, 0.28, 0.3), 6, seed=6)
     before = est.estimate()
     good = outcome(0.36, 0.28, 0.3, start, plan.strike, rng)
-    for scale in (0.0, 0.01, 0.05, 20.0):
-        bad = replace(good, distance=good.distance * scale, rotation=good.rotation * scale,
-                      duration=good.duration * max(scale, 0.01))
+
+    def scaled(scale):
+        return replace(good, distance=good.distance * scale, rotation=good.rotation * scale,
+                       duration=good.duration * max(scale, 0.01))
+    for scale in (0.0, 0.01, 0.05):
         for _ in range(5):
-            assert est.update(PUCK, start, plan.strike, bad, MAX_SPEED) is not None
-            values = est.values()
-            assert all(lo <= v <= hi for v, (lo, hi) in zip(values, RANGES))
+            assert est.update(PUCK, start, plan.strike, scaled(scale), MAX_SPEED) is not None
     after = est.estimate()
     assert after.friction == before.friction and after.restitution == before.restitution
-    assert after.updates == before.updates and sum(est.rejected.values()) == 20
+    assert after.updates == before.updates and sum(est.rejected.values()) == 15
+    for _ in range(5):
+        est.update(PUCK, start, plan.strike, scaled(20.0), MAX_SPEED)
+        assert all(lo <= v <= hi for v, (lo, hi) in zip(est.values(), RANGES))

@@ -48,6 +48,10 @@ MIN_LOG_SIGMA = 1e-3       #: smallest σ of ln μ, ln(1 + e) a calibration file
 MAX_UPDATES = 10 ** 9      #: largest update count a calibration file may claim
 STICK_RTOL = 1e-9          #: outcomes this close are the same regime (stuck at either μ_s)
 DECISIVE = 100.0           #: Bayes factor of a stick over a slip that sets the μ_s floor
+TRUST = 5.0                #: prior σ an iterate may move: beyond, the gate refuses anyway
+#: the declared ranges as bounds of (ln μ, ln(1 + e), ln μ_s)
+LOG_RANGES = (np.array([math.log(RANGES[0][0]), 0.0, math.log(1e-9)]),
+              np.array([math.log(RANGES[0][1]), math.log(2.0), math.log(RANGES[2][1])]))
 SLIP_MARGIN = 0.02         #: a slip's ln μ_s is linearised this far below its threshold
 #: d ln(gain)/dθ of a sticking strike, gain = (1 + e)² / μ (rest distance per striker speed²)
 GAIN_SENSITIVITY = np.array([-1.0, 2.0, 0.0])
@@ -446,8 +450,11 @@ class TableEstimator:
         except (ValueError, ArithmeticError, RuntimeError):
             return self.reject(Rejection.MODEL)
         noise = np.diag(sd ** 2) + start_cov
+        prior_cov = self.cov + np.eye(3) * self.process_sigma ** 2
+        reach = TRUST * np.sqrt(np.diag(prior_cov))
         problem = _Problem(z, rows, noise[np.ix_(rows, rows)], not obs.turns_resolved,
-                           self.cov + np.eye(3) * self.process_sigma ** 2)
+                           prior_cov, np.maximum(self.mean - reach, LOG_RANGES[0]),
+                           np.minimum(self.mean + reach, LOG_RANGES[1]))
         if not self.learn_striker_friction:
             problem.cov[2, :] = problem.cov[:, 2] = 0.0
             problem.cov[2, 2] = 1e-12
@@ -466,9 +473,9 @@ class TableEstimator:
         if fit.d2 > chi2.ppf(GATE_PROBABILITY, int(rows.sum())):
             return self.reject(self._widen(problem, fit))
         self.suspect = False
-        values = (math.exp(fit.mean[0]), math.expm1(fit.mean[1]), math.exp(fit.mean[2]))
-        if not all(lo <= v <= hi for v, (lo, hi) in zip(values, RANGES)):
-            return self.reject(Rejection.RANGE)
+        edge = problem.edge(fit.mean, fit.regime)
+        if edge is not None:   # the fit ran into its box: no plausible table explains it
+            return self.reject(edge)
         self.mean, self.cov = fit.mean, fit.cov
         self.updates += 1
         self._new_floor(fit, fits)
@@ -607,6 +614,8 @@ class _Problem:
     noise: np.ndarray
     wrap_rotation: bool
     cov: np.ndarray
+    low: np.ndarray = None     #: the iterates' box: ``TRUST`` prior σ about the prior,
+    high: np.ndarray = None    #: ... inside the declared ranges
 
     def innovation(self, h0, jac, offset):
         """Return z − h − J (m_prior − m) on the observed rows, angles on the nearest branch."""
@@ -620,10 +629,32 @@ class _Problem:
         """Return the linearisation point of a regime: the prior, a slip kept below its r*."""
         return self.clamp(mean.copy(), regime)
 
-    @staticmethod
-    def clamp(mean, regime):
-        """Keep 0 ≤ e ≤ 1, and a slip's μ_s a step below its stick threshold."""
-        mean[1] = min(max(mean[1], 0.0), math.log(2.0))
+    def edge(self, mean, regime):
+        """
+        The Rejection of an iterate held at its box, or None.
+
+        μ or μ_s at the end of its declared range: ``RANGE``; at ``TRUST`` prior σ from
+        the prior: ``INCONSISTENT``.  (e may rest at 0 or 1: both are physical.)
+        """
+        for j in (0, 2):
+            if j not in regime.free:
+                continue
+            for bound, declared in ((self.low[j], LOG_RANGES[0][j]),
+                                    (self.high[j], LOG_RANGES[1][j])):
+                if abs(mean[j] - bound) <= 1e-9:
+                    return (Rejection.RANGE if abs(bound - declared) <= 1e-12
+                            else Rejection.INCONSISTENT)
+        return None
+
+    def clamp(self, mean, regime):
+        """
+        Keep the iterate in its box (0 ≤ e ≤ 1 among it), a slip's μ_s below its r*.
+
+        A Gauss–Newton step from a poor linearisation can leap far; beyond ``TRUST``
+        prior σ the gate refuses the observation anyway, and a μ near its range's end
+        makes a slide long (a barbell at μ 0.001 slides for seconds of compute).
+        """
+        np.clip(mean, self.low, self.high, out=mean)
         if regime.mu_s_log is None and regime.threshold is not None:
             mean[2] = min(mean[2], regime.threshold - SLIP_MARGIN)
         return mean
