@@ -631,7 +631,7 @@ class _Problem:
 
     def edge(self, mean, regime):
         """
-        The Rejection of an iterate held at its box, or None.
+        Return the Rejection of an iterate held at its box, or None.
 
         μ or μ_s at the end of its declared range: ``RANGE``; at ``TRUST`` prior σ from
         the prior: ``INCONSISTENT``.  (e may rest at 0 or 1: both are physical.)
