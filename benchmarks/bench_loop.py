@@ -86,9 +86,10 @@ def run(time_scale, goals, rate=200.0, learn=False):
             _spin_until(ex, lambda: False, 0.2)  # drain the pose queue
             rest = (client.pose.x, client.pose.y, client.pose.theta)
             rest_xy = odoms[-1][1:]
-            # Slide wall time: from the command's stamp to the first odometry stamped at rest.
-            t_rest = min(t for t, x, y in odoms if t > stamps[n0] and (x, y) == rest_xy)
-            walls.append(t_rest - stamps[n0])
+            # Slide wall time: from the command's stamp to the first odometry stamped at rest
+            # (None when this process lost the odometry of that slide: 1000 Hz on 2 cores).
+            at_rest = [t for t, x, y in odoms if t > stamps[n0] and (x, y) == rest_xy]
+            walls.append(min(at_rest) - stamps[n0] if at_rest else None)
             rests.append(rest)
     finally:
         ex.shutdown()
@@ -114,11 +115,14 @@ def main(argv=None):
         some = goals[:8]
         _, wall_rt, rest_rt = run(1.0, some, rate=1000.0)
         _, wall_fast, rest_fast = run(500.0, some, rate=1000.0)
-        ratios = [w1 / w2 for w1, w2 in zip(wall_rt, wall_fast)]
+        timed = [(w1, w2) for w1, w2 in zip(wall_rt, wall_fast) if w1 and w2]
+        wall_rt, wall_fast = [w for w, _ in timed], [w for _, w in timed]
+        ratios = [w1 / w2 for w1, w2 in timed]
         dp = max(math.hypot(r1[0] - r2[0], r1[1] - r2[1]) for r1, r2 in zip(rest_rt, rest_fast))
         da = max(abs(r1[2] - r2[2]) for r1, r2 in zip(rest_rt, rest_fast))
         print(
-            f'slide wall time over {len(some)} slides: time_scale 1 median '
+            f'slide wall time over {len(timed)} of {len(some)} slides (the others\' odometry '
+            f'was lost): time_scale 1 median '
             f'{statistics.median(wall_rt) * 1e3:.1f} ms, time_scale 500 median '
             f'{statistics.median(wall_fast) * 1e3:.2f} ms; ratio median '
             f'{statistics.median(ratios):.0f}x (min {min(ratios):.0f}x), target ≥ 100x; '
