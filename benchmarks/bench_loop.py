@@ -121,8 +121,8 @@ def main(argv=None):
         dp = max(math.hypot(r1[0] - r2[0], r1[1] - r2[1]) for r1, r2 in zip(rest_rt, rest_fast))
         da = max(abs(r1[2] - r2[2]) for r1, r2 in zip(rest_rt, rest_fast))
         print(
-            f'slide wall time over {len(timed)} of {len(some)} slides (the others\' odometry '
-            f'was lost): time_scale 1 median '
+            f'slide wall time over {len(timed)} of {len(some)} slides (the odometry of the '
+            f'others was lost): time_scale 1 median '
             f'{statistics.median(wall_rt) * 1e3:.1f} ms, time_scale 500 median '
             f'{statistics.median(wall_fast) * 1e3:.2f} ms; ratio median '
             f'{statistics.median(ratios):.0f}x (min {min(ratios):.0f}x), target ≥ 100x; '
