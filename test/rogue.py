@@ -27,6 +27,7 @@ from rclpy.parameter_client import AsyncParameterClient
 
 FAST = {'sim.time_scale': 25.0, 'sim.rate': 200.0, 'sim.publish_rate': 100.0}
 COMMANDS = 'sim_puck: commands'
+LAST = ('last_refusal', 'last_refused_stamp')   #: the status values that are not counts
 NS = 10 ** 9
 
 
@@ -58,6 +59,7 @@ class Rig:
         self.vel_pub = node.create_publisher(TwistStamped, 'striker/cmd_vel', 10)
         self.set_pub = node.create_publisher(Pose2DMsg, 'sim/set_pose', 10)
         self.odoms, self.poses, self.cmd_vels, self.sim_statuses = [], [], [], []
+        self.sim_last = []   #: per status: the last refusal's key and stamp (not counts)
         node.create_subscription(Odometry, 'puck/odom', self.odoms.append, 10)
         node.create_subscription(
             Pose2DMsg, 'puck/pose', lambda m: self.poses.append((time.monotonic(), m)), 10)
@@ -129,8 +131,10 @@ class Rig:
     def _on_diag(self, msg):
         for st in msg.status:
             if st.name == COMMANDS:
+                values = {k.key: k.value for k in st.values}
+                self.sim_last.append({k: values.pop(k) for k in LAST if k in values})
                 self.sim_statuses.append(
-                    (st.message, {k.key: int(k.value) for k in st.values}, st.level))
+                    (st.message, {k: int(v) for k, v in values.items()}, st.level))
 
     def counts(self):
         """Values of the latest "sim_puck: commands" status (zeros before the first)."""

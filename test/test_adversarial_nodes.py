@@ -22,27 +22,13 @@ from impulse_ros.nodes.sim_puck_node import SimPuckNode
 import pytest
 from rclpy.parameter import Parameter
 import rogue
-from rogue import COMMANDS, NS, stamp_of
+from rogue import NS, Rig, stamp_of
 
 SIM, PLANNER = 'sim_puck', 'impulse_planner'
 GOAL_ID = re.compile(r'^(\d+)-(\d+)$')
 
 
 pytestmark = pytest.mark.usefixtures('ros')
-LAST = ('last_refusal', 'last_refused_stamp')   #: the status values that are not counts
-
-
-class Rig(rogue.Rig):
-    """The rogue rig, reading the last refusal's key and stamp apart from the counts."""
-
-    def _on_diag(self, msg):
-        for st in msg.status:
-            if st.name == COMMANDS:
-                values = {k.key: k.value for k in st.values}
-                last = {k: values.pop(k) for k in LAST if k in values}
-                self.sim_statuses.append(
-                    (st.message, {k: int(v) for k, v in values.items()}, st.level))
-                self.sim_last = getattr(self, 'sim_last', []) + [last]
 
 
 @pytest.fixture
