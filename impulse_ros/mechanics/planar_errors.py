@@ -79,10 +79,10 @@ def _check(obj, striker, plan, model):
     check.instance('model', model, ErrorModel)
 
 
-def _switches(obj, striker, plan, deltas):
+def _switches(out, deltas):
     """Direction offsets either side of each stick/slip switch of the impact along δ."""
     def sticks(x):
-        hit = _twist(obj, striker, plan, 1.0, x)
+        hit = out.twist(x)
         return None if hit is None else hit[1]
     flags = [sticks(x) for x in deltas]
     extra = []
@@ -113,13 +113,17 @@ class _Outcomes:
         self.obj, self.striker, self.plan = obj, striker, plan
         self.twists, self.poses = {}, {}
 
+    def twist(self, delta):
+        """Return the impact of the strike turned by δ at the plan's speed (:func:`_twist`)."""
+        if delta not in self.twists:
+            self.twists[delta] = _twist(self.obj, self.striker, self.plan, 1.0, delta)
+        return self.twists[delta]
+
     def pose(self, k, delta):
         """World rest pose at (k, δ), the start on a miss."""
         key = (k, delta)
         if key not in self.poses:
-            if delta not in self.twists:
-                self.twists[delta] = _twist(self.obj, self.striker, self.plan, 1.0, delta)
-            hit = self.twists[delta]
+            hit = self.twist(delta)
             start = self.plan.start
             if hit is None:
                 self.poses[key] = start
@@ -132,8 +136,7 @@ class _Outcomes:
 
     def hit(self, delta):
         """Whether the strike turned by δ meets the object."""
-        self.pose(1.0, delta)
-        return self.twists[delta] is not None
+        return self.twist(delta) is not None
 
 
 def _refine(value, grid_d, best):
@@ -197,7 +200,7 @@ def planar_error_bounds(obj, striker, plan: StrikePlan, model: ErrorModel,
     deltas = [float(x) for x in np.linspace(-d, d, samples)] if d > 0.0 else [0.0]
     out = _Outcomes(obj, striker, plan)
     # δ = 0 always: the plan's own strike, which hits.
-    deltas = sorted(set(deltas + [0.0] + _switches(obj, striker, plan, deltas)))
+    deltas = sorted(set(deltas + [0.0] + _switches(out, deltas)))
     goal, start = plan.goal if target is None else target, plan.start
     grid_k = np.array(ks)
     hits = [x for x in deltas if out.hit(x)]
