@@ -19,10 +19,10 @@ import sys
 import time
 
 from impulse_ros.mechanics import Pose2D
-from impulse_ros.mechanics.impact import InfeasibleStrike, Striker
-from impulse_ros.mechanics.planar import PlanarObject
-from impulse_ros.mechanics.planar_impact import plan_planar_strikes, planar_impact_at
-from impulse_ros.mechanics.planar_plan import strike_table
+from impulse_ros.mechanics.planar.chain import strike_table
+from impulse_ros.mechanics.planar.impact import plan_planar_strikes, planar_impact_at
+from impulse_ros.mechanics.planar.object import PlanarObject
+from impulse_ros.mechanics.symmetric.impact import InfeasibleStrike, Striker
 import numpy as np
 from scipy import optimize
 from scipy.integrate import solve_ivp

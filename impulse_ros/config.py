@@ -18,7 +18,7 @@ from .goal import GoalConfig
 from .goal.estimator import RANGES
 from .goal.logic import ANGLE_LIMIT, WORKSPACE_LIMIT
 from .mechanics import ErrorModel, SlidingObject, Striker
-from .mechanics.planar import PlanarObject
+from .mechanics.planar.object import PlanarObject
 
 
 def default_config():

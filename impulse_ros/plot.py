@@ -23,9 +23,9 @@ from .cli import OneLineParser
 from .mechanics import cone_limit, ErrorModel, InfeasibleStrike
 from .mechanics import paper_bisection, plan_strike, PlanarObject, Pose2D
 from .mechanics import SlidingObject
-from .mechanics.impact import striker_components
 from .mechanics.shapes import (
     error_bounds_for, is_planar, monte_carlo_for, plan_goal_for, world_path)
+from .mechanics.symmetric.impact import striker_components
 
 SIZE = (8.0, 6.0)  # inches; at DPI this is the stated pixel size
 DPI = 100

@@ -87,7 +87,7 @@ def test_error_model_shrinks_as_it_learns():
 def test_learns_a_box_table_from_curved_slides():
     # A non-symmetric object: the same filter on the planar Routh impact and curved slide
     # (strike_outcome); the displacement's heading stands in for the straight one.
-    from impulse_ros.mechanics.planar import PlanarObject
+    from impulse_ros.mechanics.planar.object import PlanarObject
     from impulse_ros.mechanics.shapes import plan_goal_for, strike_outcome
     from impulse_ros.mechanics import ErrorModel
     box = PlanarObject.polygon([(-0.06, -0.02), (0.06, -0.02), (0.06, 0.02), (-0.06, 0.02)], 0.2)

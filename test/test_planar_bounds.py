@@ -8,11 +8,11 @@ end, whose position error peaks between the grid points (the bound was 0.089 % s
 import math
 
 from impulse_ros.mechanics import ErrorModel, Pose2D
-from impulse_ros.mechanics.impact import Strike, Striker
-from impulse_ros.mechanics.planar import PlanarObject
-from impulse_ros.mechanics.planar_errors import planar_error_bounds, planar_monte_carlo
-from impulse_ros.mechanics.planar_impact import planar_impact
-from impulse_ros.mechanics.strategy import StrikePlan
+from impulse_ros.mechanics.planar.errors import planar_error_bounds, planar_monte_carlo
+from impulse_ros.mechanics.planar.impact import planar_impact
+from impulse_ros.mechanics.planar.object import PlanarObject
+from impulse_ros.mechanics.symmetric.impact import Strike, Striker
+from impulse_ros.mechanics.symmetric.strategy import StrikePlan
 import numpy as np
 import pytest
 

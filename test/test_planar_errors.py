@@ -2,12 +2,12 @@
 import math
 
 from impulse_ros.mechanics import ErrorModel, Pose2D
-from impulse_ros.mechanics.impact import Striker
-from impulse_ros.mechanics.planar import PlanarObject
-from impulse_ros.mechanics.planar_errors import (
+from impulse_ros.mechanics.planar.errors import (
     planar_error_bounds, planar_monte_carlo, planar_performability)
-from impulse_ros.mechanics.planar_impact import plan_planar_strikes
+from impulse_ros.mechanics.planar.impact import plan_planar_strikes
+from impulse_ros.mechanics.planar.object import PlanarObject
 from impulse_ros.mechanics.shapes import plan_goal_for, planar_outcome
+from impulse_ros.mechanics.symmetric.impact import Striker
 from impulse_ros.sim.puck import SimulatedPuck
 import numpy as np
 import pytest

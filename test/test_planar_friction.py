@@ -1,9 +1,9 @@
 """Friction wrench of non-symmetric planar supports against independent brute-force sums."""
 import math
 
-from impulse_ros.mechanics.planar import PlanarObject
-from impulse_ros.mechanics.planar_friction import (
+from impulse_ros.mechanics.planar.friction import (
     point_wrench, polygon_wrench, polygon_wrench1, WrenchTable)
+from impulse_ros.mechanics.planar.object import PlanarObject
 import numpy as np
 from planar_brute_force import barbell_support, grid_wrench, rectangle_grid
 import pytest

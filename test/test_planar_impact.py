@@ -2,10 +2,10 @@
 import math
 
 from impulse_ros.mechanics import Pose2D
-from impulse_ros.mechanics.impact import InfeasibleStrike, Striker
-from impulse_ros.mechanics.planar import PlanarObject
-from impulse_ros.mechanics.planar_impact import (
+from impulse_ros.mechanics.planar.impact import (
     contact_matrix, plan_planar_strike, plan_planar_strikes, planar_impact, strike_for_twist)
+from impulse_ros.mechanics.planar.object import PlanarObject
+from impulse_ros.mechanics.symmetric.impact import InfeasibleStrike, Striker
 import numpy as np
 from planar_brute_force import strike_in_body_frame
 import pytest

@@ -2,10 +2,10 @@
 import math
 
 from impulse_ros.mechanics import Pose2D
-from impulse_ros.mechanics.impact import InfeasibleStrike, Strike, Striker
-from impulse_ros.mechanics.planar import _dop853_step, PlanarObject
-from impulse_ros.mechanics.planar_impact import (
+from impulse_ros.mechanics.planar.impact import (
     approach_blocked, plan_planar_strike, plan_planar_strikes, planar_impact, strike_for_twist)
+from impulse_ros.mechanics.planar.object import _dop853_step, PlanarObject
+from impulse_ros.mechanics.symmetric.impact import InfeasibleStrike, Strike, Striker
 import numpy as np
 from planar_brute_force import brute_slide, strike_in_body_frame
 import pytest
@@ -176,7 +176,7 @@ def test_after_an_imperfect_strike_one_near_strike_ends_the_goal():
 def test_strike_table_serves_any_surface_friction_exactly(bar, box):
     # v²/(μ g) and ω/v are all a rest pose depends on: a table built on one μ serves another
     # by scaling its speeds by √(μ'/μ), and is shared by with_friction copies.
-    from impulse_ros.mechanics.planar_plan import leg_twist, strike_table, TABLE_TOL
+    from impulse_ros.mechanics.planar.chain import leg_twist, strike_table, TABLE_TOL
     for obj in (bar, box):
         table = strike_table(obj, STRIKER.friction)
         rough = obj.with_friction(0.41)

@@ -13,9 +13,9 @@ impulse, independently of Routh's analytic phases.
 """
 import math
 
-from impulse_ros.mechanics.impact import InfeasibleStrike, Striker
-from impulse_ros.mechanics.planar import PlanarObject
-from impulse_ros.mechanics.planar_impact import planar_impact
+from impulse_ros.mechanics.planar.impact import planar_impact
+from impulse_ros.mechanics.planar.object import PlanarObject
+from impulse_ros.mechanics.symmetric.impact import InfeasibleStrike, Striker
 import numpy as np
 import pytest
 

@@ -9,8 +9,8 @@ pivot and slip phases hand the point back and forth without progress.  The strik
 import math
 
 from impulse_ros.config import make_object, make_striker
-from impulse_ros.mechanics.planar import PlanarObject
-from impulse_ros.mechanics.planar_plan import StrikeTable
+from impulse_ros.mechanics.planar.chain import StrikeTable
+from impulse_ros.mechanics.planar.object import PlanarObject
 import numpy as np
 import pytest
 

@@ -1,7 +1,7 @@
 """Forward and inverse slides of non-symmetric planar objects (paper §5.1)."""
 import math
 
-from impulse_ros.mechanics.planar import PlanarObject
+from impulse_ros.mechanics.planar.object import PlanarObject
 import numpy as np
 from planar_brute_force import barbell_support, brute_slide, rectangle_grid
 import pytest

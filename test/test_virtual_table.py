@@ -4,8 +4,8 @@ import math
 from impulse_ros import config
 from impulse_ros.goal import GoalState, StrikeCommand
 from impulse_ros.mechanics import Pose2D
-from impulse_ros.mechanics.impact import Strike
-from impulse_ros.mechanics.strategy import StrikePlan
+from impulse_ros.mechanics.symmetric.impact import Strike
+from impulse_ros.mechanics.symmetric.strategy import StrikePlan
 from impulse_ros.virtual_table import VirtualTable
 import pytest
 

@@ -10,7 +10,6 @@ objects (barbells, polygons: the paper's open problem, §5.1), and
 REP-103 axes.
 """
 
-from .baseline import forward_by_integration, paper_bisection
 from .errors import (
     error_bounds,
     ErrorBounds,
@@ -19,16 +18,19 @@ from .errors import (
     Performability,
     performability,
 )
-from .friction import Annulus, Disc, RadialProfile, Ring, ring_factors, SupportDistribution
 from .geometry import Pose2D, pose_after_slide, rotate, slide_path, wrap_angle
-from .impact import cone_limit, impact, ImpactResult, InfeasibleStrike, Strike, strike_for, Striker
-from .planar import PlanarObject
-from .planar_impact import plan_planar_strike, plan_planar_strikes, planar_impact
-from .planar_impact import strike_for_twist
+from .planar.impact import plan_planar_strike, plan_planar_strikes, planar_impact
+from .planar.impact import strike_for_twist
+from .planar.object import PlanarObject
 from .planning import GoalPlan, plan_goal
-from .slide_table import SlideTable
-from .sliding import integrate_slide, SlideResult, SlidingObject, Trajectory
-from .strategy import execute_strikes, plan_strike, plan_strikes, rest_pose, StrikePlan
+from .symmetric.baseline import forward_by_integration, paper_bisection
+from .symmetric.impact import cone_limit, impact, ImpactResult, InfeasibleStrike, Strike
+from .symmetric.impact import strike_for, Striker
+from .symmetric.slide_table import SlideTable
+from .symmetric.sliding import integrate_slide, SlideResult, SlidingObject, Trajectory
+from .symmetric.strategy import execute_strikes, plan_strike, plan_strikes, rest_pose, StrikePlan
+from .symmetric.support import Annulus, Disc, RadialProfile, Ring, ring_factors
+from .symmetric.support import SupportDistribution
 
 __all__ = [
     'Annulus',

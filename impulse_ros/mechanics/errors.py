@@ -25,8 +25,8 @@ from scipy import optimize
 
 from . import validate as check
 from .geometry import pose_after_slide, rotate
-from .impact import routh_impact, Striker
-from .strategy import StrikePlan
+from .symmetric.impact import routh_impact, Striker
+from .symmetric.strategy import StrikePlan
 
 __all__ = [
     'ErrorModel',

@@ -12,9 +12,9 @@ from dataclasses import dataclass
 from . import validate as check
 from .errors import error_bounds, ErrorBounds, ErrorModel, Performability, performability
 from .geometry import Pose2D
-from .impact import InfeasibleStrike, Striker
 from .policy import APPROACH_FRACTION, policy_constants, residual
-from .strategy import plan_strike, plan_strikes, StrikePlan
+from .symmetric.impact import InfeasibleStrike, Striker
+from .symmetric.strategy import plan_strike, plan_strikes, StrikePlan
 
 __all__ = ['GoalPlan', 'plan_goal']
 

@@ -35,8 +35,8 @@ import numpy as np
 
 from .errors import error_bounds, ErrorModel
 from .geometry import Pose2D, wrap_angle
-from .impact import InfeasibleStrike
-from .strategy import _ratio_limit, plan_strike
+from .symmetric.impact import InfeasibleStrike
+from .symmetric.strategy import _ratio_limit, plan_strike
 
 __all__ = ['PolicyConstants', 'policy_constants', 'residual', 'strike_count_distribution']
 

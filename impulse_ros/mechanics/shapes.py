@@ -15,13 +15,13 @@ import numpy as np
 
 from .errors import error_bounds, monte_carlo
 from .geometry import Pose2D, rotate, slide_path
-from .impact import impact, ImpactResult
-from .planar import PlanarObject
-from .planar_errors import planar_error_bounds, planar_monte_carlo, planar_performability
-from .planar_impact import plan_planar_strikes, planar_impact_at
+from .planar.errors import planar_error_bounds, planar_monte_carlo, planar_performability
+from .planar.impact import plan_planar_strikes, planar_impact_at
+from .planar.object import PlanarObject
 from .planning import GoalPlan, plan_goal
-from .sliding import Trajectory
-from .strategy import execute_strikes, StrikePlan
+from .symmetric.impact import impact, ImpactResult
+from .symmetric.sliding import Trajectory
+from .symmetric.strategy import execute_strikes, StrikePlan
 
 __all__ = ['is_planar', 'plan_goal_for', 'planar_outcome', 'execute_for', 'world_path',
            'strike_outcome', 'progress_trajectory', 'error_bounds_for', 'monte_carlo_for']

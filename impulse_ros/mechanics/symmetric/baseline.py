@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import math
 
-from . import validate as check
 from .sliding import integrate_slide, SlidingObject
+from .. import validate as check
 
 __all__ = ['forward_by_integration', 'paper_bisection']
 

@@ -24,7 +24,7 @@ import math
 
 import numpy as np
 
-from . import validate as check
+from .. import validate as check
 
 __all__ = [
     'Striker',

@@ -29,13 +29,13 @@ import math
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from . import validate as check
-from .errors import ErrorBounds, ErrorModel, Performability
-from .geometry import Pose2D, rotate
-from .impact import Striker
-from .planar import PlanarObject
-from .planar_impact import planar_impact_at
-from .strategy import StrikePlan
+from .impact import planar_impact_at
+from .object import PlanarObject
+from .. import validate as check
+from ..errors import ErrorBounds, ErrorModel, Performability
+from ..geometry import Pose2D, rotate
+from ..symmetric.impact import Striker
+from ..symmetric.strategy import StrikePlan
 
 __all__ = ['planar_error_bounds', 'planar_monte_carlo', 'planar_performability']
 

@@ -13,9 +13,9 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 import math
 
-from . import validate as check
-from .geometry import Pose2D, pose_after_slide, TWO_PI, wrap_angle
 from .impact import _body, cone_limit, impact, InfeasibleStrike, Strike, strike_for, Striker
+from .. import validate as check
+from ..geometry import Pose2D, pose_after_slide, TWO_PI, wrap_angle
 
 __all__ = ['StrikePlan', 'plan_strike', 'plan_strikes', 'rest_pose', 'execute_strikes']
 

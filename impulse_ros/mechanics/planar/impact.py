@@ -33,8 +33,8 @@ import math
 import numpy as np
 from scipy import optimize
 
-from .impact import InfeasibleStrike, Strike, Striker
-from .planar import check_real, PlanarObject
+from .object import check_real, PlanarObject
+from ..symmetric.impact import InfeasibleStrike, Strike, Striker
 
 __all__ = ['planar_impact', 'planar_impact_at', 'contact_matrix', 'strike_for_twist',
            'boundary_contacts', 'approach_blocked', 'PlanarStrikePlan', 'plan_planar_strike',
@@ -305,7 +305,7 @@ def strike_for_twist(obj: PlanarObject, striker: Striker, pose, vx, vy, omega, c
     """
     Find the strike (world frame) giving the object at ``pose`` the body twist (vx, vy, ω).
 
-    Returns an :class:`impulse_ros.mechanics.impact.Strike` (contact [m] on the boundary,
+    Returns an :class:`impulse_ros.mechanics.symmetric.impact.Strike` (contact [m] on the boundary,
     heading = yaw of the inward normal [rad], striker velocity [m/s]), the least striker speed
     among the boundary crossings of the line of action.  Raises InfeasibleStrike with the
     reason when none lies inside the friction cone or within ``striker.max_speed``.
@@ -381,7 +381,7 @@ def _relative_goal(start, goal):
 
 
 def _plan_from_twist(obj, striker, start, tw):
-    from . import Pose2D
+    from ..geometry import Pose2D
     strike = strike_for_twist(obj, striker, start, *tw)
     rest = obj.slide_full(*tw)
     x, y, th = rest.x, rest.y, rest.theta
@@ -441,7 +441,7 @@ REFINE = 2
 
 def _blow_up(obj, rel):
     """Return the factor K ≥ 1.2 that brings a small relative goal to table size, or None."""
-    from .planar_plan import SPEEDS
+    from .chain import SPEEDS
     th = math.remainder(rel[2], 2.0 * math.pi)
     size = max(math.hypot(rel[0], rel[1]), obj.radius * abs(th))
     shortest = SPEEDS[0] ** 2 / (2.0 * obj.friction * obj.gravity)
@@ -480,7 +480,7 @@ class _Search:
     """
 
     def __init__(self, obj, striker, start, goal):
-        from .planar_plan import strike_table
+        from .chain import strike_table
         self.obj, self.striker, self.start, self.goal = obj, striker, start, goal
         self.table = strike_table(obj, striker.friction)
         self.factor = self.table.speed_factor(obj)
@@ -502,7 +502,7 @@ class _Search:
 
         The scaled seeds of a small goal (:func:`_blow_up`), then the table's own.
         """
-        from .planar_plan import leg_twist
+        from .chain import leg_twist
         out = []
         if self.blow is not None:
             root = math.sqrt(self.blow)
@@ -522,7 +522,7 @@ class _Search:
     def attempt(self, feats, seed, bound=math.inf, accept=None, within=None, max_iter=30,
                 min_drop=None):
         """Refine a seed; (plans, energy) when its chain ends within ``within`` of the goal."""
-        from .planar_plan import solve_legs
+        from .chain import solve_legs
         got = solve_legs(self.obj, self.table, feats, seed, self.rel, bound=bound,
                          accept=accept, max_iter=max_iter, min_drop=min_drop)
         if got is None:
@@ -589,7 +589,7 @@ def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_st
     strike rest poses and their pair compositions (for a goal much smaller than the table's
     slides, also from the chains of the goal blown up K-fold with speeds divided by √K:
     small slides are homogeneous of degree two in the twist) and refined by Gauss–Newton
-    (:mod:`impulse_ros.mechanics.planar_plan`).  Every seed is refined (one dearer than the
+    (:mod:`impulse_ros.mechanics.planar.chain`).  Every seed is refined (one dearer than the
     best chain so far is given up early) and the least total kinetic energy [J] among the
     converged chains with the fewest strikes wins.  The answer depends on the arguments
     alone: nothing is remembered between calls.  Raises InfeasibleStrike, with the reason,

@@ -127,7 +127,7 @@ class StrikeTable:
     def __init__(self, obj, friction):
         from scipy.spatial import cKDTree
 
-        from .planar_impact import approach_blocked
+        from .impact import approach_blocked
         self.obj, self.friction = obj, float(friction)
         self.mu_g = obj.friction * obj.gravity     #: the surface μ g [m/s²] it was built on
         self.phi_max = MARGIN * math.atan(self.friction)
@@ -190,7 +190,7 @@ class StrikeTable:
         key = float(striker.restitution)
         unit = self._unit_speed.get(key)
         if unit is None:
-            from .planar_impact import _striker_velocity
+            from .impact import _striker_velocity
             cache, unit = {}, np.empty(self.n)
             for i in range(self.n):
                 k, (u1, u2, _) = int(self.feat[i]), self.u[i]

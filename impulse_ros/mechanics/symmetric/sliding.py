@@ -13,9 +13,9 @@ import math
 import numpy as np
 from scipy import integrate
 
-from . import validate as check
-from .friction import make_support, SupportDistribution
 from .slide_table import HALF_PI, SlideTable
+from .support import make_support, SupportDistribution
+from .. import validate as check
 
 __all__ = ['SlidingObject', 'SlideResult', 'Trajectory', 'integrate_slide']
 

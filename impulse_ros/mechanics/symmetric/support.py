@@ -38,7 +38,7 @@ import numpy as np
 from numpy.polynomial import chebyshev as npcheb
 from scipy import special
 
-from . import validate as check
+from .. import validate as check
 
 __all__ = [
     'ring_factors',

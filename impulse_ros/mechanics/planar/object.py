@@ -64,7 +64,7 @@ import math
 
 import numpy as np
 
-from .planar_friction import (
+from .friction import (
     _icr_integrals, point_wrench, polygon_area, polygon_centroid, polygon_edges,
     polygon_is_simple, polygon_polar_moment, polygon_wrench, WrenchTable)
 
@@ -1117,7 +1117,7 @@ class PlanarObject:
         slides agree for every object).  Built lazily (a table of ~0.3 s, cached per κ).
         """
         if self._disc is None:
-            from . import SlidingObject
+            from ..symmetric.sliding import SlidingObject
             self._disc = SlidingObject(self.mass, 1.5 * self.mean_support_radius,
                                        support='disc', inertia=self.inertia,
                                        friction=self.friction, gravity=self.gravity)

@@ -42,8 +42,8 @@ import math
 import numpy as np
 from scipy import integrate, interpolate, optimize
 
-from . import validate as check
-from .friction import SupportDistribution
+from .support import SupportDistribution
+from .. import validate as check
 
 __all__ = ['SlideTable', 'HALF_PI']
 
