@@ -6,10 +6,12 @@ ROS-free mechanics of impulsive manipulation (Huang, Krotkov, Mason).
 ``performability`` the error analysis (§5.3–5.4), ``plan_strikes`` the
 multi-strike strategy.  ``PlanarObject`` extends all of it to non-symmetric
 objects (barbells, polygons: the paper's open problem, §5.1), and
-:mod:`.shapes` serves both kinds through one interface.  SI units, radians,
+every kind is a :class:`Body` (:mod:`.body`), the one interface the planner, the sim and
+the tools use.  SI units, radians,
 REP-103 axes.
 """
 
+from .body import Body, Slide, StrikeOutcome, Trajectory
 from .errors import (
     error_bounds,
     ErrorBounds,
@@ -23,16 +25,20 @@ from .planar.impact import plan_planar_strike, plan_planar_strikes, planar_impac
 from .planar.impact import strike_for_twist
 from .planar.object import PlanarObject
 from .planning import GoalPlan, plan_goal
+from .striker import ImpactResult, Infeasibility, InfeasibleStrike, Strike, Striker
 from .symmetric.baseline import forward_by_integration, paper_bisection
-from .symmetric.impact import cone_limit, impact, ImpactResult, InfeasibleStrike, Strike
-from .symmetric.impact import strike_for, Striker
+from .symmetric.impact import cone_limit, impact, strike_for
 from .symmetric.slide_table import SlideTable
-from .symmetric.sliding import integrate_slide, SlideResult, SlidingObject, Trajectory
+from .symmetric.sliding import integrate_slide, SlideResult, SlidingObject
 from .symmetric.strategy import execute_strikes, plan_strike, plan_strikes, rest_pose, StrikePlan
 from .symmetric.support import Annulus, Disc, RadialProfile, Ring, ring_factors
 from .symmetric.support import SupportDistribution
 
 __all__ = [
+    'Body',
+    'Slide',
+    'StrikeOutcome',
+    'Infeasibility',
     'Annulus',
     'Disc',
     'RadialProfile',

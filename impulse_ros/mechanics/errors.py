@@ -25,7 +25,8 @@ from scipy import optimize
 
 from . import validate as check
 from .geometry import pose_after_slide, rotate
-from .symmetric.impact import routh_impact, Striker
+from .striker import Striker
+from .symmetric.impact import routh_impact
 from .symmetric.strategy import StrikePlan
 
 __all__ = [

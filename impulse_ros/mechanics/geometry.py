@@ -80,6 +80,27 @@ class Pose2D:
         check.instance('other', other, Pose2D)
         return math.atan2(other.y - self.y, other.x - self.x)
 
+    # SE(2): a pose is also the transform from its body frame to the world.
+    def compose(self, local):
+        """Return the pose ``local`` (given in this pose's body frame) in the world (SE(2))."""
+        c, s = math.cos(self.theta), math.sin(self.theta)
+        return Pose2D(self.x + c * local.x - s * local.y, self.y + s * local.x + c * local.y,
+                      self.theta + local.theta)
+
+    def inverse(self):
+        """Return the inverse transform: the world origin seen from this pose's body frame."""
+        c, s = math.cos(self.theta), math.sin(self.theta)
+        return Pose2D(-c * self.x - s * self.y, s * self.x - c * self.y, -self.theta)
+
+    def relative(self, other):
+        """Return ``other`` in this pose's body frame: ``self.compose(result) == other``."""
+        return self.inverse().compose(other)
+
+    def apply(self, point):
+        """Map a body-frame point (x, y) [m] to the world."""
+        c, s = math.cos(self.theta), math.sin(self.theta)
+        return (self.x + c * point[0] - s * point[1], self.y + s * point[0] + c * point[1])
+
 
 def slide_path(start: Pose2D, heading, distance, rotation):
     """

@@ -13,7 +13,7 @@ from . import validate as check
 from .errors import error_bounds, ErrorBounds, ErrorModel, Performability, performability
 from .geometry import Pose2D
 from .policy import APPROACH_FRACTION, policy_constants, residual
-from .symmetric.impact import InfeasibleStrike, Striker
+from .striker import Infeasibility, InfeasibleStrike, Striker
 from .symmetric.strategy import plan_strike, plan_strikes, StrikePlan
 
 __all__ = ['GoalPlan', 'plan_goal']
@@ -67,7 +67,7 @@ def plan_goal(
         single, reason = plan_strike(obj, striker, start, goal), ''
     except InfeasibleStrike as exc:
         single, reason = None, str(exc)
-        if 'max_speed' in reason:
+        if Infeasibility.MAX_SPEED in exc.causes:
             try:
                 needed_speed = plan_strike(
                     obj, striker, start, goal, check_speed=False

@@ -35,8 +35,8 @@ import numpy as np
 
 from .errors import error_bounds, ErrorModel
 from .geometry import Pose2D, wrap_angle
-from .symmetric.impact import InfeasibleStrike
-from .symmetric.strategy import _ratio_limit, plan_strike
+from .striker import Infeasibility, InfeasibleStrike
+from .symmetric.strategy import plan_strike, ratio_limit
 
 __all__ = ['PolicyConstants', 'policy_constants', 'residual', 'strike_count_distribution']
 
@@ -153,14 +153,15 @@ def _shape_plans(obj, striker, q):
                 )
             return plans, size
         except InfeasibleStrike as exc:
-            if 'max_speed' not in str(exc):
+            if Infeasibility.MAX_SPEED not in exc.causes:
                 raise
             size *= 1e-2
-    raise InfeasibleStrike('no strike of any shape fits under the speed limit')
+    raise InfeasibleStrike('no strike of any shape fits under the speed limit',
+                           Infeasibility.MAX_SPEED)
 
 
 def _compute(obj, striker, model):
-    q = _ratio_limit(obj, striker)
+    q = ratio_limit(obj, striker)
     levels, weights, lost, policy = _levels(model)
     plans, size = _shape_plans(obj, striker, q)
     return _finish(obj, striker, model, q, levels, weights, lost, policy, plans, size)

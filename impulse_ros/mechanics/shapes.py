@@ -19,7 +19,8 @@ from .planar.errors import planar_error_bounds, planar_monte_carlo, planar_perfo
 from .planar.impact import plan_planar_strikes, planar_impact_at
 from .planar.object import PlanarObject
 from .planning import GoalPlan, plan_goal
-from .symmetric.impact import impact, ImpactResult
+from .striker import ImpactResult
+from .symmetric.impact import impact
 from .symmetric.sliding import Trajectory
 from .symmetric.strategy import execute_strikes, StrikePlan
 

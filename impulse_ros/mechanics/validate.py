@@ -38,7 +38,7 @@ def _fmt(value, unit):
     return f'{value!r}' + (f' {unit}' if unit else '')
 
 
-def _as_float(name, value, unit=''):
+def as_float(name, value, unit=''):
     """Return ``value`` as a float, or raise TypeError naming ``name``."""
     if isinstance(value, (bool, np.bool_)) or not (
         isinstance(value, numbers.Real)
@@ -53,7 +53,7 @@ def _as_float(name, value, unit=''):
 
 def real(name, value, unit='', low=-math.inf, high=math.inf, low_open=False, high_open=False):
     """Check a finite real number in the interval [low, high] (ends open on request)."""
-    v = _as_float(name, value, unit)
+    v = as_float(name, value, unit)
     if not math.isfinite(v):
         raise ValueError(f'{name} must be finite; got {_fmt(v, unit)}')
     if v < low or (low_open and v == low) or v > high or (high_open and v == high):
@@ -65,7 +65,7 @@ def real(name, value, unit='', low=-math.inf, high=math.inf, low_open=False, hig
 
 def positive(name, value, unit=''):
     """Check a finite number > 0."""
-    v = _as_float(name, value, unit)
+    v = as_float(name, value, unit)
     if not (math.isfinite(v) and v > 0.0):
         raise ValueError(f'{name} must be a finite number > 0; got {_fmt(v, unit)}')
     return v
@@ -73,7 +73,7 @@ def positive(name, value, unit=''):
 
 def nonnegative(name, value, unit=''):
     """Check a finite number ≥ 0."""
-    v = _as_float(name, value, unit)
+    v = as_float(name, value, unit)
     if not (math.isfinite(v) and v >= 0.0):
         raise ValueError(f'{name} must be a finite number ≥ 0; got {_fmt(v, unit)}')
     return v

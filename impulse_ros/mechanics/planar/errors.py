@@ -34,7 +34,7 @@ from .object import PlanarObject
 from .. import validate as check
 from ..errors import ErrorBounds, ErrorModel, Performability
 from ..geometry import Pose2D, rotate
-from ..symmetric.impact import Striker
+from ..striker import Striker
 from ..symmetric.strategy import StrikePlan
 
 __all__ = ['planar_error_bounds', 'planar_monte_carlo', 'planar_performability']

@@ -34,7 +34,7 @@ import numpy as np
 from scipy import optimize
 
 from .object import check_real, PlanarObject
-from ..symmetric.impact import InfeasibleStrike, Strike, Striker
+from ..striker import Infeasibility, InfeasibleStrike, Strike, Striker
 
 __all__ = ['planar_impact', 'planar_impact_at', 'contact_matrix', 'strike_for_twist',
            'boundary_contacts', 'approach_blocked', 'PlanarStrikePlan', 'plan_planar_strike',
@@ -314,7 +314,8 @@ def strike_for_twist(obj: PlanarObject, striker: Striker, pose, vx, vy, omega, c
     speed = math.hypot(vx, vy)
     if speed == 0.0:
         raise InfeasibleStrike('a strike cannot give spin without translation (the impulse '
-                               'M v would be zero)')
+                               'M v would be zero)',
+                               Infeasibility.OUTSIDE_CONE)
     p = obj.mass * np.array([vx, vy])
     ph = p / math.hypot(*p)
     delta = obj.inertia * omega / (obj.mass * speed)
@@ -323,7 +324,8 @@ def strike_for_twist(obj: PlanarObject, striker: Striker, pose, vx, vy, omega, c
     cands = boundary_contacts(obj, base, ph)
     if not cands:
         raise InfeasibleStrike(f'the line of action (offset {delta:.4g} m from the centre of '
-                               f'mass) misses the object (bounding radius {obj.radius:.4g} m)')
+                               f'mass) misses the object (bounding radius {obj.radius:.4g} m)',
+                               Infeasibility.MISSES)
     best, reasons = None, []
     for c, n in cands:
         t = np.array([-n[1], n[0]])
@@ -346,11 +348,13 @@ def strike_for_twist(obj: PlanarObject, striker: Striker, pose, vx, vy, omega, c
             best = (sp, c, n, vel)
     if best is None:
         raise InfeasibleStrike('no contact on the line of action takes the impulse inside the '
-                               'friction cone: ' + '; '.join(sorted(set(reasons))))
+                               'friction cone: ' + '; '.join(sorted(set(reasons))),
+                               Infeasibility.OUTSIDE_CONE)
     sp, c, n, vel = best
     if check_speed and sp > striker.max_speed * (1.0 + 1e-12):
         raise InfeasibleStrike(f'the strike needs {sp:.4g} m/s, above striker.max_speed = '
-                               f'{striker.max_speed} m/s')
+                               f'{striker.max_speed} m/s',
+                               Infeasibility.MAX_SPEED)
     cs, sn = math.cos(pose.theta), math.sin(pose.theta)
 
     def world(v):
@@ -398,7 +402,8 @@ def _single(obj, striker, start_pose, goal_pose):
     gx, gy, gth = _relative_goal(start_pose, goal_pose)
     base = math.remainder(gth, 2.0 * math.pi)
     if gx == 0.0 and gy == 0.0 and base == 0.0:
-        raise InfeasibleStrike('start and goal coincide: nothing to strike')
+        raise InfeasibleStrike('start and goal coincide: nothing to strike',
+                               Infeasibility.COINCIDE)
     reasons, plans = [], []
     tries = [(None, True)]
     if base != 0.0:
@@ -424,7 +429,8 @@ def plan_planar_strike(obj: PlanarObject, striker: Striker, start_pose, goal_pos
     """
     plans, reasons = _single(obj, striker, start_pose, goal_pose)
     if not plans:
-        raise InfeasibleStrike('no single strike reaches the goal: ' + '; '.join(reasons))
+        raise InfeasibleStrike('no single strike reaches the goal: ' + '; '.join(reasons),
+                               Infeasibility.NO_SINGLE)
     return min(plans, key=lambda p: p.energy)
 
 
@@ -617,5 +623,6 @@ def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_st
     plans = search.chains(max_strikes)
     if plans is None:
         raise InfeasibleStrike(f'goal not reachable within {max_strikes} strikes: no feasible '
-                               f'chain of strikes converged (single strike: {first})')
+                               f'chain of strikes converged (single strike: {first})',
+                               Infeasibility.TOO_MANY)
     return plans

@@ -234,7 +234,7 @@ class PlanarObject:
         self.friction = _check_positive('friction', friction)
         self.gravity = _check_positive('gravity', gravity)
         self.rho = math.sqrt(self.inertia / self.mass)
-        self._mu_g = self.friction * self.gravity
+        self.mu_g = self.friction * self.gravity
         self.points = None if points is None else np.asarray(points, dtype=float)
         self.weights = None if weights is None else np.asarray(weights, dtype=float)
         self.vertices = None if vertices is None else np.asarray(vertices, dtype=float)
@@ -347,7 +347,7 @@ class PlanarObject:
         clone = object.__new__(PlanarObject)
         clone.__dict__.update(self.__dict__)
         clone.friction = friction
-        clone._mu_g = friction * clone.gravity
+        clone.mu_g = friction * clone.gravity
         try:
             clone._disc = self.equivalent_disc().with_friction(friction)
         except ValueError:          # no disc for this shape: the inverse falls back without
@@ -522,7 +522,7 @@ class PlanarObject:
         return self._slide(vx, vy, omega, None)
 
     def _slide(self, vx, vy, omega, record, tol=_TOL):
-        mg = self._mu_g
+        mg = self.mu_g
         if omega == 0.0:
             speed2 = vx * vx + vy * vy
             if speed2 == 0.0:
@@ -588,7 +588,7 @@ class PlanarObject:
         approach to a stick (q → 0 linearly) and the start of a re-slip from a pivot (point
         ``ignore``, nudged to q = 1e-9) then take a few smooth steps instead of dozens.
         """
-        mg, rho = self._mu_g, self.rho
+        mg, rho = self.mu_g, self.rho
         eps0 = lam0 * lam0 / (mg * rho)
         exp, cos, sin, sqrt, log = math.exp, math.cos, math.sin, math.sqrt, math.log
         pts = self._pts if self.kind != 'polygon' else ()
@@ -889,7 +889,7 @@ class PlanarObject:
         hand the slip phase a slip below its own stick threshold, which re-sticks it at
         once: a cycle with no progress (issue 15).
         """
-        mg = self._mu_g
+        mg = self.mu_g
         omega = lam * d[2] / self.rho
         s = 1.0 if omega > 0.0 else -1.0
         alpha, s0, rp = self._pivot_geometry(i, s)
@@ -945,7 +945,7 @@ class PlanarObject:
         to 0).  Starting along that û keeps the slip direction smooth from the first step (any
         other start turns it on the time scale |u|/k, which costs hundreds of tiny steps).
         """
-        mug = self._mu_g
+        mug = self.mu_g
         rp = self.points[i]
         fo = np.zeros(2)
         to = 0.0
@@ -1005,7 +1005,7 @@ class PlanarObject:
 
     def _dense(self, record, sub=12):
         """Dense samples (t, x, y, θ, vx, vy, ω) of a recorded slide (start frame)."""
-        mg, rho = self._mu_g, self.rho
+        mg, rho = self.mu_g, self.rho
         cols = [[] for _ in range(7)]
         x0 = y0 = th0 = t0 = 0.0
 
@@ -1127,8 +1127,8 @@ class PlanarObject:
         try:
             v0, w0 = self.equivalent_disc().solve_inverse(dist, alpha)
         except Exception:   # noqa: B902 - fall back to the uncoupled closed forms
-            v0 = math.sqrt(2.0 * self._mu_g * dist)
-            w0 = math.copysign(math.sqrt(2.0 * self._mu_g * self.mass * self.mean_support_radius
+            v0 = math.sqrt(2.0 * self.mu_g * dist)
+            w0 = math.copysign(math.sqrt(2.0 * self.mu_g * self.mass * self.mean_support_radius
                                          * abs(alpha) / self.inertia), alpha)
         return [v0 * math.cos(heading), v0 * math.sin(heading), self.rho * w0]
 
@@ -1262,7 +1262,7 @@ class PlanarObject:
         if base == 0.0:
             # Pure translation: straight, eq. 27 (any other branch turns a full 2π more).
             d = math.hypot(gx, gy)
-            v0 = math.sqrt(2.0 * self._mu_g * d)
+            v0 = math.sqrt(2.0 * self.mu_g * d)
             return v0 * gx / d, v0 * gy / d, 0.0
         alphas = [base]
         if branches:

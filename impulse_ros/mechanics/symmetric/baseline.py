@@ -51,7 +51,7 @@ def paper_bisection(
         raise TypeError(f'trace must be a list or None; got {type(trace).__name__}')
     a = abs(rot)
     sign = 1.0 if rot >= 0 else -1.0
-    mu_g = obj._mu_g
+    mu_g = obj.mu_g
     v_d = math.sqrt(2.0 * mu_g * d)  # eq. 27
     w_a = math.sqrt(a / obj.pure_spin_constant) if a > 0 else 0.0  # eq. 28
     if a == 0.0 or d == 0.0:

@@ -19,12 +19,13 @@ set is the friction cone of eq. 38, ``v0 ≥ |ω0| (I/(M R)) √(1 + 1/μ_s²)``
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 import math
 
 import numpy as np
 
 from .. import validate as check
+from ..body import require_body
+from ..striker import ImpactResult, Infeasibility, InfeasibleStrike, Strike, Striker
 
 __all__ = [
     'Striker',
@@ -36,73 +37,6 @@ __all__ = [
     'InfeasibleStrike',
     'striker_components',
 ]
-
-
-class InfeasibleStrike(ValueError):
-    """The requested velocities cannot be produced by one strike."""
-
-
-_BODY = ('mass', 'inertia', 'radius')
-
-
-def _body(obj):
-    """Check the object argument: anything with mass [kg], inertia [kg m²] and radius [m]."""
-    if not all(isinstance(getattr(obj, a, None), float) for a in _BODY):
-        raise TypeError(
-            f'obj must be a SlidingObject (mass, inertia, radius); got {type(obj).__name__}'
-        )
-    return obj
-
-
-@dataclass(frozen=True)
-class Striker:
-    """Striker properties: contact friction μ_s, restitution e ∈ [0, 1], speed limit [m/s]."""
-
-    friction: float = 0.3
-    restitution: float = 0.5
-    max_speed: float = 3.0
-
-    def __post_init__(self):
-        object.__setattr__(
-            self, 'friction', check.nonnegative('striker friction', self.friction)
-        )
-        object.__setattr__(
-            self, 'restitution', check.real('striker restitution', self.restitution, '', 0, 1)
-        )
-        object.__setattr__(
-            self, 'max_speed', check.positive('striker max_speed', self.max_speed, 'm/s')
-        )
-
-
-@dataclass(frozen=True)
-class ImpactResult:
-    """Object velocities just after impact (world frame)."""
-
-    velocity: tuple  #: (vx, vy) [m/s]
-    omega: float  #: [rad/s], counter-clockwise positive
-    impulse: tuple  #: (P_n, P_t) [N s] in contact coordinates
-    sticking: bool  #: whether the contact stuck (inside the friction cone)
-
-    @property
-    def speed(self):
-        return math.hypot(*self.velocity)
-
-    @property
-    def heading(self):
-        return math.atan2(self.velocity[1], self.velocity[0])
-
-
-@dataclass(frozen=True)
-class Strike:
-    """Where and how to strike: contact point, approach heading and striker velocity (world)."""
-
-    contact: tuple  #: (x, y) [m], on the rim
-    heading: float  #: yaw of the inward contact normal [rad] (the striker's approach)
-    velocity: tuple  #: striker velocity (vx, vy) [m/s] at impact
-
-    @property
-    def speed(self):
-        return math.hypot(*self.velocity)
 
 
 def _rim_frame(center, contact, radius, tol):
@@ -125,7 +59,7 @@ def impact(obj, striker: Striker, center, contact, velocity, rim_tolerance=None)
     ``obj`` needs ``mass``, ``inertia`` and ``radius``.  Raises ``ValueError``
     when the contact is off the rim or the striker does not approach (V·n ≤ 0).
     """
-    _body(obj)
+    require_body(obj)
     check.instance('striker', striker, Striker)
     center = check.point('center', center)
     contact = check.point('contact', contact)
@@ -160,7 +94,7 @@ def routh_impact(obj, striker: Striker, center, contact, velocity, tol):
 
 def cone_limit(obj, striker: Striker):
     """Largest R|ω0|/v0 one strike can give (eq. 38): κ / √(1 + 1/μ_s²), κ = M R²/I."""
-    _body(obj)
+    require_body(obj)
     mu = check.instance('striker', striker, Striker).friction
     if mu == 0.0:
         return 0.0
@@ -175,7 +109,7 @@ def striker_components(obj, striker: Striker, v0, omega0):
     ``V·n = P_n / (M (1 + e))``, ``V·t = P_t (1/M + R²/I)``.  Outside the
     friction cone (eq. 38) the components are NaN.  Returns (vn, vt, pn, pt).
     """
-    _body(obj)
+    require_body(obj)
     check.instance('striker', striker, Striker)
     m, inertia, r = obj.mass, obj.inertia, obj.radius
     v0 = check.real_array('v0', v0, low=0.0, unit='m/s')
@@ -197,7 +131,7 @@ def strike_for(obj, striker: Striker, center, heading, v0, omega0, check_speed=T
     :class:`InfeasibleStrike` outside the friction cone (eq. 38) or above the
     striker's speed limit (when ``check_speed``).
     """
-    _body(obj)
+    require_body(obj)
     check.instance('striker', striker, Striker)
     center = check.point('center', center)
     heading = check.real('heading', heading, 'rad')
@@ -209,14 +143,14 @@ def strike_for(obj, striker: Striker, center, heading, v0, omega0, check_speed=T
         raise ValueError(f'v0 {v0:g} m/s, omega0 {omega0:g} rad/s overflow the strike')
     if obj.mass * v0 <= 0.0:
         raise InfeasibleStrike(
-            'a strike cannot give spin without translation (v0 = 0 lies outside the friction cone)'
-        )
+            'a strike cannot give spin without translation (v0 = 0 lies outside the friction '
+            'cone)', Infeasibility.OUTSIDE_CONE)
     vn, vt, pn, pt = (float(c) for c in striker_components(obj, striker, v0, omega0))
     if not math.isfinite(vn):
         raise InfeasibleStrike(
             f'(v0={v0:.4g} m/s, ω0={omega0:.4g} rad/s) is outside the friction cone: '
-            f'R|ω0|/v0 = {r * abs(omega0) / v0:.4g} > {cone_limit(obj, striker):.4g}'
-        )
+            f'R|ω0|/v0 = {r * abs(omega0) / v0:.4g} > {cone_limit(obj, striker):.4g}',
+            Infeasibility.OUTSIDE_CONE)
     delta = math.atan2(pt, pn)  # P is n rotated by +δ
     normal_yaw = float(heading) - delta
     n = (math.cos(normal_yaw), math.sin(normal_yaw))
@@ -227,6 +161,6 @@ def strike_for(obj, striker: Striker, center, heading, v0, omega0, check_speed=T
     if check_speed and s.speed > striker.max_speed * (1.0 + 1e-12):
         raise InfeasibleStrike(
             f'the strike needs {s.speed:.4g} m/s, '
-            f'above striker.max_speed = {striker.max_speed} m/s'
-        )
+            f'above striker.max_speed = {striker.max_speed} m/s',
+            Infeasibility.MAX_SPEED)
     return s

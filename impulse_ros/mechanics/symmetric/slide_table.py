@@ -81,9 +81,9 @@ class SlideTable:
     # -- flow -------------------------------------------------------------
     def coefficients(self, beta):
         """A(β), B(β) of the module docstring (vectorised, β in [0, π/2] rad)."""
-        return self._coefficients(check.real_array('beta', beta, 0.0, HALF_PI, 'rad'))
+        return self.coefficients_unchecked(check.real_array('beta', beta, 0.0, HALF_PI, 'rad'))
 
-    def _coefficients(self, beta):
+    def coefficients_unchecked(self, beta):
         """:meth:`coefficients` without the argument check (internal callers)."""
         beta = np.asarray(beta, dtype=float)
         phi, tau = self.support.force_torque(beta)
@@ -101,12 +101,12 @@ class SlideTable:
     def fixed_points(self):
         """Zeros of B in [0, π/2] with the flow direction between them."""
         grid = np.linspace(0.0, HALF_PI, 2049)[1:-1]
-        _, b = self._coefficients(grid)
+        _, b = self.coefficients_unchecked(grid)
         roots = [0.0]
         for i in np.nonzero(np.sign(b[:-1]) * np.sign(b[1:]) < 0)[0]:
             roots.append(
                 optimize.brentq(
-                    lambda x: float(self._coefficients(x)[1]),
+                    lambda x: float(self.coefficients_unchecked(x)[1]),
                     grid[i],
                     grid[i + 1],
                     xtol=1e-15,
@@ -117,7 +117,7 @@ class SlideTable:
         signs = []
         for lo, hi in zip(roots[:-1], roots[1:]):
             mid = grid[(grid > lo) & (grid < hi)]
-            signs.append(float(np.sign(np.median(self._coefficients(mid)[1]))))
+            signs.append(float(np.sign(np.median(self.coefficients_unchecked(mid)[1]))))
         return roots, signs
 
     # -- construction ------------------------------------------------------
@@ -166,7 +166,7 @@ class SlideTable:
         """
         step = np.diff(nodes)
         beta = nodes[:-1, None] + _RADAU_C[None, :] * step[:, None]
-        a, b = self._coefficients(beta)
+        a, b = self.coefficients_unchecked(beta)
         h = np.stack([np.cos(beta), np.sin(beta), np.ones_like(beta)])  # (component, step, stage)
         q = self._K[:, None, None] * a[None] / b[None]
         p = h / b[None]
@@ -186,7 +186,7 @@ class SlideTable:
         return ys
 
     def _value_at_fixed_point(self, p):
-        a, _ = self._coefficients(p)
+        a, _ = self.coefficients_unchecked(p)
         return np.array([math.cos(p), math.sin(p), 1.0]) / (self._K * float(a))
 
     def _build(self, max_step):
@@ -266,7 +266,7 @@ class SlideTable:
         """
 
         def rhs(_, y):
-            a, b = self._coefficients(min(max(y[0], 0.0), HALF_PI))
+            a, b = self.coefficients_unchecked(min(max(y[0], 0.0), HALF_PI))
             return [-float(b) / float(a)]
 
         flows = []
@@ -303,7 +303,7 @@ class SlideTable:
                 b_inc, s_inc = b_all, s_all
             keep = np.concatenate([[True], np.diff(b_inc) > 0])
             uniq = np.concatenate([[True], np.diff(s_all) > 0])
-            a, b = self._coefficients(b_all[uniq])
+            a, b = self.coefficients_unchecked(b_all[uniq])
             path = interpolate.CubicHermiteSpline(
                 s_all[uniq], b_all[uniq], -b / a, extrapolate=False
             )
@@ -346,7 +346,7 @@ class SlideTable:
         sits on its own e = 1 singularity) and homogeneous errors would hardly
         decay.
         """
-        a, b = (float(z) for z in self._coefficients(x))
+        a, b = (float(z) for z in self.coefficients_unchecked(x))
         h = np.array([math.cos(x), math.sin(x), 1.0])
         r = b / (x - p)
         return (h + r * y_p) / (self._K * a + r)
@@ -400,9 +400,9 @@ class SlideTable:
 
     def evaluate_scalar(self, beta):
         """Scalar X, Θ, T at one β in [0, π/2] rad (pure Python, ~µs)."""
-        return self._scalar(check.real('beta', beta, 'rad', 0.0, HALF_PI))
+        return self.scalar(check.real('beta', beta, 'rad', 0.0, HALF_PI))
 
-    def _scalar(self, beta):
+    def scalar(self, beta):
         """:meth:`evaluate_scalar` without the argument check (internal callers)."""
         beta = min(max(beta, 0.0), HALF_PI)
         i = min(max(bisect.bisect_right(self._xl, beta) - 1, 0), len(self._cl) - 1)
@@ -411,12 +411,12 @@ class SlideTable:
 
     def angle_for_ratio(self, q):
         """β with Θ(β)/X(β) = q ≥ 0 (q = ∞ gives π/2)."""
-        q = check._as_float('q', q)
+        q = check.as_float('q', q)
         if not q >= 0.0:
             raise ValueError(f'q must be ≥ 0 (or inf); got {q!r}')
-        return self._angle(q)
+        return self.angle_for_ratio_unchecked(q)
 
-    def _angle(self, q):
+    def angle_for_ratio_unchecked(self, q):
         """:meth:`angle_for_ratio` without the argument check."""
         if q <= 0.0:
             return 0.0

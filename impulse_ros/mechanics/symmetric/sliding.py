@@ -13,9 +13,12 @@ import math
 import numpy as np
 from scipy import integrate
 
+from .impact import impact
 from .slide_table import HALF_PI, SlideTable
 from .support import make_support, SupportDistribution
 from .. import validate as check
+from ..body import Body, Slide, StrikeOutcome, Trajectory
+from ..geometry import Pose2D, rotate, TWO_PI
 
 __all__ = ['SlidingObject', 'SlideResult', 'Trajectory', 'integrate_slide']
 
@@ -29,30 +32,9 @@ KAPPA_RANGE = (1e-3, 1e3)
 _SUPPORTS = ('disc', 'ring', 'annulus', 'profile')
 
 
-def _mu_g(friction, gravity):
+def mu_g_of(friction, gravity):
     """μ g [m/s²], refusing a product outside the normal float range."""
     return check.finite_result('friction', friction, '', friction * gravity, 'μ g')
-
-
-@dataclass(frozen=True)
-class Trajectory:
-    """
-    States of one slide from strike to rest, in the object's initial frame.
-
-    Arrays of equal length; the last sample is the rest state.
-    """
-
-    t: np.ndarray  #: time since the strike [s]
-    x: np.ndarray  #: distance along the initial velocity [m]
-    theta: np.ndarray  #: rotation since the strike [rad], signed like ω0
-    v: np.ndarray  #: speed [m/s]
-    omega: np.ndarray  #: angular velocity [rad/s]
-
-    @classmethod
-    def at_rest(cls):
-        """Return the trajectory of an object that does not move."""
-        z = np.zeros(1)
-        return cls(z, z, z, z, z)
 
 
 @dataclass(frozen=True)
@@ -64,9 +46,9 @@ class SlideResult:
     duration: float  #: t_f [s]
 
 
-class SlidingObject:
+class SlidingObject(Body):
     """
-    A rotationally symmetric object sliding on a plane with Coulomb friction.
+    A rotationally symmetric object sliding on a plane with Coulomb friction: a :class:`Body`.
 
     Parameters (SI)
     ---------------
@@ -94,7 +76,7 @@ class SlidingObject:
         self.radius = check.positive('radius', radius, 'm')
         self.friction = check.positive('friction', friction)
         self.gravity = check.positive('gravity', gravity, 'm/s²')
-        self._mu_g = _mu_g(self.friction, self.gravity)
+        self.mu_g = mu_g_of(self.friction, self.gravity)
         if inertia is None:
             inertia = check.finite_result(
                 'radius', self.radius, 'm', 0.5 * self.mass * self.radius**2, 'the inertia M R²/2'
@@ -160,41 +142,41 @@ class SlidingObject:
         clone = object.__new__(SlidingObject)
         clone.__dict__.update(self.__dict__)
         clone.friction = check.positive('friction', friction)
-        clone._mu_g = _mu_g(clone.friction, clone.gravity)
+        clone.mu_g = mu_g_of(clone.friction, clone.gravity)
         return clone
 
     # -- forward -----------------------------------------------------------
-    def _velocity_angle(self, v0, omega0):
+    def velocity_angle(self, v0, omega0):
         """Velocity angle β and λ² = v0² + (R ω0)², refusing what would overflow or underflow."""
         v0 = check.nonnegative('v0', v0, 'm/s')
         omega0 = check.real('omega0', omega0, 'rad/s')
         w = self.radius * abs(omega0)
         lam2 = v0 * v0 + w * w
         name, value, unit = ('v0', v0, 'm/s') if v0 >= w else ('omega0', omega0, 'rad/s')
-        check.finite_result(name, value, unit, lam2 / self._mu_g, 'the slide', zero_ok=True)
+        check.finite_result(name, value, unit, lam2 / self.mu_g, 'the slide', zero_ok=True)
         if lam2 == 0.0 and (v0 != 0.0 or w != 0.0):
             raise ValueError(f'{name} {value:g} {unit} underflows the slide (λ² = 0)')
         return math.atan2(w, v0), lam2
 
     def slide_full(self, v0, omega0) -> SlideResult:
         """Rest distance [m], signed rotation [rad] and duration [s] for (v0 [m/s], ω0 [rad/s])."""
-        beta, lam2 = self._velocity_angle(v0, omega0)
+        beta, lam2 = self.velocity_angle(v0, omega0)
         if lam2 == 0.0:
             return SlideResult(0.0, 0.0, 0.0)
         sign = 1.0 if omega0 >= 0.0 else -1.0
         if omega0 == 0.0:  # pure slide, eq. 27
-            return SlideResult(lam2 / (2.0 * self._mu_g), 0.0, math.sqrt(lam2) / self._mu_g)
+            return SlideResult(lam2 / (2.0 * self.mu_g), 0.0, math.sqrt(lam2) / self.mu_g)
         if v0 == 0.0:  # pure spin, eq. 28: A(π/2) = κ ρ̄
             k_rho = self.kappa * self.table.mean_radius
-            rotation = sign * lam2 / (2.0 * k_rho * self._mu_g * self.radius)
+            rotation = sign * lam2 / (2.0 * k_rho * self.mu_g * self.radius)
             if not math.isfinite(rotation):
                 raise ValueError(f'omega0 {omega0:g} rad/s overflows the slide (rotation)')
-            return SlideResult(0.0, rotation, math.sqrt(lam2) / (k_rho * self._mu_g))
-        xs, ts, tt = self.table._scalar(beta)
-        rotation = sign * lam2 * ts / (self._mu_g * self.radius)
+            return SlideResult(0.0, rotation, math.sqrt(lam2) / (k_rho * self.mu_g))
+        xs, ts, tt = self.table.scalar(beta)
+        rotation = sign * lam2 * ts / (self.mu_g * self.radius)
         if not math.isfinite(rotation):
             raise ValueError(f'omega0 {omega0:g} rad/s overflows the slide (rotation)')
-        return SlideResult(lam2 * xs / self._mu_g, rotation, math.sqrt(lam2) * tt / self._mu_g)
+        return SlideResult(lam2 * xs / self.mu_g, rotation, math.sqrt(lam2) * tt / self.mu_g)
 
     def slide(self, v0, omega0):
         """Rest (x_f [m] along the initial velocity, signed θ_f [rad]) for (v0 [m/s], ω0)."""
@@ -212,14 +194,14 @@ class SlidingObject:
         w = self.radius * np.abs(omega0)
         with np.errstate(over='ignore'):
             lam2 = v0 * v0 + w * w
-        if not np.all(np.isfinite(lam2 / self._mu_g)):
+        if not np.all(np.isfinite(lam2 / self.mu_g)):
             raise ValueError('v0 or omega0 overflows the slide (λ² beyond the float range)')
         if np.any((lam2 < check.FLOAT_MIN) & ((v0 != 0.0) | (w != 0.0))):
             raise ValueError('v0 or omega0 underflows the slide (λ² below 2.2e-308)')
         vals = self.table.evaluate(np.clip(np.arctan2(w, v0), 0.0, HALF_PI))
-        x = np.where(omega0 == 0.0, lam2 / (2.0 * self._mu_g), lam2 * vals[..., 0] / self._mu_g)
+        x = np.where(omega0 == 0.0, lam2 / (2.0 * self.mu_g), lam2 * vals[..., 0] / self.mu_g)
         x = np.where(v0 == 0.0, 0.0, x)
-        th = np.sign(omega0) * lam2 * vals[..., 1] / (self._mu_g * self.radius)
+        th = np.sign(omega0) * lam2 * vals[..., 1] / (self.mu_g * self.radius)
         return x, th
 
     # -- inverse -----------------------------------------------------------
@@ -233,10 +215,10 @@ class SlidingObject:
         d = check.nonnegative('distance', distance, 'm')
         a = check.real('rotation', rotation, 'rad')
         if d > 0.0:
-            check.finite_result('distance', d, 'm', 2.0 * self._mu_g * d, 'the slide speed')
+            check.finite_result('distance', d, 'm', 2.0 * self.mu_g * d, 'the slide speed')
         if a != 0.0:
             check.finite_result(
-                'rotation', a, 'rad', abs(a) * self._mu_g * self.radius, 'the spin speed'
+                'rotation', a, 'rad', abs(a) * self.mu_g * self.radius, 'the spin speed'
             )
         if d > 0.0 and abs(a) * self.radius > MAX_SPIN_RATIO * d * (1.0 + 1e-9):
             raise ValueError(
@@ -246,15 +228,15 @@ class SlidingObject:
                 'plan the rotation as a pure spin (distance 0)'
             )
         if a == 0.0:  # pure slide, eq. 27
-            return math.sqrt(2.0 * self._mu_g * d), 0.0
+            return math.sqrt(2.0 * self.mu_g * d), 0.0
         if d == 0.0:  # pure spin, eq. 28
             lam = math.sqrt(
-                2.0 * self.kappa * self.table.mean_radius * abs(a) * self._mu_g * self.radius
+                2.0 * self.kappa * self.table.mean_radius * abs(a) * self.mu_g * self.radius
             )
             return 0.0, math.copysign(lam / self.radius, a)
-        beta = self.table._angle(abs(a) * self.radius / d)
-        xs = self.table._scalar(beta)[0]
-        lam = math.sqrt(d * self._mu_g / xs)
+        beta = self.table.angle_for_ratio_unchecked(abs(a) * self.radius / d)
+        xs = self.table.scalar(beta)[0]
+        lam = math.sqrt(d * self.mu_g / xs)
         return lam * math.cos(beta), math.copysign(lam * math.sin(beta) / self.radius, a)
 
     # -- trajectory ----------------------------------------------------------
@@ -270,7 +252,7 @@ class SlidingObject:
         """
         n = check.count('n', n, low=4)
         sigma_end = check.real('sigma_end', sigma_end, '', 6.0, 700.0, low_open=True)
-        beta0, lam2 = self._velocity_angle(v0, omega0)
+        beta0, lam2 = self.velocity_angle(v0, omega0)
         rest = self.slide_full(v0, omega0)
         if lam2 == 0.0:
             return Trajectory.at_rest()
@@ -281,8 +263,8 @@ class SlidingObject:
         beta = self.table.angle_path(beta0, sigma)
         lam = math.sqrt(lam2) * np.exp(-sigma)
         left = self.table.evaluate(np.clip(beta, 0.0, HALF_PI))
-        left[0] = self.table._scalar(beta0)  # exactly the rest pose at σ = 0
-        mu_g, radius = self._mu_g, self.radius
+        left[0] = self.table.scalar(beta0)  # exactly the rest pose at σ = 0
+        mu_g, radius = self.mu_g, self.radius
         t = rest.duration - lam * left[:, 2] / mu_g
         x = rest.distance - lam * lam * left[:, 0] / mu_g
         theta = rest.rotation - sign * lam * lam * left[:, 1] / (mu_g * radius)
@@ -304,11 +286,69 @@ class SlidingObject:
         self.table.warm_up()
         return self
 
+    # -- the body interface (twists in the body frame of the start pose) ---------------------
+    def slide_twist(self, vx, vy, omega) -> Slide:
+        """Rest of the slide after a twist: straight along the initial velocity (§3.1)."""
+        r = self.slide_full(math.hypot(vx, vy), omega)
+        heading = math.atan2(vy, vx)
+        return Slide(r.distance * math.cos(heading), r.distance * math.sin(heading),
+                     r.rotation, r.duration)
+
+    def inverse_twist(self, x, y, theta):
+        """Twist (vx, vy, ω) whose slide rests at (x, y, θ): θ is the literal rotation."""
+        v0, omega0 = self.solve_inverse(math.hypot(x, y), theta)
+        heading = math.atan2(y, x)
+        return v0 * math.cos(heading), v0 * math.sin(heading), omega0
+
+    def trajectory_twist(self, vx, vy, omega, n=200) -> Trajectory:
+        """:meth:`trajectory` of the twist, turned into the start body frame."""
+        path = self.trajectory(math.hypot(vx, vy), omega, n=max(int(n), 4))
+        c, s = math.cos(math.atan2(vy, vx)), math.sin(math.atan2(vy, vx))
+        return Trajectory(path.t, c * path.x, path.theta, path.v, path.omega, y=s * path.x)
+
+    def strike(self, striker, pose, contact, normal_yaw, velocity,
+               rim_tolerance=None) -> StrikeOutcome:
+        """
+        Strike at rest at ``pose`` (world frame), §4; the normal is the rim's, through the centre.
+
+        ``normal_yaw`` is accepted for the interface and not needed: on a disc the rim point
+        fixes the normal.  ``rim_tolerance`` [m] as in :func:`impact`.
+        """
+        hit = impact(self, striker, (pose.x, pose.y), contact, velocity,
+                     rim_tolerance=rim_tolerance)
+        r = self.slide_full(hit.speed, hit.omega)
+        c, s = math.cos(hit.heading), math.sin(hit.heading)
+        rest = Pose2D(pose.x + r.distance * c, pose.y + r.distance * s, pose.theta + r.rotation)
+        twist = rotate(hit.velocity, -pose.theta) + (hit.omega,)
+        return StrikeOutcome(hit, twist, rest, r.duration)
+
+    def outline(self, n=32):
+        """Return the rim as a closed list of ``n + 1`` body-frame points [m]."""
+        a = np.linspace(0.0, TWO_PI, int(n) + 1)
+        return [(self.radius * math.cos(t), self.radius * math.sin(t)) for t in a]
+
+    def boundary_point(self, pose, contact, tolerance):
+        """Nearest rim point to a world contact and the inward normal there, or None off it."""
+        dx, dy = contact[0] - pose.x, contact[1] - pose.y
+        dist = math.hypot(dx, dy)
+        if dist == 0.0 or abs(dist - self.radius) > tolerance:
+            return None
+        k = self.radius / dist
+        return (pose.x + k * dx, pose.y + k * dy), math.atan2(-dy, -dx)
+
+    def distance(self, pose, point):
+        """Signed distance [m] from a world point to the rim (exact)."""
+        return math.hypot(point[0] - pose.x, point[1] - pose.y) - self.radius
+
+    def support_point(self, pose, yaw):
+        """World rim point farthest along ``yaw`` [rad] (exact)."""
+        return pose.x + self.radius * math.cos(yaw), pose.y + self.radius * math.sin(yaw)
+
     # -- shape facts -----------------------------------------------------------
     @property
     def pure_spin_constant(self):
         """θ_f / ω0² for pure spin [s²] (eq. 28)."""
-        return self.inertia / (2.0 * self._mu_g * self.mass * self.radius * self.table.mean_radius)
+        return self.inertia / (2.0 * self.mu_g * self.mass * self.radius * self.table.mean_radius)
 
 
 def integrate_slide(obj: SlidingObject, v0, omega0, n=400, rtol=1e-11, s_end=40.0):
@@ -323,17 +363,17 @@ def integrate_slide(obj: SlidingObject, v0, omega0, n=400, rtol=1e-11, s_end=40.
     n = check.count('n', n, low=4)
     rtol = check.real('rtol', rtol, '', 0.0, 0.1, low_open=True)
     s_end = check.real('s_end', s_end, '', 0.0, 700.0, low_open=True)
-    beta0, lam2 = obj._velocity_angle(v0, omega0)
+    beta0, lam2 = obj.velocity_angle(v0, omega0)
     sign = 1.0 if omega0 >= 0.0 else -1.0
     if lam2 == 0.0:
         return Trajectory.at_rest()
     lam0 = math.sqrt(lam2)
     tab = obj.table
-    mu_g, radius = obj._mu_g, obj.radius
+    mu_g, radius = obj.mu_g, obj.radius
 
     def rhs(s, y):
         beta = min(max(y[0], 0.0), HALF_PI)
-        a, b = tab._coefficients(beta)
+        a, b = tab.coefficients_unchecked(beta)
         a, b = float(a), float(b)
         e1, e2 = math.exp(-s), math.exp(-2.0 * s)
         return [-b / a, e1 / a, e2 * math.cos(beta) / a, e2 * math.sin(beta) / a]

@@ -13,9 +13,11 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 import math
 
-from .impact import _body, cone_limit, impact, InfeasibleStrike, Strike, strike_for, Striker
+from .impact import cone_limit, impact, strike_for
 from .. import validate as check
+from ..body import require_body
 from ..geometry import Pose2D, pose_after_slide, TWO_PI, wrap_angle
+from ..striker import Infeasibility, InfeasibleStrike, Strike, Striker
 
 __all__ = ['StrikePlan', 'plan_strike', 'plan_strikes', 'rest_pose', 'execute_strikes']
 
@@ -48,7 +50,7 @@ def rest_pose(obj, start: Pose2D, heading, v0, omega0):
 
 def execute_strikes(obj, striker, start: Pose2D, plans):
     """Play ``plans`` through the forward impact and sliding models: [(impact, rest pose)]."""
-    _body(obj)
+    require_body(obj)
     check.instance('start', start, Pose2D)
     plans = list(plans)
     for p in plans:
@@ -68,7 +70,7 @@ def _candidates(delta, max_turns):
 
 
 def _check_plan_args(obj, striker, start, goal):
-    _body(obj)
+    require_body(obj)
     check.instance('striker', striker, Striker)
     check.instance('start', start, Pose2D)
     check.instance('goal', goal, Pose2D)
@@ -99,23 +101,26 @@ def plan_strike(
     check_speed = check.flag('check_speed', check_speed)
     d = start.distance_to(goal)
     if not math.isfinite(d):
-        raise InfeasibleStrike(f'the goal is too far away to plan for (distance {d} m)')
+        raise InfeasibleStrike(f'the goal is too far away to plan for (distance {d} m)',
+                               Infeasibility.TOO_FAR)
     heading = start.heading_to(goal)
     options = (
         [(0, float(rotation))]
         if rotation is not None
         else _candidates(goal.theta - start.theta, max_turns)
     )
-    best, reasons = None, []
-    q_max = _ratio_limit(obj, striker)
+    best, reasons, causes = None, [], set()
+    q_max = ratio_limit(obj, striker)
     for k, alpha in options:
         if d == 0.0 and alpha == 0.0:
-            raise InfeasibleStrike('start and goal coincide: nothing to strike')
+            raise InfeasibleStrike('start and goal coincide: nothing to strike',
+                                   Infeasibility.COINCIDE)
         if d > 0.0 and abs(alpha) * obj.radius > q_max * d * (1.0 + 1e-6):
             reasons.append(
                 f'α={alpha:+.3f} rad: |α| R / d = {abs(alpha) * obj.radius / d:.4g} is beyond '
                 f'the friction cone ({q_max:.4g})'
             )
+            causes.add(Infeasibility.OUTSIDE_CONE)
             continue
         v0, omega0 = obj.solve_inverse(d, alpha)
         try:
@@ -124,20 +129,22 @@ def plan_strike(
             )
         except InfeasibleStrike as exc:
             reasons.append(f'α={alpha:+.3f} rad: {exc}')
+            causes |= exc.causes
             continue
-        energy = 0.5 * obj.mass * v0 * v0 + 0.5 * obj.inertia * omega0 * omega0
+        energy = obj.energy(v0, 0.0, omega0)
         if best is None or energy < best.energy:
             duration = obj.slide_full(v0, omega0).duration
             best = StrikePlan(start, goal, alpha, k, v0, omega0, heading, strike, energy, duration)
     if best is None:
-        raise InfeasibleStrike('no single strike reaches the goal: ' + '; '.join(reasons))
+        raise InfeasibleStrike('no single strike reaches the goal: ' + '; '.join(reasons),
+                               Infeasibility.NO_SINGLE, causes)
     return best
 
 
-def _ratio_limit(obj, striker):
+def ratio_limit(obj, striker):
     """Largest |α| R / d one strike can produce (cone edge mapped through Θ/X)."""
     beta = math.atan(cone_limit(obj, striker))
-    x, th, _ = obj.table._scalar(beta)
+    x, th, _ = obj.table.scalar(beta)
     return th / x
 
 
@@ -145,11 +152,11 @@ def _legs(obj, striker, start, goal, margin):
     """Waypoints for the two-strike plan: out to the bisector and back."""
     d = start.distance_to(goal)
     alpha = wrap_angle(goal.theta - start.theta)
-    q = _ratio_limit(obj, striker)
+    q = ratio_limit(obj, striker)
     if q <= 0.0:
         raise InfeasibleStrike(
-            'the striker has no friction (μ_s = 0): it cannot turn the object at all'
-        )
+            'the striker has no friction (μ_s = 0): it cannot turn the object at all',
+            Infeasibility.NO_FRICTION)
     reach = max(0.5 * d, margin * abs(alpha) * obj.radius / (2.0 * q))
     mx, my = 0.5 * (start.x + goal.x), 0.5 * (start.y + goal.y)
     off = math.sqrt(max(reach * reach - 0.25 * d * d, 0.0))
@@ -202,10 +209,12 @@ def plan_strikes(
         f = 1.0 - final_distance / d
         waypoint = start.toward(goal, f)
         if max_strikes < 2:
-            raise InfeasibleStrike('an approach strike needs max_strikes ≥ 2')
+            raise InfeasibleStrike('an approach strike needs max_strikes ≥ 2',
+                                   Infeasibility.TOO_MANY)
         head = plan_strikes(obj, striker, start, waypoint, max_strikes - 1, None, margin)
         if len(head) >= max_strikes:
-            raise InfeasibleStrike(f'goal not reachable within {max_strikes} strikes')
+            raise InfeasibleStrike(f'goal not reachable within {max_strikes} strikes',
+                                   Infeasibility.TOO_MANY)
         tail = plan_strikes(obj, striker, waypoint, goal, max_strikes - len(head), None, margin)
         return head + tail
     try:
@@ -213,7 +222,7 @@ def plan_strikes(
     except InfeasibleStrike as single_failure:
         first_reason = str(single_failure)
     d, alpha = start.distance_to(goal), wrap_angle(goal.theta - start.theta)
-    if d > 0.0 and abs(alpha) * obj.radius <= _ratio_limit(obj, striker) * d / margin:
+    if d > 0.0 and abs(alpha) * obj.radius <= ratio_limit(obj, striker) * d / margin:
         legs = [(start, goal, alpha)]  # inside the cone: only the speed limit binds
     else:
         legs = _legs(obj, striker, start, goal, margin)
@@ -228,4 +237,5 @@ def plan_strikes(
         # Report the goal pose exactly as asked (θ as given, not unwrapped).
         plans[-1] = replace(plans[-1], goal=goal)
         return plans
-    raise InfeasibleStrike(f'goal not reachable within {max_strikes} strikes ({first_reason})')
+    raise InfeasibleStrike(f'goal not reachable within {max_strikes} strikes ({first_reason})',
+                           Infeasibility.TOO_MANY)
