@@ -19,10 +19,12 @@ import sys
 import time
 
 from impulse_ros.mechanics import Pose2D
+from impulse_ros.mechanics.planar import inverse
 from impulse_ros.mechanics.planar.chain import strike_table
-from impulse_ros.mechanics.planar.impact import plan_planar_strikes, planar_impact_at
+from impulse_ros.mechanics.planar.impact import planar_impact_at
 from impulse_ros.mechanics.planar.object import PlanarObject
-from impulse_ros.mechanics.symmetric.impact import InfeasibleStrike, Striker
+from impulse_ros.mechanics.planar.plan import plan_planar_strikes
+from impulse_ros.mechanics.striker import InfeasibleStrike, Striker
 import numpy as np
 from scipy import optimize
 from scipy.integrate import solve_ivp
@@ -45,7 +47,7 @@ def _median_ms(fn, repeat):
 def baseline_slide(obj, vx, vy, omega, reg=1e-6, rtol=1e-8):
     """Slide as a user would: solve_ivp (LSODA) on the physical equations, regularised."""
     mug = obj.friction * obj.gravity
-    kind_pts = obj.points if obj.kind != 'polygon' else None
+    kind_pts = obj.points           # None for a polygon (a continuum: the exact wrench)
 
     def wrench(u, v, w):
         if kind_pts is None:
@@ -159,7 +161,7 @@ def main():
         rt = max(max(abs(a - b) for a, b in zip(obj.slide(*obj.solve_inverse(*g))[:2], g[:2]))
                  for g in GOALS)
         g = GOALS[0]
-        guess = obj._guess(math.hypot(g[0], g[1]), math.atan2(g[1], g[0]), g[2])
+        guess = inverse.guess(obj, math.hypot(g[0], g[1]), math.atan2(g[1], g[0]), g[2])
         guess = [guess[0], guess[1], guess[2] / obj.rho]
         tb = time.perf_counter()
         sol = baseline_inverse(obj, g, guess)

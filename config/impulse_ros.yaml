@@ -19,6 +19,16 @@
       friction: 0.3            # Coulomb coefficient, striker on rim (the planner's prior)
       restitution: 0.5         # (the planner's prior)
       max_speed: 3.0           # m/s; the sim refuses faster commands
+      radius: 0.02             # m, the striker's head (a disc): its approach must be free
+      reach: [0.0]             # polygon x0, y0, x1, y1, … [m] of reachable contacts; [0.0] = all
+    table:                     # the playing surface inside its cushions (default: endless)
+      bounds: [-1000.0, -1000.0, 1000.0, 1000.0]  # x_min, y_min, x_max, y_max [m]
+      restitution: 0.8         # cushions
+      friction: 0.2            # object on cushion
+    scene:                     # contacts between objects (neighbours.names lists them; none here)
+      restitution: 0.9
+      friction: 0.1
+      margin: 0.005            # m kept from cushions and neighbours by the swept error region
     goal:
       position_tolerance: 0.005  # m
       angle_tolerance: 0.05      # rad

@@ -17,8 +17,9 @@ import yaml
 from .goal import GoalConfig
 from .goal.estimator import RANGES
 from .goal.logic import ANGLE_LIMIT, WORKSPACE_LIMIT
-from .mechanics import ErrorModel, SlidingObject, Striker
+from .mechanics import ErrorModel, Pose2D, SlidingObject, Striker
 from .mechanics.planar.object import PlanarObject
+from .mechanics.scene import Table, World
 
 
 def default_config():
@@ -73,7 +74,14 @@ class Spec:
     def _check_array(self, value):
         """Reason string for a flat x0, y0, x1, y1, … array of finite numbers in range."""
         values = list(value)
-        if len(values) < 6 or len(values) % 2:
+        if self.name == 'table.bounds':
+            if len(values) != 4:
+                return f'table.bounds must be x_min, y_min, x_max, y_max; got {values!r}'
+            if not (values[0] < values[2] and values[1] < values[3]):
+                return f'table.bounds must have x_min < x_max and y_min < y_max; got {values!r}'
+        elif self.name == 'striker.reach' and values == [0.0]:
+            return None
+        elif len(values) < 6 or len(values) % 2:
             return (f'{self.name} must be a flat x0, y0, x1, y1, … array of at least 3 '
                     f'vertices; got {len(values)} numbers')
         for v in values:
@@ -177,6 +185,45 @@ SIM = (
     _spec('sim.pose_outliers', 0.0, 'fraction of puck/pose samples 5 cm off', 0.0, 0.5),
 )
 
+ENDLESS = 1000.0   #: [m] half-size of the default table: no cushion anywhere near
+
+SCENE = (
+    _spec('table.bounds', [-ENDLESS, -ENDLESS, ENDLESS, ENDLESS],
+          'the table inside its cushions: x_min, y_min, x_max, y_max [m] (default: endless)',
+          -ENDLESS, ENDLESS),
+    _spec('table.restitution', 0.8, 'coefficient of restitution of the cushions', 0.0, 1.0),
+    _spec('table.friction', 0.2, 'Coulomb friction coefficient, object on cushion', 0.0, 2.0),
+    _spec('scene.restitution', 0.9, 'coefficient of restitution between objects', 0.0, 1.0),
+    _spec('scene.friction', 0.1, 'Coulomb friction coefficient between objects', 0.0, 2.0),
+    _spec('striker.radius', 0.02, "radius of the striker's head (a disc) [m]", 1e-3, 0.5),
+    _spec('striker.reach', [0.0], 'polygon of the contact points the striker reaches, world '
+          'frame, x0, y0, x1, y1, … [m]; [0.0] = the whole table', -ENDLESS, ENDLESS),
+    _spec('scene.margin', 0.005, 'clearance kept from cushions and neighbours [m]', 0.0, 0.5),
+)
+#: What a neighbour ``neighbours.<name>.`` takes of ``object.*``, and where the sim puts it.
+NEIGHBOUR_FIELDS = ('support', 'mass', 'radius', 'inertia', 'support_inner_radius', 'length',
+                    'mass_ratio', 'vertices')
+
+
+def neighbour_specs(name):
+    """Return the read-only parameter specs of neighbour ``name`` (``neighbours.<name>.*``)."""
+    if not name or not all(c.isalnum() or c == '_' for c in name):
+        raise ValueError(f'neighbours.names: {name!r} must be letters, digits and _ (a ROS '
+                         'name part)')
+    table = {s.name: s for s in OBJECT}
+    out = [Spec(f'neighbours.{name}.{f}', *_fields(table[f'object.{f}']), read_only=True)
+           for f in NEIGHBOUR_FIELDS]
+    for axis, spec in (('x', 'sim.initial_x'), ('y', 'sim.initial_y'),
+                       ('theta', 'sim.initial_theta')):
+        s = next(t for t in SIM if t.name == spec)
+        out.append(Spec(f'neighbours.{name}.initial_{axis}', *_fields(s), read_only=True))
+    return tuple(out)
+
+
+def _fields(spec):
+    return (spec.default, spec.description, spec.low, spec.high, spec.low_open, spec.choices)
+
+
 #: Parameters both nodes declare (the planner converts its clock with sim.time_scale).
 SHARED_SIM = tuple(s for s in SIM if s.name == 'sim.time_scale')
 
@@ -212,7 +259,7 @@ def load_yaml(path, specs=None):
     invalid parameter.  Keys not in ``specs`` (other nodes' parameters) are
     ignored; unset parameters take their defaults.
     """
-    specs = specs or (OBJECT + PLANNER + SIM)
+    specs = specs or (OBJECT + PLANNER + SIM + SCENE)
     try:
         with open(path) as fh:
             doc = yaml.safe_load(fh) or {}
@@ -279,6 +326,32 @@ def make_object(v):
         friction=v['surface.friction'],
         gravity=v['surface.gravity'],
     )
+
+
+def make_neighbour(v, name):
+    """Build neighbour ``name``'s body from ``neighbours.<name>.*`` (and the surface)."""
+    own = {f'object.{f}': v[f'neighbours.{name}.{f}'] for f in NEIGHBOUR_FIELDS}
+    return make_object({**v, **own})
+
+
+def neighbour_start(v, name):
+    """Return the sim's start pose of neighbour ``name``."""
+    return Pose2D(*(v[f'neighbours.{name}.initial_{a}'] for a in ('x', 'y', 'theta')))
+
+
+def make_world(v, neighbours):
+    """
+    Build the planner's :class:`World` from the scene parameters and ``neighbours``.
+
+    ``neighbours`` maps names to (body, pose); ``table.bounds`` at the default means no
+    table (endless), ``striker.reach`` [0.0] a striker that reaches the whole table.
+    """
+    bounds = tuple(v['table.bounds'])
+    table = None if max(abs(b) for b in bounds) >= ENDLESS else Table(
+        bounds, v['table.restitution'], v['table.friction'])
+    flat = [float(x) for x in v['striker.reach']]
+    reach = None if flat == [0.0] else tuple(zip(flat[0::2], flat[1::2]))
+    return World(table, dict(neighbours), v['striker.radius'], reach, v['scene.margin'])
 
 
 def make_striker(v):

@@ -15,7 +15,7 @@ import sys
 from . import config
 from .cli import OneLineParser
 from .mechanics import InfeasibleStrike, Pose2D
-from .mechanics.shapes import execute_for, is_planar, plan_goal_for
+from .mechanics.shapes import execute_for, plan_goal_for
 
 
 def _pose(p):
@@ -68,12 +68,13 @@ def build_plan(values, start, goal):
             'direction': model.direction_error,
             'distribution': model.distribution,
         },
-        object={'support': values['object.support'], 'symmetric': not is_planar(obj)},
+        object={'support': values['object.support']},
         error_bounds=None if b is None else {
             'position': b.position,
             'angle': b.angle,
             'distance_range': list(b.distance_range),
             'rotation_range': list(b.rotation_range),
+            'proved': b.proved,
         },
         performability={
             'single': goal_plan.verdict.single,
@@ -116,7 +117,7 @@ def format_plan(plan):
     if b is not None:
         spread = '±' if m['distribution'] == 'uniform' else 'σ '
         box = '' if m['distribution'] == 'uniform' else ', bounds at ±3σ'
-        box += '' if plan['object']['symmetric'] else ', sampled'
+        box += '' if b['proved'] else ', sampled'
         lines.append(f"error bounds of the first strike (μ {spread}{m['friction_spread']:.1%}, "
                      f"speed {spread}{m['speed']:.1%}, direction {spread}{m['direction']:.3g} "
                      f"rad{box}): ±{b['position'] * 1000:.2f} mm, ±{b['angle']:.4f} rad")

@@ -21,10 +21,9 @@ import numpy as np
 from . import config
 from .cli import OneLineParser
 from .mechanics import cone_limit, ErrorModel, InfeasibleStrike
-from .mechanics import paper_bisection, plan_strike, PlanarObject, Pose2D
+from .mechanics import paper_bisection, PlanarObject, Pose2D
 from .mechanics import SlidingObject
-from .mechanics.shapes import (
-    error_bounds_for, is_planar, monte_carlo_for, plan_goal_for, world_path)
+from .mechanics.shapes import error_bounds_for, monte_carlo_for, plan_goal_for, world_path
 from .mechanics.symmetric.impact import striker_components
 
 SIZE = (8.0, 6.0)  # inches; at DPI this is the stated pixel size
@@ -212,27 +211,18 @@ def trajectory(out_dir, obj, striker, start, goal, model, tol_p, tol_a, max_stri
 
 
 def _draw_body(ax, plt, obj, pose, **style):
-    """Draw the object at ``pose``: a circle, or a planar object's outline."""
-    if not is_planar(obj):
-        ax.add_patch(plt.Circle((pose.x, pose.y), obj.radius, fill=False, **style))
-        return
-    c, s = math.cos(pose.theta), math.sin(pose.theta)
-    pts = np.array([(pose.x + c * x - s * y, pose.y + s * x + c * y) for x, y in obj.outline()])
+    """Draw the object's outline at ``pose`` (:meth:`Body.outline`)."""
+    pts = np.array([pose.apply(p) for p in obj.outline(64)])
     ax.plot(pts[:, 0], pts[:, 1], lw=1, **style)
 
 
-def monte_carlo_plot(out_dir, obj, striker, start, goal, model, samples=600):
+def monte_carlo_plot(out_dir, obj, striker, start, goal, model, samples=None):
     plt = _plt()
-    try:
-        plan = None if is_planar(obj) else plan_strike(obj, striker, start, goal)
-    except InfeasibleStrike:
-        plan = None
-    if plan is None:
-        plan = plan_goal_for(obj, striker, start, goal, model, position_tolerance=1.0,
-                             angle_tolerance=1.0, max_strikes=8).strikes[0]
+    goal_plan = plan_goal_for(obj, striker, start, goal, model, position_tolerance=1.0,
+                              angle_tolerance=1.0, max_strikes=8)
+    plan = goal_plan.single_strike or goal_plan.strikes[0]
     bounds = error_bounds_for(obj, striker, plan, model)
-    mc = monte_carlo_for(obj, striker, plan, model, samples if not is_planar(obj) else 200,
-                         seed=1)
+    mc = monte_carlo_for(obj, striker, plan, model, samples, seed=1)
     samples = len(mc)
     fig, (ax, ax2) = plt.subplots(
         1, 2, figsize=SIZE, constrained_layout=True, gridspec_kw={'width_ratios': [3, 2]}
@@ -248,6 +238,11 @@ def monte_carlo_plot(out_dir, obj, striker, start, goal, model, samples=600):
             label=f'position bound {bounds.position * 1000:.1f} mm',
         )
     )
+    region = bounds.region(plan.start, plan.goal)
+    corners = np.array(region + region[:1])
+    ax.plot(corners[:, 0], corners[:, 1], color='tab:green', lw=1.2,
+            label=f'rest region {np.ptp(bounds.along) * 1000:.1f} × '
+                  f'{np.ptp(bounds.across) * 1000:.1f} mm (along × across)')
     ax.set_aspect('equal', adjustable='datalim')
     ax.set_xlabel('x [m]')
     ax.set_ylabel('y [m]')
@@ -288,7 +283,7 @@ def planar_slides(out_dir, friction=0.25):
     for (label, obj), colour in zip(objects, ('tab:blue', 'tab:orange')):
         path = obj.trajectory(v0, 0.0, omega0, n=300)
         side = obj.lateral_friction(v0, 0.0, omega0)
-        ax.plot(path['x'], np.asarray(path['y']) * 1e3, color=colour,
+        ax.plot(path.x, path.y * 1e3, color=colour,
                 label=f'{label}: drift {side.drift * 1e3:+.1f} mm, '
                       f'max |F⊥|/|F| {side.max_ratio:.2f}')
         ax.plot([0.0, side.symmetric[0]], [0.0, 0.0], color=colour, ls='--', lw=1)
@@ -368,7 +363,7 @@ def draw_all(args):
                         values['goal.position_tolerance'], values['goal.angle_tolerance'],
                         values['planner.max_strikes']),
              planar_slides(args.out)]
-    if not is_planar(obj):   # the impact cone of one strike is the symmetric theory's
+    if obj.cone_limit(striker) is not None:   # one friction cone for every contact (eq. 38)
         paths.append(fig6(args.out, obj, striker))
     paths.append(monte_carlo_plot(args.out, obj, striker, start, goal, model))
     return paths

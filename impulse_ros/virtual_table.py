@@ -40,6 +40,8 @@ class GoalOutcome:
     angle_error: float           #: [rad]
     duration: float              #: [s] from goal to terminal status
     refused: int                 #: strikes the sim refused (a moving puck among them)
+    contacts: int = 0            #: contacts the sim played during the goal (none planned)
+    displaced: float = 0.0       #: [m] largest move of a neighbour during the goal
 
 
 class VirtualTable:
@@ -79,6 +81,38 @@ class VirtualTable:
         self.gate = CommandGate(sim['frame_id'], sim['striker.max_speed'],
                                 sim['sim.command_timeout'], sim['sim.orientation_tolerance'])
         self._ids = 0
+        self.neighbour_trackers = {}
+        self._scene(planner, sim)
+
+    def _scene(self, planner, sim):
+        """
+        Place the table and the neighbours: the truth from ``sim``, the belief from ``planner``.
+
+        Each names its own ``neighbours.names``: a neighbour the planner is not told of is
+        not in its world, but the sim plays it all the same.
+        """
+        names = list(sim.get('neighbours.names', []))
+        truth = {n: (config.make_neighbour(sim, n), config.neighbour_start(sim, n))
+                 for n in names}
+        table = config.make_world({**self._scene_defaults(), **sim}, truth).table
+        if table is not None or names:
+            self.puck.set_surroundings(table, truth, sim.get('scene.restitution', 0.9),
+                                       sim.get('scene.friction', 0.1))
+        known = list(planner.get('neighbours.names', []))
+        belief = {n: (config.make_neighbour(planner, n), config.neighbour_start(planner, n))
+                  for n in known}
+        world = config.make_world({**self._scene_defaults(), **planner}, belief)
+        if not world.empty:
+            self.logic.set_world(world)
+        for k, n in enumerate(n for n in known if n in truth):
+            self.neighbour_trackers[n] = Tracker(
+                sim['sim.pose_noise.position'], sim['sim.pose_noise.angle'],
+                sim['sim.pose_dropout'], sim['sim.pose_latency'], sim['sim.pose_outliers'],
+                seed=sim['sim.noise.seed'] + 2 + k)
+
+    @staticmethod
+    def _scene_defaults():
+        return {s.name: s.default for s in config.SCENE}
 
     def _on_strike(self, command):
         """Send a command: it reaches the striker ``command_delay`` later, stamped now."""
@@ -155,6 +189,8 @@ class VirtualTable:
         if self.t >= self._next_sample:
             self._next_sample += self.sample_period
             self.tracker.observe(self.t, self.puck.pose)
+            for name, tracker in self.neighbour_trackers.items():
+                tracker.observe(self.t, self.puck.neighbours[name][1])
 
     def step(self):
         """Advance the fake clock by one sim step."""
@@ -162,6 +198,9 @@ class VirtualTable:
         self._read_refusals()
         for seen in self.tracker.due(self.t):
             self.logic.on_pose(self.t, seen)
+        for name, tracker in self.neighbour_trackers.items():
+            for seen in tracker.due(self.t):
+                self.logic.on_neighbour(name, seen)
         if self.t >= self._next_tick:
             self._next_tick += 0.05
             self.logic.tick(self.t)
@@ -175,13 +214,17 @@ class VirtualTable:
     def run_goal(self, x, y, theta, timeout=120.0) -> GoalOutcome:
         """Send a goal and run until it ends (or ``timeout`` simulated seconds pass)."""
         self._ids += 1
-        refused_before = len(self.refusals)
+        refused_before, contacts_before = len(self.refusals), len(self.puck.contacts)
+        before = {n: entry[1] for n, entry in self.puck.neighbours.items()}
         t0 = self.t
         task = self.logic.on_goal(self.t, str(self._ids), x, y, theta)
         while not task.state.terminal and self.t - t0 < timeout:
             self.step()
         truth = self.puck.pose
         goal = task.goal or Pose2D(0.0, 0.0, 0.0)
+        moved = max([before[n].distance_to(entry[1]) for n, entry in
+                     self.puck.neighbours.items()] + [0.0])
         return GoalOutcome(task.state, task.strikes, task.reason, truth.distance_to(goal),
                            truth.angle_error(goal), self.t - t0,
-                           len(self.refusals) - refused_before)
+                           len(self.refusals) - refused_before,
+                           len(self.puck.contacts) - contacts_before, moved)

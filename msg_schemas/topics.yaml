@@ -38,6 +38,30 @@ topics:
     frame: world
     units: {twist.linear: m/s}
     semantics: striker velocity at impact; never above striker.max_speed; same header.stamp as its strike pose.
+  neighbours/<name>/pose:
+    type: geometry_msgs/msg/Pose2D
+    publishers: [sim_puck]
+    subscribers: [impulse_planner]
+    frame: world
+    units: {x: m, y: m, theta: rad}
+    semantics: >-
+      one topic per name in neighbours.names (none by default): where that other object on the
+      table is, through the same tracker model as puck/pose; the planner keeps its strikes clear
+      of it.
+  neighbours/<name>/odom:
+    type: nav_msgs/msg/Odometry
+    publishers: [sim_puck]
+    subscribers: []
+    frame: world (header.frame_id), child_frame_id <name>
+    units: {pose: m and quaternion, twist.linear: m/s in the object's frame, twist.angular.z: rad/s}
+    semantics: the neighbour's full state, as puck/odom is the puck's (it moves only when struck by another object).
+  neighbours/<name>/set_pose:
+    type: geometry_msgs/msg/Pose2D
+    publishers: []
+    subscribers: [sim_puck]
+    frame: world
+    units: {x: m, y: m, theta: rad}
+    semantics: teleport that neighbour and bring it to rest.
   sim/set_pose:
     type: geometry_msgs/msg/Pose2D
     publishers: []
@@ -76,7 +100,9 @@ topics:
     frame: world
     units: {positions: m, scale: m}
     semantics: >-
-      RViz view at 10 Hz while subscribed, namespace impulse_ros: id 0 puck (CYLINDER at its pose),
-      id 1 goal (translucent CYLINDER), and while a strike is under way id 2 contact point (SPHERE),
-      id 3 striker velocity (ARROW ending at the contact, 0.1 s of travel), id 4 predicted path to rest
-      (LINE_STRIP); ids 2–4 are deleted otherwise.
+      RViz view at 10 Hz while subscribed, namespace impulse_ros: id 0 puck (its outline, LINE_STRIP
+      at its pose), id 1 goal (translucent outline), and while a strike is under way id 2 contact
+      point (SPHERE), id 3 striker velocity (ARROW ending at the contact, 0.1 s of travel), id 4
+      predicted path to rest (LINE_STRIP); ids 2–4 are deleted otherwise.  With a table, id 5 its
+      cushions (LINE_STRIP); with a striker reach, id 6 its polygon; ids 100 + k the neighbours'
+      outlines (k in name order, the name as text).

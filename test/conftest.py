@@ -27,6 +27,16 @@ os.environ['ROS_DOMAIN_ID'] = str(_DOMAIN)
 from impulse_ros.mechanics import SlidingObject, Striker  # noqa: E402
 import pytest  # noqa: E402
 
+NODES = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'nodes')
+
+
+def pytest_collection_modifyitems(items):
+    """Mark every test of the nodes' folder ``ros``: they run real nodes on real DDS."""
+    for item in items:
+        if str(item.path).startswith(NODES + os.sep):
+            item.add_marker(pytest.mark.ros)
+
+
 SHAPES = {
     'disc': {'mass': 0.1, 'radius': 0.05, 'support': 'disc'},
     'ring': {'mass': 0.1, 'radius': 0.05, 'support': 'ring', 'inertia': 0.1 * 0.05**2},

@@ -60,10 +60,10 @@ def test_shipped_yaml_has_only_declared_parameters():
         doc = yaml.safe_load(fh)
     flat = {}
     config._flatten(doc['/**']['ros__parameters'], '', flat)
-    declared = {s.name for s in config.OBJECT + config.PLANNER + config.SIM}
+    declared = {s.name for s in config.OBJECT + config.PLANNER + config.SIM + config.SCENE}
     assert set(flat) == declared, (set(flat) - declared, declared - set(flat))
     values = config.load_yaml(os.path.join(ROOT, 'config', 'impulse_ros.yaml'))
-    for spec in config.OBJECT + config.PLANNER + config.SIM:
+    for spec in config.OBJECT + config.PLANNER + config.SIM + config.SCENE:
         assert spec.check(values[spec.name]) is None
 
 

@@ -127,6 +127,7 @@ def test_plot_cli_bad_input():
     assert p.returncode == 2 and 'level-goal' in p.stderr
 
 
+@pytest.mark.ros
 def test_planner_publishes_markers():
     rclpy.init()
     loop = Loop(**{'sim.time_scale': 1.0})
@@ -149,8 +150,8 @@ def test_planner_publishes_markers():
         )
         kinds = {k.id: k for k in full.markers}
         assert (
-            kinds[0].type == Marker.CYLINDER
-            and kinds[1].type == Marker.CYLINDER
+            kinds[0].type == Marker.LINE_STRIP
+            and kinds[1].type == Marker.LINE_STRIP
             and kinds[1].color.a < 1
         )
         assert (
@@ -160,7 +161,11 @@ def test_planner_publishes_markers():
         )
         assert all(k.header.frame_id == 'odom' for k in full.markers)
         r = loop.planner.setup.obj.radius
-        assert math.isclose(kinds[0].scale.x, 2 * r)
+        # The puck is drawn as its rim: equally spaced points, each R from their centre.
+        rim = kinds[0].points[:-1]
+        cx, cy = sum(p.x for p in rim) / len(rim), sum(p.y for p in rim) / len(rim)
+        assert len(rim) > 16
+        assert all(math.isclose(math.hypot(p.x - cx, p.y - cy), r, rel_tol=1e-9) for p in rim)
         end = kinds[4].points[-1]
         striking = [s for s in loop.client.history() if s['state'] == 'striking']
         ends = [(float(s['predicted_x']), float(s['predicted_y'])) for s in striking]
@@ -187,7 +192,8 @@ def test_plan_cli_plans_a_box(tmp_path):
             '--json')
     assert p.returncode == 0, p.stderr
     plan = json.loads(p.stdout)
-    assert plan['object'] == {'support': 'polygon', 'symmetric': False}
+    assert plan['object'] == {'support': 'polygon'}
+    assert plan['error_bounds'] is None or plan['error_bounds']['proved'] is False
     # The default model is exact: zero (sampled) bounds, and the plan's strikes suffice.
     assert plan['error_bounds']['position'] < 1e-9 and plan['performability']['multi'] == 'yes'
     rest = plan['predicted_rest']

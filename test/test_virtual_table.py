@@ -4,9 +4,10 @@ import math
 from impulse_ros import config
 from impulse_ros.goal import GoalState, StrikeCommand
 from impulse_ros.mechanics import Pose2D
-from impulse_ros.mechanics.symmetric.impact import Strike
+from impulse_ros.mechanics.striker import Strike
 from impulse_ros.mechanics.symmetric.strategy import StrikePlan
 from impulse_ros.virtual_table import VirtualTable
+import numpy as np
 import pytest
 
 DEFAULTS = {s.name: s.default for s in config.OBJECT + config.PLANNER + config.SIM}
@@ -110,3 +111,46 @@ def test_a_refusal_of_an_older_strike_is_not_the_planner_s(vt):
     vt._on_strike(command(0.5))                                    # the planner's latest
     vt.settle(0.2)
     assert [r.key for r in vt.refusals] == ['speed'] and heard.calls == []
+
+
+def _scene_values(neighbours):
+    """Parameter values of an air-hockey table with ring pucks as neighbours."""
+    values = {s.name: s.default for s in config.OBJECT + config.PLANNER + config.SIM +
+              config.SCENE}
+    values.update({'table.bounds': [-0.98, -0.52, 0.98, 0.52], 'object.radius': 0.03165,
+                   'planner.learn': False, 'neighbours.names': list(neighbours)})
+    for name, (x, y) in neighbours.items():
+        for spec in config.neighbour_specs(name):
+            values[spec.name] = spec.default
+        values.update({f'neighbours.{name}.radius': 0.03165,
+                       f'neighbours.{name}.initial_x': x, f'neighbours.{name}.initial_y': y})
+    return values
+
+
+def test_goals_on_a_table_with_neighbours_are_reached_without_touching_them():
+    values = _scene_values({'ring': (0.3, 0.0), 'post': (-0.2, 0.25)})
+    vt = VirtualTable(dict(values), dict(values))
+    # Behind the ring, near a cushion, across the table past the post.
+    for goal in ((0.6, 0.0, 0.5), (0.0, 0.45, 0.0), (-0.5, 0.3, 1.0), (0.9, 0.0, 0.0)):
+        out = vt.run_goal(*goal)
+        assert out.state is GoalState.SUCCEEDED, out.reason
+        assert out.contacts == 0 and out.displaced == 0.0
+    assert vt.puck.neighbours['ring'][1] == Pose2D(0.3, 0.0, 0.0)
+
+
+def test_a_goal_no_clear_plan_reaches_is_refused_naming_the_blocker():
+    ring = {f'n{k}': (0.5 + 0.085 * math.cos(a), 0.085 * math.sin(a))
+            for k, a in enumerate(np.linspace(0.0, 2 * math.pi, 8, endpoint=False))}
+    values = _scene_values(ring)
+    vt = VirtualTable(dict(values), dict(values))
+    out = vt.run_goal(0.5, 0.0, 0.0)
+    assert out.state is GoalState.REJECTED and out.strikes == 0
+    assert out.reason.startswith('blocked: ')
+
+
+def test_the_sim_plays_a_contact_the_planner_was_not_told_of():
+    truth = _scene_values({'ring': (0.3, 0.0)})
+    believed = _scene_values({})     # the planner does not know the ring is there
+    vt = VirtualTable(believed, truth)
+    out = vt.run_goal(0.6, 0.0, 0.0)
+    assert out.contacts >= 1 and out.displaced > 0.05    # the sim shows it

@@ -36,8 +36,8 @@ from .estimator import observe_slide, Rejection, TableEstimator
 from .rest import RestDetector
 from .states import GoalState
 from ..mechanics import ErrorModel, InfeasibleStrike, Pose2D, wrap_angle
-from ..mechanics.policy import policy_constants
-from ..mechanics.shapes import is_planar, plan_goal_for, progress_trajectory
+from ..mechanics.scene import Blocked, plan_goal_in_world, World
+from ..mechanics.shapes import plan_goal_for, prepare_plans, progress_trajectory
 
 __all__ = ['GoalConfig', 'GoalLogic', 'GoalTask', 'StrikeCommand', 'ANGLE_LIMIT',
            'WORKSPACE_LIMIT']
@@ -130,12 +130,14 @@ class GoalLogic:
         self._last_step = self._resumed = -math.inf
         self.rest = RestDetector()
         self.estimator = None
+        #: the table, the neighbours and the striker's body and reach (empty: free space)
+        self.world = World()
         self.configure(obj, striker, config, estimator)
 
     # -- configuration -----------------------------------------------------------
     def configure(self, obj, striker, config: GoalConfig, estimator: TableEstimator = None):
         """Take new models and parameters (also at run time); keeps what was learnt."""
-        self.base_obj = obj if is_planar(obj) else obj.warm_up()
+        self.base_obj = obj.warm_up()
         self.base_striker, self.config = striker, config
         if estimator is not None:
             self.estimator = estimator
@@ -144,6 +146,17 @@ class GoalLogic:
         rest = self.rest
         rest.rest_speed, rest.radius = config.rest_speed, obj.radius
         self._refresh_models()
+
+    def set_world(self, world: World):
+        """Take the table, neighbours, striker radius and reach the next plans keep clear of."""
+        self.world = world
+
+    def on_neighbour(self, name, pose: Pose2D):
+        """Take a neighbour's new pose (it must be in the world already; others are ignored)."""
+        neighbours = dict(self.world.neighbours or {})
+        if name in neighbours:
+            neighbours[name] = (neighbours[name][0], pose)
+            self.world = replace(self.world, neighbours=neighbours)
 
     @property
     def learning(self):
@@ -340,11 +353,18 @@ class GoalLogic:
     def _plan_and_strike(self, t, task, rest, remaining):
         first = GoalState.REJECTED if task.strikes == 0 else GoalState.FAILED
         model = self._planning_model(rest)
+        tolerances = {'position_tolerance': self.config.position_tolerance,
+                      'angle_tolerance': self.config.angle_tolerance, 'max_strikes': remaining}
         try:
-            goal_plan = plan_goal_for(self.obj, self.striker, rest.pose, task.goal, model,
-                                      position_tolerance=self.config.position_tolerance,
-                                      angle_tolerance=self.config.angle_tolerance,
-                                      max_strikes=remaining)
+            if self.world.empty:
+                goal_plan = plan_goal_for(self.obj, self.striker, rest.pose, task.goal, model,
+                                          **tolerances)
+            else:
+                goal_plan = plan_goal_in_world(self.obj, self.striker, rest.pose, task.goal,
+                                               model, self.world, **tolerances)
+        except Blocked as exc:
+            self._set(task, first, f'blocked: {exc}')
+            return
         except InfeasibleStrike as exc:
             self._set(task, first, f'unreachable: {exc}')
             return
@@ -397,10 +417,9 @@ class GoalLogic:
         if rejection is None:
             self._refresh_models()
             self._model_cb(self.estimator.estimate())
-            if not is_planar(self.obj) and not self.model.is_exact:
-                # Prepare the policy constants of the new model now, while the object lies
-                # still: the next goal's first strike then need not wait for them.
-                policy_constants(self.obj, self.striker, self._planning_model(rest))
+            # Prepare the new model's planning now, while the object lies still: the next
+            # goal's first strike then need not wait for it.
+            prepare_plans(self.obj, self.striker, self._planning_model(rest))
         else:
             self._log('warn', f'strike outcome not learnt from ({rejection.value}): '
                               f'{rejection.description}; model estimate unchanged')

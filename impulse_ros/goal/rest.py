@@ -55,6 +55,7 @@ import math
 import numpy as np
 
 from ..mechanics import Pose2D
+from ..mechanics.geometry import wrap
 
 __all__ = ['RestDetector', 'RestEstimate']
 
@@ -374,7 +375,7 @@ class RestDetector:
         ref = self._reference
         pos_noise, ang_noise = self._noise()
         d = math.hypot(sample[1] - ref.x, sample[2] - ref.y)
-        turn = abs(math.remainder(sample[3] - ref.theta, 2.0 * math.pi))
+        turn = abs(wrap(sample[3] - ref.theta))
         return (d > MOTION_SIGMAS * pos_noise + 1e-4) or (turn > MOTION_SIGMAS * ang_noise + 1e-4)
 
     # -- the window test -------------------------------------------------------

@@ -12,18 +12,11 @@ REP-103 axes.
 """
 
 from .body import Body, Slide, StrikeOutcome, Trajectory
-from .errors import (
-    error_bounds,
-    ErrorBounds,
-    ErrorModel,
-    monte_carlo,
-    Performability,
-    performability,
-)
+from .errors import error_bounds, ErrorBounds, ErrorModel, monte_carlo
 from .geometry import Pose2D, pose_after_slide, rotate, slide_path, wrap_angle
-from .planar.impact import plan_planar_strike, plan_planar_strikes, planar_impact
-from .planar.impact import strike_for_twist
+from .planar.impact import planar_impact, strike_for_twist
 from .planar.object import PlanarObject
+from .planar.plan import plan_planar_strike, plan_planar_strikes
 from .planning import GoalPlan, plan_goal
 from .striker import ImpactResult, Infeasibility, InfeasibleStrike, Strike, Striker
 from .symmetric.baseline import forward_by_integration, paper_bisection
@@ -33,6 +26,7 @@ from .symmetric.sliding import integrate_slide, SlideResult, SlidingObject
 from .symmetric.strategy import execute_strikes, plan_strike, plan_strikes, rest_pose, StrikePlan
 from .symmetric.support import Annulus, Disc, RadialProfile, Ring, ring_factors
 from .symmetric.support import SupportDistribution
+from .verdict import Performability, performability
 
 __all__ = [
     'Body',

@@ -13,20 +13,37 @@ y left, yaw counter-clockwise), SI units.
 from __future__ import annotations
 
 import abc
+import bisect
 from dataclasses import dataclass, field
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from .geometry import Pose2D
 from .striker import ImpactResult
 
-__all__ = ['Body', 'Slide', 'StrikeOutcome', 'Trajectory', 'kinetic_energy', 'require_body']
+__all__ = ['Body', 'Circle', 'Motion', 'Polygon', 'Slide', 'StrikeOutcome', 'Trajectory',
+           'kinetic_energy', 'require_body']
 
 
 def kinetic_energy(mass, inertia, vx, vy, omega):
     """Kinetic energy ½ M |v|² + ½ I ω² [J] of a planar rigid body (SI)."""
     return 0.5 * mass * (vx * vx + vy * vy) + 0.5 * inertia * omega * omega
+
+
+class Circle(NamedTuple):
+    """A contact primitive: a disc of radius ``r`` [m] centred at (x, y) [m], body frame."""
+
+    x: float
+    y: float
+    r: float
+
+
+class Polygon(NamedTuple):
+    """A contact primitive: a simple polygon, ``vertices`` (k × 2) [m] counter-clockwise."""
+
+    vertices: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -56,16 +73,91 @@ class Trajectory:
     v: np.ndarray  #: speed of the centre of mass [m/s]
     omega: np.ndarray  #: angular velocity [rad/s]
     y: np.ndarray = field(default=None)  #: [m]; zeros for a straight slide along x
+    vx: np.ndarray = field(default=None)  #: velocity of the centre of mass [m/s]; default v
+    vy: np.ndarray = field(default=None)  #: [m/s]; default zeros (a slide along x)
 
     def __post_init__(self):
-        if self.y is None:
-            object.__setattr__(self, 'y', np.zeros_like(np.asarray(self.x, dtype=float)))
+        zeros = np.zeros_like(np.asarray(self.x, dtype=float))
+        for name, default in (('y', zeros), ('vx', self.v), ('vy', zeros)):
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, default)
 
     @classmethod
     def at_rest(cls):
         """Return the trajectory of an object that does not move."""
         z = np.zeros(1)
         return cls(z, z, z, z, z)
+
+
+class Motion:
+    """
+    A slide as a function of time: the dense output of its exact samples.
+
+    Built from a :class:`Trajectory` whose samples are exact states of the slide (start body
+    frame); between two samples the position and the yaw are the cubic Hermite interpolants
+    of the sampled positions and velocities (x' = vx, y' = vy, θ' = ω), the velocities linear.
+    That is the dense output of an ODE solver of order 3: with the samples the slides take
+    (a few hundred, denser where the state changes fastest) it is within ~1e-9 m of the exact
+    slide (tests say so).  ``duration`` [s]; times before 0 are 0, after it the rest.
+
+    Friction only takes energy, so ½M(|v|² + ρ²ω²) (ρ² = I/M) never grows: the sample at the
+    start of an interval bounds the speed and the spin over all of it, and :meth:`travel`
+    bounds how far a point of the body can move between two times.
+    """
+
+    def __init__(self, path: Trajectory, rho):
+        self.rho = float(rho)
+        self.t = [float(v) for v in path.t]
+        self.rows = [tuple(map(float, r)) for r in
+                     zip(path.x, path.y, path.theta, path.vx, path.vy, path.omega)]
+        self.duration = self.t[-1]
+        reach = np.sqrt(np.asarray(path.vx) ** 2 + np.asarray(path.vy) ** 2
+                        + (self.rho * np.asarray(path.omega)) ** 2)
+        self.reach = [float(v) for v in reach]
+        steps = np.diff(np.asarray(self.t)) * reach[:-1]
+        self.cum = [0.0] + [float(v) for v in np.cumsum(steps)]
+
+    def _interval(self, t):
+        return min(max(bisect.bisect_right(self.t, t) - 1, 0), len(self.t) - 2)
+
+    def state(self, t):
+        """Return (x, y, θ, vx, vy, ω) at time ``t`` [s] (start body frame)."""
+        if t >= self.duration or len(self.t) < 2:
+            return self.rows[-1][:3] + (0.0, 0.0, 0.0)
+        t = max(t, 0.0)
+        i = self._interval(t)
+        h = self.t[i + 1] - self.t[i]
+        a, b = self.rows[i], self.rows[i + 1]
+        if h <= 0.0:
+            return b
+        u = (t - self.t[i]) / h
+        h00, h10 = (1 + 2 * u) * (1 - u) ** 2, u * (1 - u) ** 2 * h
+        h01, h11 = u * u * (3 - 2 * u), u * u * (u - 1) * h
+        return (h00 * a[0] + h10 * a[3] + h01 * b[0] + h11 * b[3],
+                h00 * a[1] + h10 * a[4] + h01 * b[1] + h11 * b[4],
+                h00 * a[2] + h10 * a[5] + h01 * b[2] + h11 * b[5],
+                a[3] + u * (b[3] - a[3]), a[4] + u * (b[4] - a[4]), a[5] + u * (b[5] - a[5]))
+
+    def speed_bound(self, t):
+        """Return bounds (|v| [m/s], |ω| [rad/s]) valid from ``t`` on, from the energy."""
+        if t >= self.duration:
+            return 0.0, 0.0
+        r = self.reach[self._interval(max(t, 0.0))]
+        return r, r / self.rho
+
+    def travel(self, t):
+        """
+        Return a bound [m] on the path of the centre of mass from 0 to ``t``, and of ρ × turn.
+
+        Non-decreasing in ``t``; ``travel(b) − travel(a)`` bounds both |Δ(centre)| and ρ|Δθ|
+        over [a, b] (each is at most the energy bound times the time).
+        """
+        if t <= 0.0:
+            return 0.0
+        if t >= self.duration:
+            return self.cum[-1]
+        i = self._interval(t)
+        return self.cum[i] + self.reach[i] * (t - self.t[i])
 
 
 @dataclass(frozen=True)
@@ -115,6 +207,11 @@ class Body(abc.ABC):
     def trajectory_twist(self, vx, vy, omega, n=200) -> Trajectory:
         """Return the sampled slide after a twist (start body frame); the last sample at rest."""
 
+    def motion(self, vx, vy, omega) -> Motion:
+        """Return the slide after a twist as a function of time (:class:`Motion`)."""
+        return Motion(self.trajectory_twist(vx, vy, omega, n=200),
+                      math.sqrt(self.inertia / self.mass))
+
     def energy(self, vx, vy, omega):
         """Return the kinetic energy [J] of a twist."""
         return kinetic_energy(self.mass, self.inertia, vx, vy, omega)
@@ -129,6 +226,15 @@ class Body(abc.ABC):
         ``velocity`` (vx, vy) [m/s] the striker's.  Raises ValueError when the contact is off
         the boundary or the striker does not approach.
         """
+
+    def cone_limit(self, striker):
+        """
+        Return the largest |ω| R / v a strike can give, the same for every contact (eq. 38).
+
+        None when there is no such single friction cone: for a non-symmetric object the
+        reachable twists depend on where it is struck.
+        """
+        return None
 
     # -- the boundary --------------------------------------------------------------------------
     @abc.abstractmethod
@@ -148,6 +254,16 @@ class Body(abc.ABC):
         """Return the yaw [rad] of the inward normal at a world contact point (None off it)."""
         found = self.boundary_point(pose, contact, tolerance)
         return None if found is None else found[1]
+
+    def contact_shapes(self):
+        """
+        Return the body's contact geometry: a tuple of :class:`Circle` / :class:`Polygon`.
+
+        What an impact with another body or a cushion meets (body frame).  The default is
+        the outline as a polygon; a kind whose boundary is made of discs or a polygon says so.
+        """
+        ring = np.asarray(self.outline(64), dtype=float)[:-1]
+        return (Polygon(ring),)
 
     def distance(self, pose: Pose2D, point):
         """

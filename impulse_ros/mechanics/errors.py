@@ -1,5 +1,5 @@
 """
-Error analysis and performability (paper §5.3–5.4).
+Error models and the error bounds of a symmetric object's strike (paper §5.3).
 
 Error models: ``'uniform'`` (bounded: the values are half-widths) or
 ``'normal'`` (unbounded: the values are standard deviations; bounds and the
@@ -12,7 +12,8 @@ displacement and the rotation by ``k = (1 + s)² μ̂/μ`` exactly.  A striker
 direction error ``δ`` changes the split of the impulse (and may switch
 sticking to slipping), so it is swept: the pose error is convex in ``k``, so
 its maximum is attained at the ends of the k-interval, and along δ the sweep
-is refined around its maximum and at the stick/slip switch.
+is refined around its maximum and at the stick/slip switch.  The verdicts built on the
+bounds (§5.4) are in :mod:`.verdict`.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from . import validate as check
 from .geometry import pose_after_slide, rotate
 from .striker import Striker
 from .symmetric.impact import routh_impact
+from .symmetric.sliding import SlidingObject
 from .symmetric.strategy import StrikePlan
 
 __all__ = [
@@ -34,8 +36,6 @@ __all__ = [
     'ErrorBounds',
     'error_bounds',
     'monte_carlo',
-    'Performability',
-    'performability',
     'NORMAL_BOX_SIGMAS',
 ]
 
@@ -140,6 +140,20 @@ class ErrorBounds:
     angle: float  #: [rad] largest |θ − θ_predicted|
     distance_range: tuple  #: [m] range of x_f
     rotation_range: tuple  #: [rad] range of θ_f
+    proved: bool = True  #: a proof (symmetric, §5.3) rather than a sampled search (planar)
+    #: [m] (min, max) of the rest position's deviation from the prediction along the path
+    #: (the direction from start to predicted rest) and across it (90° counter-clockwise):
+    #: the region the rest lies in is this box, much smaller than the disc of ``position``
+    along: tuple = (0.0, 0.0)
+    across: tuple = (0.0, 0.0)
+
+    def region(self, start, predicted):
+        """Return the corners (4 × (x, y)) [m] of the rest region in the world frame."""
+        h = math.atan2(predicted.y - start.y, predicted.x - start.x)
+        c, s = math.cos(h), math.sin(h)
+        return [(predicted.x + a * c - b * s, predicted.y + a * s + b * c)
+                for a, b in ((self.along[0], self.across[0]), (self.along[1], self.across[0]),
+                             (self.along[1], self.across[1]), (self.along[0], self.across[1]))]
 
     def within(self, position_tolerance, angle_tolerance):
         return self.position <= position_tolerance and self.angle <= angle_tolerance
@@ -166,16 +180,19 @@ def _perturbed_impact(obj, striker, plan, delta, scale):
 
 
 def _pose_errors(obj, striker, plan, delta, ks):
+    """Return the errors at one offset δ over the k range: pos, ang, dists, rots, along, across."""
     dx, dy, th, _ = _outcome(obj, striker, plan, delta)
-    gx, gy = plan.distance * math.cos(plan.heading), plan.distance * math.sin(plan.heading)
+    c, s = math.cos(plan.heading), math.sin(plan.heading)
+    gx, gy = plan.distance * c, plan.distance * s
     pos = max(math.hypot(k * dx - gx, k * dy - gy) for k in ks)
     ang = max(abs(k * th - plan.rotation) for k in ks)
-    return pos, ang, [k * math.hypot(dx, dy) for k in ks], [k * th for k in ks]
+    along = [(k * dx - gx) * c + (k * dy - gy) * s for k in ks]
+    across = [(k * dy - gy) * c - (k * dx - gx) * s for k in ks]
+    return pos, ang, [k * math.hypot(dx, dy) for k in ks], [k * th for k in ks], along, across
 
 
 def _check_common(obj, striker, plan, model):
-    if not hasattr(obj, 'table'):
-        raise TypeError(f'obj must be a SlidingObject; got {type(obj).__name__}')
+    check.instance('obj', obj, SlidingObject)
     check.instance('striker', striker, Striker)
     check.instance('plan', plan, StrikePlan)
     check.instance('model', model, ErrorModel)
@@ -212,30 +229,36 @@ def error_bounds(obj, striker, plan: StrikePlan, model: ErrorModel, samples=81) 
             extra += [lo, hi]
     grid = np.sort(np.concatenate([deltas, extra]))
     rows = [_pose_errors(obj, striker, plan, float(x), ks) for x in grid]
-    pos = np.array([r[0] for r in rows])
-    ang = np.array([r[1] for r in rows])
-    refined = []
     if dmax > 0:
-        for arr, idx in ((pos, 0), (ang, 1)):
-            i = int(np.argmax(arr))
-            lo, hi = float(grid[max(i - 1, 0)]), float(grid[min(i + 1, len(grid) - 1)])
-            if hi > lo:
-                res = optimize.minimize_scalar(
-                    lambda x: -_pose_errors(obj, striker, plan, x, ks)[idx],
-                    bounds=(lo, hi),
-                    method='bounded',
-                    options={'xatol': 1e-12},
-                )
-                refined.append(_pose_errors(obj, striker, plan, float(res.x), ks))
-    rows += refined
+        rows += _refine_extremes(obj, striker, plan, ks, grid, rows)
     dists = [v for r in rows for v in r[2]]
     rots = [v for r in rows for v in r[3]]
+    along = [v for r in rows for v in r[4]]
+    across = [v for r in rows for v in r[5]]
     return ErrorBounds(
         max(r[0] for r in rows),
         max(r[1] for r in rows),
         (min(dists), max(dists)),
         (min(rots), max(rots)),
+        along=(min(along), max(along)),
+        across=(min(across), max(across)),
     )
+
+
+def _refine_extremes(obj, striker, plan, ks, grid, rows):
+    """Polish each extreme of the sweep between its grid neighbours (bounded Brent)."""
+    measures = [lambda r: r[0], lambda r: r[1], lambda r: max(r[4]), lambda r: -min(r[4]),
+                lambda r: max(r[5]), lambda r: -min(r[5])]
+    refined = []
+    for measure in measures:
+        i = int(np.argmax([measure(r) for r in rows]))
+        lo, hi = float(grid[max(i - 1, 0)]), float(grid[min(i + 1, len(grid) - 1)])
+        if hi > lo:
+            res = optimize.minimize_scalar(
+                lambda x: -measure(_pose_errors(obj, striker, plan, x, ks)),
+                bounds=(lo, hi), method='bounded', options={'xatol': 1e-12})
+            refined.append(_pose_errors(obj, striker, plan, float(res.x), ks))
+    return refined
 
 
 def monte_carlo(obj, striker, plan: StrikePlan, model: ErrorModel, n=1000, seed=0):
@@ -261,161 +284,3 @@ def monte_carlo(obj, striker, plan: StrikePlan, model: ErrorModel, n=1000, seed=
         rest = pose_after_slide(plan.start, hit.heading, *surface.slide(hit.speed, hit.omega))
         out[i] = (rest.x, rest.y, rest.theta)
     return out
-
-
-@dataclass(frozen=True)
-class Performability:
-    """
-    The paper's answers (§5.4) for one strike and for a sequence of strikes.
-
-    ``single`` is 'no' | 'maybe' | 'yes'; for 'maybe', ``single_case`` says which
-    of the paper's cases: 'a' (the error bound exceeds the tolerance) or 'b'
-    (the velocities needed over the model's range straddle what the striker can
-    do).  ``multi`` is 'maybe' | 'eventually' | 'yes': 'yes' with
-    ``strikes_bound``, the worst case over every realisation of bounded errors
-    of the re-planning policy of :func:`.planning.plan_goal`; 'eventually'
-    (unbounded, normal errors) with ``expected_strikes`` and ``strikes_p99``,
-    upper bounds on the mean and on the 99th percentile of the number of
-    strikes (:func:`.policy.strike_count_distribution`).
-    """
-
-    single: str  #: 'no' | 'maybe' | 'yes'
-    multi: str  #: 'maybe' | 'eventually' | 'yes'
-    strikes_bound: int  #: multi 'yes': strikes that suffice in the worst case (else 0)
-    reason: str
-    expected_strikes: float = None  #: multi 'eventually': bound on the mean number of strikes
-    strikes_p99: int = None  #: multi 'eventually': bound on the 99th percentile
-    single_case: str = ''  #: single 'maybe': 'a' or 'b'
-
-
-def _speed_range(model, speed):
-    """Striker speeds [m/s] needed over the model's μ and speed errors for a nominal ``speed``."""
-    box = model.box()
-    return (
-        speed * math.sqrt(1.0 - box.friction_spread) / (1.0 + box.speed_error),
-        speed * math.sqrt(1.0 + box.friction_spread) / (1.0 - box.speed_error),
-    )
-
-
-def performability(
-    obj,
-    striker,
-    plan,
-    model: ErrorModel,
-    *,
-    position_tolerance,
-    angle_tolerance,
-    bounds: ErrorBounds = None,
-    infeasible_reason=None,
-    sequence=None,
-    sequence_bounds=None,
-    needed_speed=None,
-):
-    """
-    §5.4 verdicts for a goal (tolerances: position [m] > 0, angle [rad] > 0).
-
-    ``plan`` is its single strike (``None`` if there is none) with its
-    ``bounds``; ``sequence`` the strikes the policy plans (the start and goal of
-    the residual are taken from them); ``needed_speed`` [m/s] the striker speed
-    the single strike would need when the speed limit alone forbids it.
-    ``sequence_bounds`` is accepted for compatibility and not needed.
-
-    Single strike: *no* (unreachable by one strike for every μ in the model),
-    *maybe (a)* (error bound above the tolerance, or errors unbounded),
-    *maybe (b)* (the needed striker speed straddles the speed limit over the
-    model's range of μ and speed), *yes* (bound within tolerance, bounded model).
-    Several strikes: see :class:`Performability` and
-    :func:`.policy.strike_count_distribution` (the proof of the bound).
-    """
-    from .policy import MAX_COUNT, policy_constants, residual, strike_count_distribution
-
-    if not hasattr(obj, 'table'):
-        raise TypeError(f'obj must be a SlidingObject; got {type(obj).__name__}')
-    check.instance('striker', striker, Striker)
-    check.instance('model', model, ErrorModel)
-    tol_p = check.positive('position_tolerance', position_tolerance, 'm')
-    tol_a = check.positive('angle_tolerance', angle_tolerance, 'rad')
-    if plan is not None:
-        check.instance('plan', plan, StrikePlan)
-    plans = list(sequence or [])
-    for p in plans:
-        check.instance('sequence item', p, StrikePlan)
-    case = ''
-    if plan is None:
-        single, reason = 'no', infeasible_reason or 'no single strike reaches the goal'
-        if needed_speed is not None:
-            lo, hi = _speed_range(model, check.positive('needed_speed', needed_speed, 'm/s'))
-            if lo <= striker.max_speed:
-                single, case = 'maybe', 'b'
-                reason = (
-                    f'maybe (b): the needed strike speed {lo:.3g}–{hi:.3g} m/s over the model '
-                    f'straddles the striker speed limit {striker.max_speed:g} m/s'
-                )
-    else:
-        bounds = bounds or error_bounds(obj, striker, plan, model)
-        lo, hi = _speed_range(model, plan.strike.speed)
-        if hi > striker.max_speed:
-            single, case = 'maybe', 'b'
-            reason = (
-                f'maybe (b): the needed strike speed {lo:.3g}–{hi:.3g} m/s over the model '
-                f'straddles the striker speed limit {striker.max_speed:g} m/s'
-            )
-        elif not bounds.within(tol_p, tol_a):
-            single, case = 'maybe', 'a'
-            reason = (
-                f'maybe (a): error bound ({bounds.position:.3g} m, {bounds.angle:.3g} rad) '
-                f'exceeds tolerance ({tol_p:.3g} m, {tol_a:.3g} rad)'
-            )
-        elif not model.bounded:
-            single, case = 'maybe', 'a'
-            reason = (
-                'maybe (a): normal errors are unbounded; the ±3σ error bound is within '
-                'tolerance'
-            )
-        else:
-            single, reason = 'yes', 'error bound within tolerance'
-        if not plans:
-            plans = [plan]
-    if not plans:
-        return Performability(
-            single, 'maybe', 0, reason + '; no multi-strike plan either', single_case=case
-        )
-    start, goal = plans[0].start, plans[-1].goal
-    if model.is_exact:
-        return Performability(single, 'yes', len(plans), reason, single_case=case)
-    if single == 'yes':  # the policy strikes at the goal and lands within tolerance
-        return Performability(single, 'yes', 1, reason, single_case=case)
-    consts = policy_constants(obj, striker, model)
-    size, ratio = residual(obj, start, goal)
-    dist = strike_count_distribution(
-        consts, size, ratio, tol_p, tol_a, obj.radius, striker.max_speed
-    )
-    reached = np.nonzero(dist >= 0.99)[0]
-    if model.bounded:
-        if dist[-1] >= 1.0:
-            n = int(np.argmax(dist >= 1.0))
-            return Performability(single, 'yes', n, reason, single_case=case)
-        why = (
-            'errors do not contract under re-planning'
-            if consts.margin is None or size <= 1e3 * tol_p
-            else 'the bound is not proved when the strikes reach the speed limit'
-        )
-        return Performability(single, 'maybe', 0, reason + '; ' + why, single_case=case)
-    if dist[-1] >= 0.999 and reached.size:
-        expected = float(np.sum(1.0 - dist[:-1]))
-        return Performability(
-            single,
-            'eventually',
-            0,
-            reason + f'; normal errors: ≤ {expected:.2f} strikes on average',
-            expected_strikes=expected,
-            strikes_p99=int(reached[0]),
-            single_case=case,
-        )
-    return Performability(
-        single,
-        'maybe',
-        0,
-        reason + f'; normal errors: success within {MAX_COUNT} strikes is not assured',
-        single_case=case,
-    )

@@ -12,14 +12,19 @@ import math
 
 from . import validate as check
 
-__all__ = ['Pose2D', 'wrap_angle', 'rotate', 'pose_after_slide', 'slide_path']
+__all__ = ['Pose2D', 'wrap_angle', 'wrap', 'rotate', 'pose_after_slide', 'slide_path']
 
 TWO_PI = 2.0 * math.pi
 
 
 def wrap_angle(angle):
     """Angle in (−π, π] [rad]."""
-    wrapped = math.remainder(check.real('angle', angle, 'rad'), TWO_PI)
+    return wrap(check.real('angle', angle, 'rad'))
+
+
+def wrap(angle):
+    """Angle in (−π, π] [rad] of a float, unchecked: :func:`wrap_angle` for hot loops."""
+    wrapped = math.remainder(angle, TWO_PI)
     return math.pi if wrapped == -math.pi else wrapped
 
 
@@ -44,6 +49,10 @@ class Pose2D:
             object.__setattr__(
                 self, name, check.real(f'pose {name}', getattr(self, name), unit)
             )
+
+    def __iter__(self):
+        """Unpack as (x, y, θ)."""
+        return iter((self.x, self.y, self.theta))
 
     def distance_to(self, other):
         """Euclidean distance between the positions [m]."""

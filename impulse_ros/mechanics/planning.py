@@ -10,11 +10,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from . import validate as check
-from .errors import error_bounds, ErrorBounds, ErrorModel, Performability, performability
+from .errors import error_bounds, ErrorBounds, ErrorModel
 from .geometry import Pose2D
 from .policy import APPROACH_FRACTION, policy_constants, residual
 from .striker import Infeasibility, InfeasibleStrike, Striker
 from .symmetric.strategy import plan_strike, plan_strikes, StrikePlan
+from .verdict import Performability, performability
 
 __all__ = ['GoalPlan', 'plan_goal']
 
@@ -88,10 +89,11 @@ def plan_goal(
         strikes = [single]
     else:
         strikes = plan_strikes(obj, striker, start, goal, max_strikes, final_distance, margin)
+    # The bounds of the first strike, the one executed (the policy re-plans after it).
     if strikes == [single]:
-        sequence_bounds = [single_bounds]
+        first_bounds = single_bounds
     else:
-        sequence_bounds = [error_bounds(obj, striker, p, model) for p in strikes]
+        first_bounds = error_bounds(obj, striker, strikes[0], model) if strikes else None
     verdict = performability(
         obj,
         striker,
@@ -104,5 +106,5 @@ def plan_goal(
         sequence=strikes,
         needed_speed=needed_speed,
     )
-    return GoalPlan(strikes, single, reason, sequence_bounds[0] if sequence_bounds else None,
+    return GoalPlan(strikes, single, reason, first_bounds,
                     verdict)

@@ -272,67 +272,81 @@ def strike_count_distribution(
     last level count as failure, so P_n is a lower bound.
     """
     tol_ar = angle_tolerance * radius
-    i0 = consts.policy_level
     e_s = consts.success_size(position_tolerance, angle_tolerance, radius)
     out = np.zeros(MAX_COUNT + 1)
     if size <= 0.0:
         out[:] = 1.0
         return out
-    e_direct = min(
-        position_tolerance / consts.p_min if consts.p_min > 0 else math.inf,
-        tol_ar / consts.a_min if consts.a_min > 0 else math.inf,
-    )
-    if consts.q <= 0.0:
-        c_leg = math.inf  # no friction at the striker: nothing turns the object
-    else:
-        c_leg = consts.leg_factor if consts.margin is not None else 0.5 * 1.02 / consts.q
+    c_leg = _leg_factor(consts)
     if consts.speed_per_root > 0.0:
         e_speed = (max_speed / consts.speed_per_root) ** 2 / max(1.0, c_leg)
     else:
         e_speed = math.inf
     finite_es = e_s if math.isfinite(e_s) else size
-    lo = min(size, finite_es) * 1e-3
-    hi = min(max(size, finite_es) * 1e3, e_speed)
-    if size > hi:
+    grid = _SizeGrid(min(size, finite_es) * 1e-3, min(max(size, finite_es) * 1e3, e_speed))
+    if size > grid.hi:
         return out
-    n_grid = int(math.ceil(math.log(hi / lo) / math.log(_GRID_RATIO))) + 1
-    grid = lo * _GRID_RATIO ** np.arange(n_grid)
+    moves = _moves(consts, grid, e_s, c_leg, position_tolerance, tol_ar)
+    e_direct = min(
+        position_tolerance / consts.p_min if consts.p_min > 0 else math.inf,
+        tol_ar / consts.a_min if consts.a_min > 0 else math.inf,
+    )
+    can_direct = grid.sizes <= e_direct * (1 + 1e-12)
+    can_approach = grid.sizes > e_s * (1 - 1e-12)
+    start = ('F' if ratio < consts.q * (1 - 1e-9)
+             else 'I' if ratio > consts.q * (1 + 1e-9) else 'either')
+    return _recurse(out, moves, can_direct, can_approach, int(grid.index(np.array([size]))[0]),
+                    start, consts.lost)
 
-    def index(x):
-        x = np.where(np.isfinite(x), x, 2.0 * grid[-1])
-        j = np.ceil(np.log(np.maximum(x, lo) / lo) / math.log(_GRID_RATIO) - 1e-9)
-        j = np.minimum(j, n_grid - 1).astype(int)
-        return np.where(x > grid[-1] * (1 + 1e-12), -1, j)
 
-    gamma = APPROACH_FRACTION
-    moves = []  # per level: (weight, success mask, idx direct, idx approach, idx leg, leg → F)
+def _leg_factor(consts):
+    """c_L of the two-leg strike I (module docstring, Lemma 1); ∞ with no striker friction."""
+    if consts.q <= 0.0:
+        return math.inf  # no friction at the striker: nothing turns the object
+    return consts.leg_factor if consts.margin is not None else 0.5 * 1.02 / consts.q
+
+
+class _SizeGrid:
+    """Geometric grid of residual sizes [m] from ``lo`` up to about ``hi`` (ratio _GRID_RATIO)."""
+
+    def __init__(self, lo, hi):
+        self.lo, self.hi = lo, hi
+        if hi < lo:
+            self.n, self.sizes = 0, np.zeros(0)
+            return
+        self.n = int(math.ceil(math.log(hi / lo) / math.log(_GRID_RATIO))) + 1
+        self.sizes = lo * _GRID_RATIO ** np.arange(self.n)
+
+    def index(self, x):
+        """Grid indices of sizes ``x`` rounded *up* (Lemma 2: conservative); −1 beyond it."""
+        x = np.where(np.isfinite(x), x, 2.0 * self.sizes[-1])
+        j = np.ceil(np.log(np.maximum(x, self.lo) / self.lo) / math.log(_GRID_RATIO) - 1e-9)
+        j = np.minimum(j, self.n - 1).astype(int)
+        return np.where(x > self.sizes[-1] * (1 + 1e-12), -1, j)
+
+
+def _moves(consts, grid, e_s, c_leg, tol_p, tol_ar):
+    """Per error level: (weight, success mask, idx direct, idx approach, idx leg, leg → F)."""
+    sizes, tail = grid.sizes, APPROACH_FRACTION * e_s if math.isfinite(e_s) else 0.0
+    moves = []
     for i, w in enumerate(consts.weights):
         big_e = max(consts.p_sup[i], consts.a_sup[i])
-        ok = (consts.p_sup[i] * grid <= position_tolerance) & (consts.a_sup[i] * grid <= tol_ar)
-        tail = gamma * e_s if math.isfinite(e_s) else 0.0
-        moves.append(
-            (
-                w,
-                ok,
-                index(big_e * grid),
-                index(tail + big_e * np.maximum(grid - tail, 0.0)),
-                index((1.0 + big_e) * c_leg * grid),
-                consts.margin is not None and i <= i0,
-            )
-        )
-    can_direct = grid <= e_direct * (1 + 1e-12)
-    can_approach = grid > e_s * (1 - 1e-12)
-    pf = np.zeros(n_grid)
-    pi = np.zeros(n_grid)
-    start_f = ratio < consts.q * (1 - 1e-9)
-    start_i = ratio > consts.q * (1 + 1e-9)
-    j0 = int(index(np.array([size]))[0])
+        ok = (consts.p_sup[i] * sizes <= tol_p) & (consts.a_sup[i] * sizes <= tol_ar)
+        moves.append((w, ok, grid.index(big_e * sizes),
+                      grid.index(tail + big_e * np.maximum(sizes - tail, 0.0)),
+                      grid.index((1.0 + big_e) * c_leg * sizes),
+                      consts.margin is not None and i <= consts.policy_level))
+    return moves
+
+
+def _recurse(out, moves, can_direct, can_approach, j0, start, lost):
+    """Fill ``out`` with P_n, n = 1 … MAX_COUNT, by the recursion of the Theorem."""
+    n_grid = len(can_direct)
+    pf, pi = np.zeros(n_grid), np.zeros(n_grid)
     for n in range(1, MAX_COUNT + 1):
         worst = np.append(np.minimum(pf, pi), 0.0)  # index −1: lost
         pf_ext = np.append(pf, 0.0)
-        direct = np.zeros(n_grid)
-        approach = np.zeros(n_grid)
-        leg = np.zeros(n_grid)
+        direct, approach, leg = np.zeros(n_grid), np.zeros(n_grid), np.zeros(n_grid)
         for w, ok, i_dir, i_app, i_leg, leg_f in moves:
             direct += w * np.where(ok, 1.0, worst[i_dir])
             approach += w * worst[i_app]
@@ -341,8 +355,8 @@ def strike_count_distribution(
             np.where(can_direct, direct, np.inf), np.where(can_approach, approach, np.inf)
         )
         pf, pi = np.where(np.isfinite(new_f), new_f, 0.0), leg
-        out[n] = pf[j0] if start_f else (pi[j0] if start_i else min(pf[j0], pi[j0]))
-        if out[n] >= 1.0 - 1e-15 and consts.lost == 0.0:
+        out[n] = {'F': pf[j0], 'I': pi[j0]}.get(start, min(pf[j0], pi[j0]))
+        if out[n] >= 1.0 - 1e-15 and lost == 0.0:
             out[n:] = 1.0
             break
         if out[n] >= 0.999 and out[n] - out[n - 1] < 1e-12:  # converged: the rest is flat

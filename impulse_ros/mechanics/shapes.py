@@ -1,11 +1,12 @@
 """
-One interface over both kinds of object: rotationally symmetric and non-symmetric.
+Planning and error analysis for any :class:`Body`: where the two kinds part ways.
 
-A :class:`SlidingObject` slides straight along its initial velocity (§3); a
-:class:`PlanarObject` (barbell, polygon: the paper's open problem, §5.1)
-curves.  The planner, the sim, the markers and the tools call these
-functions and need not know which kind they hold.  World frame REP-103/105;
-the strike's ``heading`` is the yaw of the inward contact normal.
+A :class:`SlidingObject` slides straight along its initial velocity (§3), so its plans and
+error bounds are proved (§5.3–5.4); a :class:`PlanarObject` (barbell, polygon: the paper's
+open problem, §5.1) curves, so its plans come from strike chains and its bounds are sampled.
+The planner, the sim, the markers and the tools call these functions and the :class:`Body`
+interface and need not know which kind they hold: this module is the one place that does.
+World frame REP-103/105; the strike's ``heading`` is the yaw of the inward contact normal.
 """
 from __future__ import annotations
 
@@ -13,27 +14,22 @@ import math
 
 import numpy as np
 
+from .body import Body, Trajectory
 from .errors import error_bounds, monte_carlo
-from .geometry import Pose2D, rotate, slide_path
+from .geometry import Pose2D, rotate
 from .planar.errors import planar_error_bounds, planar_monte_carlo, planar_performability
-from .planar.impact import plan_planar_strikes, planar_impact_at
 from .planar.object import PlanarObject
+from .planar.plan import plan_planar_strike, plan_planar_strikes
 from .planning import GoalPlan, plan_goal
-from .striker import ImpactResult
-from .symmetric.impact import impact
-from .symmetric.sliding import Trajectory
-from .symmetric.strategy import execute_strikes, StrikePlan
+from .policy import policy_constants
+from .symmetric.strategy import plan_strike, StrikePlan
 
-__all__ = ['is_planar', 'plan_goal_for', 'planar_outcome', 'execute_for', 'world_path',
-           'strike_outcome', 'progress_trajectory', 'error_bounds_for', 'monte_carlo_for']
-
-
-def is_planar(obj):
-    """Whether ``obj`` is a non-symmetric :class:`PlanarObject`."""
-    return isinstance(obj, PlanarObject)
+__all__ = ['plan_goal_for', 'prepare_plans', 'execute_for', 'world_path', 'strike_outcome',
+           'progress_trajectory', 'error_bounds_for', 'monte_carlo_for', 'body_twist',
+           'single_strike_for']
 
 
-def _body_twist(plan: StrikePlan):
+def body_twist(plan: StrikePlan):
     """(vx, vy, ω) of the plan in the body frame of its start pose."""
     vx, vy = rotate((plan.v0 * math.cos(plan.heading), plan.v0 * math.sin(plan.heading)),
                     -plan.start.theta)
@@ -58,7 +54,7 @@ def plan_goal_for(obj, striker, start: Pose2D, goal: Pose2D, model, *, position_
     the first from :func:`planar_error_bounds` (sampled) and the verdict from
     :func:`planar_performability`.
     """
-    if not is_planar(obj):
+    if not isinstance(obj, PlanarObject):
         return plan_goal(obj, striker, start, goal, model, position_tolerance=position_tolerance,
                          angle_tolerance=angle_tolerance, max_strikes=max_strikes)
     plans = [_as_strike_plan(obj, leg)
@@ -75,108 +71,91 @@ def plan_goal_for(obj, striker, start: Pose2D, goal: Pose2D, model, *, position_
                     verdict)
 
 
-def planar_outcome(obj: PlanarObject, striker, pose: Pose2D, contact, normal_yaw, velocity):
+def single_strike_for(obj, striker, start: Pose2D, goal: Pose2D) -> StrikePlan:
     """
-    Strike the planar object at rest at ``pose``: (ImpactResult, body twist, rest pose).
+    Return the least-energy single strike from ``start`` to ``goal`` (no error analysis).
 
-    ``contact`` [m], ``normal_yaw`` [rad] (inward normal) and ``velocity``
-    [m/s] are world-frame, and so is the :class:`ImpactResult`; the twist
-    (vx, vy, ω) is in the body frame of ``pose``.  Raises ValueError when the
-    contact is off the boundary or the striker does not approach.
+    Raises :class:`~.striker.InfeasibleStrike` when none exists.
     """
-    hit, twist, rest, _ = _planar_strike(obj, striker, pose, contact, normal_yaw, velocity)
-    return hit, twist, rest
+    if not isinstance(obj, PlanarObject):
+        return plan_strike(obj, striker, start, goal)
+    return _as_strike_plan(obj, plan_planar_strike(obj, striker, start, goal))
 
 
-def _planar_strike(obj, striker, pose, contact, normal_yaw, velocity):
-    """:func:`planar_outcome` and the slide's duration [s]."""
-    vx, vy, omega, impulse, sticking = planar_impact_at(obj, striker, pose, contact,
-                                                        normal_yaw, velocity)
-    r = obj.slide_full(vx, vy, omega)
-    wx, wy = rotate((r.x, r.y), pose.theta)
-    hit = ImpactResult(rotate((vx, vy), pose.theta), omega, impulse, sticking)
-    return (hit, (vx, vy, omega), Pose2D(pose.x + wx, pose.y + wy, pose.theta + r.theta),
-            r.duration)
-
-
-def strike_outcome(obj, striker, start: Pose2D, strike, rim_tolerance):
+def prepare_plans(obj, striker, model):
     """
-    Play a strike on either kind of object at rest at ``start`` (world frame).
+    Build now what planning under ``model`` will need, so the next goal need not wait for it.
 
-    Returns (distance [m] from the start position, rotation [rad], heading [rad] of the
-    displacement, duration [s]) — what a tracker sees of a slide, and what the estimator
-    predicts.  ``rim_tolerance`` [m] is how far off the boundary the contact may be: a
-    non-symmetric object is then struck, as a real striker strikes it, at the boundary
-    point nearest the contact, with the normal there.  Raises ValueError when the strike
-    misses.
+    That is the §5.4 policy constants of a symmetric object under an inexact model (returned);
+    None when there is nothing to prepare.
     """
-    if not is_planar(obj):
-        hit = impact(obj, striker, (start.x, start.y), strike.contact, strike.velocity,
-                     rim_tolerance=rim_tolerance)
-        rest = obj.slide_full(hit.speed, hit.omega)
-        return rest.distance, rest.rotation, hit.heading, rest.duration
-    found = obj.boundary_point(start, strike.contact, max(rim_tolerance, 1e-6 * obj.radius))
-    if found is None:
-        raise ValueError(f'the contact is more than {rim_tolerance:.3g} m off the boundary')
-    _, _, rest, duration = _planar_strike(obj, striker, start, *found, strike.velocity)
-    dx, dy = rest.x - start.x, rest.y - start.y
-    return math.hypot(dx, dy), rest.theta - start.theta, math.atan2(dy, dx), duration
-
-
-def progress_trajectory(obj, plan: StrikePlan, n=200) -> Trajectory:
-    """
-    Return the plan's predicted slide as progress along its chord, for either kind of object.
-
-    A :class:`Trajectory` whose ``x`` [m] is the displacement projected on the line from
-    start to rest (made non-decreasing: a curved path may back up a hair), ``theta`` [rad]
-    the rotation since the strike, ``v`` [m/s] and ``omega`` [rad/s] as sampled.  For a
-    symmetric object this is its own straight trajectory.
-    """
-    if not is_planar(obj):
-        return obj.trajectory(plan.v0, plan.omega0, n=n)
-    path = obj.trajectory(*_body_twist(plan), n=n)
-    x, y = np.asarray(path['x']), np.asarray(path['y'])
-    chord = math.hypot(x[-1], y[-1])
-    ux, uy = (x[-1] / chord, y[-1] / chord) if chord > 0.0 else (1.0, 0.0)
-    along = np.maximum.accumulate(ux * x + uy * y)
-    return Trajectory(np.asarray(path['t']), along, np.asarray(path['theta']),
-                      np.hypot(path['vx'], path['vy']), np.asarray(path['omega']))
-
-
-def execute_for(obj, striker, start: Pose2D, plans):
-    """Play ``plans`` through the forward models: the rest pose after each strike."""
-    if not is_planar(obj):
-        return [rest for _, rest in execute_strikes(obj, striker, start, plans)]
-    out, pose = [], start
-    for p in plans:
-        _, _, pose = planar_outcome(obj, striker, pose, p.strike.contact, p.strike.heading,
-                                    p.strike.velocity)
-        out.append(pose)
-    return out
-
-
-def world_path(obj, plan: StrikePlan, n=60):
-    """World (t, x, y, θ) arrays of the plan's predicted slide, from strike to rest."""
-    if not is_planar(obj):
-        path = obj.trajectory(plan.v0, plan.omega0, n=n)
-        x, y, theta = slide_path(plan.start, plan.heading, path.x, path.theta)
-        return path.t, x, y, theta
-    path = obj.trajectory(*_body_twist(plan), n=n)
-    c, s = math.cos(plan.start.theta), math.sin(plan.start.theta)
-    x = plan.start.x + c * np.asarray(path['x']) - s * np.asarray(path['y'])
-    y = plan.start.y + s * np.asarray(path['x']) + c * np.asarray(path['y'])
-    return np.asarray(path['t']), x, y, plan.start.theta + np.asarray(path['theta'])
+    if isinstance(obj, PlanarObject) or model.is_exact:
+        return None
+    return policy_constants(obj, striker, model)
 
 
 def error_bounds_for(obj, striker, plan: StrikePlan, model):
     """Error bounds of ``plan`` under ``model``: proved (symmetric) or sampled (planar)."""
-    if not is_planar(obj):
+    if not isinstance(obj, PlanarObject):
         return error_bounds(obj, striker, plan, model)
     return planar_error_bounds(obj, striker, plan, model)
 
 
-def monte_carlo_for(obj, striker, plan: StrikePlan, model, n, seed=0):
-    """Rest poses (n × 3: x [m], y [m], θ [rad]) of ``plan`` with errors drawn from ``model``."""
-    if not is_planar(obj):
-        return monte_carlo(obj, striker, plan, model, n=n, seed=seed)
-    return planar_monte_carlo(obj, striker, plan, model, n=n, seed=seed)
+def monte_carlo_for(obj, striker, plan: StrikePlan, model, n=None, seed=0):
+    """
+    Rest poses (n × 3: x [m], y [m], θ [rad]) of ``plan`` with errors drawn from ``model``.
+
+    ``n`` None: as many as the kind's analysis affords in about a second (600 closed-form
+    symmetric slides, 200 integrated planar ones).
+    """
+    if not isinstance(obj, PlanarObject):
+        return monte_carlo(obj, striker, plan, model, n=n or 600, seed=seed)
+    return planar_monte_carlo(obj, striker, plan, model, n=n or 200, seed=seed)
+
+
+def strike_outcome(obj: Body, striker, start: Pose2D, strike, rim_tolerance):
+    """
+    Play a strike on a body at rest at ``start`` (world frame).
+
+    Returns (distance [m] from the start position, rotation [rad], heading [rad] of the
+    displacement, duration [s]) — what a tracker sees of a slide, and what the estimator
+    predicts.  ``rim_tolerance`` [m] is how far off the boundary the contact may be: the
+    body is then struck, as a real striker strikes it, at the boundary point nearest the
+    contact, with the normal there.  Raises ValueError when the strike misses.
+    """
+    found = obj.boundary_point(start, strike.contact, max(rim_tolerance, 1e-6 * obj.radius))
+    if found is None:
+        raise ValueError(f'the contact is more than {rim_tolerance:.3g} m off the boundary')
+    out = obj.strike(striker, start, *found, strike.velocity)
+    dx, dy = out.rest.x - start.x, out.rest.y - start.y
+    return math.hypot(dx, dy), out.rest.theta - start.theta, math.atan2(dy, dx), out.duration
+
+
+def progress_trajectory(obj: Body, plan: StrikePlan, n=200) -> Trajectory:
+    """
+    Return the plan's predicted slide as progress along its chord.
+
+    A :class:`Trajectory` whose ``x`` [m] is the displacement projected on the line from
+    start to rest (made non-decreasing: a curved path may back up a hair), ``theta`` [rad]
+    the rotation since the strike, ``v`` [m/s] and ``omega`` [rad/s] as sampled.
+    """
+    path = obj.trajectory_twist(*body_twist(plan), n=n)
+    chord = math.hypot(path.x[-1], path.y[-1])
+    ux, uy = (path.x[-1] / chord, path.y[-1] / chord) if chord > 0.0 else (1.0, 0.0)
+    along = np.maximum.accumulate(ux * path.x + uy * path.y)
+    return Trajectory(path.t, along, path.theta, path.v, path.omega)
+
+
+def execute_for(obj: Body, striker, start: Pose2D, plans):
+    """Play ``plans`` through the forward models: the rest pose after each strike."""
+    out, pose = [], start
+    for p in plans:
+        pose = obj.strike(striker, pose, p.strike.contact, p.strike.heading,
+                          p.strike.velocity).rest
+        out.append(pose)
+    return out
+
+
+def world_path(obj: Body, plan: StrikePlan, n=60):
+    """World (t, x, y, θ) arrays of the plan's predicted slide, from strike to rest."""
+    return obj.world_path(plan.start, body_twist(plan), n=n)

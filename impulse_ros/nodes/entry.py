@@ -9,34 +9,9 @@ exit code 0, as it does for a stop at any later time.
 """
 from __future__ import annotations
 
-import signal
+from .signals import StopSignals
 
-__all__ = ['StopSignals', 'STOP_SIGNALS', 'planner_main', 'sim_puck_main']
-
-STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)   #: a request to stop: exit 0, quietly
-
-
-class StopSignals:
-    """Record the stop signals that arrive while an executable runs; never raise."""
-
-    def __init__(self):
-        self.received = []
-        self._previous = {}
-
-    def __call__(self, signum, frame):
-        self.received.append(signum)
-
-    def install(self):
-        """Take over the stop signals (keeping what was there for :meth:`restore`)."""
-        self._previous = {s: signal.signal(s, self) for s in STOP_SIGNALS}
-        return self
-
-    def restore(self):
-        """Give the stop signals back; after a stop, ignore them while the process exits."""
-        for s, handler in self._previous.items():
-            # A second signal (a second Ctrl-C, launch's SIGTERM after its SIGINT) must not
-            # turn the clean exit into a kill.
-            signal.signal(s, signal.SIG_IGN if self.received else handler)
+__all__ = ['planner_main', 'sim_puck_main']
 
 
 def planner_main(args=None):

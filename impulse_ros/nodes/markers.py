@@ -2,18 +2,16 @@
 
 from __future__ import annotations
 
-import math
-
 from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from .msgs import yaw_to_quaternion
-from ..mechanics.shapes import is_planar, world_path
+from ..mechanics.shapes import world_path
 
 NS = 'impulse_ros'
-PUCK, GOAL, CONTACT, STRIKER, PATH = range(5)
-_HEIGHT = 0.02  # m, drawn thickness of the puck
+PUCK, GOAL, CONTACT, STRIKER, PATH, TABLE, REACH = range(7)
+NEIGHBOUR = 100   #: first id of the neighbours' outlines
+_HEIGHT = 0.02  # m, height above the table at which outlines are drawn
 
 
 def _marker(mid, kind, frame, stamp, rgba):
@@ -24,34 +22,50 @@ def _marker(mid, kind, frame, stamp, rgba):
     return m
 
 
-def _disc(mid, pose, radius, frame, stamp, rgba):
-    m = _marker(mid, Marker.CYLINDER, frame, stamp, rgba)
-    m.pose.position.x, m.pose.position.y, m.pose.position.z = pose.x, pose.y, 0.5 * _HEIGHT
-    m.pose.orientation = yaw_to_quaternion(pose.theta)
-    m.scale.x = m.scale.y = 2.0 * radius
-    m.scale.z = _HEIGHT
-    return m
-
-
-def _outline(mid, obj, pose, frame, stamp, rgba):
-    """Draw a non-symmetric object's outline at ``pose`` (LINE_STRIP): its yaw shows."""
+def _body(mid, obj, pose, frame, stamp, rgba):
+    """Draw a body's outline at ``pose`` (LINE_STRIP, :meth:`Body.outline`)."""
     m = _marker(mid, Marker.LINE_STRIP, frame, stamp, rgba)
-    c, s = math.cos(pose.theta), math.sin(pose.theta)
-    m.points = [Point(x=pose.x + c * x - s * y, y=pose.y + s * x + c * y, z=0.5 * _HEIGHT)
-                for x, y in obj.outline()]
+    m.points = [Point(x=x, y=y, z=0.5 * _HEIGHT)
+                for x, y in (pose.apply(p) for p in obj.outline(48))]
     m.scale.x = 0.002
     return m
 
 
-def _body(mid, obj, pose, frame, stamp, rgba):
-    if is_planar(obj):
-        return _outline(mid, obj, pose, frame, stamp, rgba)
-    return _disc(mid, pose, obj.radius, frame, stamp, rgba)
+def _polyline(mid, points, frame, stamp, rgba, width=0.004):
+    """Draw a closed polyline of world points (LINE_STRIP)."""
+    m = _marker(mid, Marker.LINE_STRIP, frame, stamp, rgba)
+    m.points = [Point(x=float(x), y=float(y), z=0.5 * _HEIGHT) for x, y in
+                list(points) + list(points)[:1]]
+    m.scale.x = width
+    return m
 
 
-def build(obj, frame, stamp, pose=None, goal=None, plan=None):
-    """Build the MarkerArray of pose, goal and (optional) strike plan; absent parts are deleted."""
+def scene(world, frame, stamp):
+    """Build the markers of the world: the cushions, every neighbour, the striker's reach."""
+    out = []
+    if world.table is not None:
+        x0, y0, x1, y1 = world.table.bounds
+        out.append(_polyline(TABLE, [(x0, y0), (x1, y0), (x1, y1), (x0, y1)], frame, stamp,
+                             (0.4, 0.25, 0.1, 1.0), width=0.02))
+    if world.reach is not None:
+        out.append(_polyline(REACH, world.reach, frame, stamp, (0.9, 0.5, 0.1, 0.6)))
+    for k, (name, (body, pose)) in enumerate(sorted((world.neighbours or {}).items())):
+        m = _body(NEIGHBOUR + k, body, pose, frame, stamp, (0.5, 0.5, 0.5, 1.0))
+        m.text = name
+        out.append(m)
+    return out
+
+
+def build(obj, frame, stamp, pose=None, goal=None, plan=None, world=None):
+    """
+    Build the MarkerArray of pose, goal, (optional) strike plan and world; absent parts go.
+
+    ``world`` (a :class:`~..mechanics.scene.World`) adds the cushions, the neighbours and
+    the striker's reach polygon.
+    """
     out = MarkerArray()
+    if world is not None:
+        out.markers += scene(world, frame, stamp)
     if pose is not None:
         out.markers.append(_body(PUCK, obj, pose, frame, stamp, (0.1, 0.2, 0.8, 1.0)))
     if goal is not None:

@@ -10,7 +10,7 @@ import rclpy
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
 
-from .entry import StopSignals
+from .signals import StopSignals
 from ..mechanics import Pose2D
 
 CONFIGURATION_ERRORS = (ValueError, TypeError, InvalidParameterValueException,
@@ -54,7 +54,7 @@ def run(node_factory, args=None, stop=None):
     ``rclpy.init``, chained to these) shut the context down, which wakes the
     executor and makes whatever was under way give up; errors raised by that
     give-up are the stop, not a failure; further stop signals are then ignored
-    while the process exits.  ``stop``: the :class:`entry.StopSignals` an entry
+    while the process exits.  ``stop``: the :class:`signals.StopSignals` an entry
     point installed before its imports (default: installed here).
     """
     stop = stop or StopSignals().install()

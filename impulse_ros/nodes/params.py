@@ -17,7 +17,31 @@ from rcl_interfaces.msg import SetParametersResult
 
 # The parameter table and its builders, re-exported for the nodes.
 from ..config import cross_check, make_error_model, make_goal_config  # noqa: F401
-from ..config import make_object, make_striker, OBJECT, PLANNER, SHARED_SIM, SIM  # noqa: F401
+from ..config import make_neighbour, make_world, neighbour_specs, neighbour_start  # noqa: F401
+from ..config import make_object, make_striker, OBJECT, PLANNER, SCENE, SHARED_SIM  # noqa: F401
+from ..config import SIM  # noqa: F401
+
+NEIGHBOURS = 'neighbours.names'
+
+
+def declare_neighbours(node):
+    """
+    Declare ``neighbours.names`` (read at start-up only) and return the names it holds.
+
+    Each name becomes ``neighbours.<name>.*`` parameters and ``neighbours/<name>/*`` topics;
+    a name that cannot be a ROS name part is refused (the executable exits 1 with the reason).
+    """
+    from rclpy.parameter import Parameter
+    d = ParameterDescriptor(description='names of the other objects on the table, each with '
+                            'its neighbours.<name>.* parameters and neighbours/<name>/* topics '
+                            '(read at start-up only)', read_only=True)
+    names = list(node.declare_parameter(NEIGHBOURS, Parameter.Type.STRING_ARRAY, d).value or [])
+    if len(set(names)) != len(names):
+        raise ValueError(f'{NEIGHBOURS} names an object twice: {names}')
+    specs = ()
+    for name in names:
+        specs += neighbour_specs(name)      # ValueError naming a bad name
+    return names, specs
 
 
 def descriptor(spec):

@@ -1,8 +1,10 @@
 """
 Planner: turns goal poses into striker commands, closing the loop on the observed pose.
 
-Subscribes ``puck/pose``, ``goal_pose`` and ``diagnostics`` (a striker
-driver's refusal of the strike it sent, by stamp); publishes
+Subscribes ``puck/pose``, ``goal_pose``, ``diagnostics`` (a striker
+driver's refusal of the strike it sent, by stamp) and ``neighbours/<name>/pose`` for each
+name in ``neighbours.names`` (the other objects, which every strike keeps clear of, with the
+table's cushions, :mod:`impulse_ros.mechanics.scene`); publishes
 ``striker/strike_pose`` and ``striker/cmd_vel`` (equal stamps), one
 ``diagnostics`` status per goal and state change ("impulse_planner: goal")
 and the learnt table ("impulse_planner: model"), and RViz ``markers``.  The goal logic lives in
@@ -33,7 +35,6 @@ from ..goal import (
     TableEstimator,
 )
 from ..mechanics import wrap_angle
-from ..mechanics.shapes import is_planar
 
 _LEVEL = {GoalState.SUCCEEDED: DiagnosticStatus.OK, GoalState.PLANNING: DiagnosticStatus.OK,
           GoalState.STRIKING: DiagnosticStatus.OK, GoalState.SLIDING: DiagnosticStatus.OK,
@@ -52,6 +53,7 @@ class _Setup:
     obj: object
     striker: object
     config: GoalConfig
+    neighbours: dict = None   #: name → body
 
 
 class PlannerNode(Node):
@@ -70,8 +72,14 @@ class PlannerNode(Node):
         self.cmd_vel_pub = self.create_publisher(TwistStamped, 'striker/cmd_vel', 10)
         self.diag_pub = self.create_publisher(DiagnosticArray, 'diagnostics', 10)
         self.marker_pub = self.create_publisher(MarkerArray, 'markers', 10)
-        self._specs = params.OBJECT + params.PLANNER + params.SHARED_SIM
+        self.neighbours, neighbour_specs = params.declare_neighbours(self)
+        self._neighbour_poses = {}           #: name → latest tracked Pose2D
+        self._specs = (params.OBJECT + params.PLANNER + params.SHARED_SIM + params.SCENE
+                       + neighbour_specs)
         params.declare(self, self._specs, build=self._build, apply=self._apply)
+        for name in self.neighbours:
+            self.create_subscription(Pose2DMsg, f'neighbours/{name}/pose',
+                                     lambda msg, name=name: self._on_neighbour(name, msg), 10)
         self.create_subscription(Pose2DMsg, 'puck/pose', self._on_pose, 10)
         self.create_subscription(Pose2DMsg, 'goal_pose', self._on_goal, 10)
         self.create_subscription(DiagnosticArray, 'diagnostics', self._on_diagnostics, 10)
@@ -91,9 +99,10 @@ class PlannerNode(Node):
         obj = params.make_object(values)
         striker = params.make_striker(values)
         config = params.make_goal_config(values)
-        if not is_planar(obj):
-            obj.solve_inverse(0.1, 0.1)   # the table must answer before the set is accepted
-        return _Setup(dict(values), obj, striker, config)
+        obj.slide_twist(0.1, 0.0, 0.1)   # the body must answer before the set is accepted
+        bodies = {n: params.make_neighbour(values, n) for n in self.neighbours}
+        params.make_world(values, {})     # a table that cannot be built refuses the set
+        return _Setup(dict(values), obj, striker, config, bodies)
 
     def _apply(self, setup: _Setup, names=()):
         previous, self.setup = self.setup, setup
@@ -114,7 +123,15 @@ class PlannerNode(Node):
                                    clock=self._now)
         else:
             self.logic.configure(setup.obj, setup.striker, setup.config, estimator)
+        self.logic.set_world(self._world())
         self._publish_model()
+
+    def _world(self):
+        """Return the planner's world: the table, the neighbours where they were last seen."""
+        v = self.setup.values
+        return params.make_world(v, {
+            n: (body, self._neighbour_poses.get(n) or params.neighbour_start(v, n))
+            for n, body in self.setup.neighbours.items()})
 
     # -- inputs ----------------------------------------------------------------------
     def _on_pose(self, msg):
@@ -124,6 +141,16 @@ class PlannerNode(Node):
             self.get_logger().warning(f'puck/pose ignored: {exc}', throttle_duration_sec=1.0)
             return
         self.logic.on_pose(self._now(), pose)
+
+    def _on_neighbour(self, name, msg):
+        try:
+            pose = pose_from_msg(msg)
+        except ValueError as exc:
+            self.get_logger().warning(f'neighbours/{name}/pose ignored: {exc}',
+                                      throttle_duration_sec=1.0)
+            return
+        self._neighbour_poses[name] = pose
+        self.logic.on_neighbour(name, pose)
 
     def _on_goal(self, msg):
         goal_id = f'{self._boot}-{next(self._ids)}'
@@ -199,7 +226,8 @@ class PlannerNode(Node):
         shown = task is not None and task.state not in (GoalState.REJECTED, GoalState.PREEMPTED)
         self.marker_pub.publish(markers.build(
             self.logic.obj, self.setup.values['frame_id'], self.get_clock().now().to_msg(),
-            self.logic.latest_pose, task.goal if shown else None, task.plan if active else None))
+            self.logic.latest_pose, task.goal if shown else None, task.plan if active else None,
+            world=self.logic.world))
 
     def _publish_status(self, task):
         # rclpy pins one severity per call site, hence two calls.

@@ -2,9 +2,10 @@
 Simulated puck: a striker driver that refuses unsafe commands, the table, and a camera.
 
 Subscribes ``striker/strike_pose`` + ``striker/cmd_vel`` (paired by equal
-stamp) and ``sim/set_pose``; publishes ``puck/pose`` (what a camera tracker
-reports: optional noise, dropouts, latency, outliers), ``puck/odom`` (the
-truth) and ``diagnostics`` ("sim_puck: commands" after every command: counts
+stamp), ``sim/set_pose`` and ``neighbours/<name>/set_pose``; publishes ``puck/pose`` (what a
+camera tracker reports: optional noise, dropouts, latency, outliers), ``puck/odom`` (the
+truth), ``neighbours/<name>/pose`` and ``/odom`` for every other object on the table (a
+strike plays the whole scene: every contact, every cushion) and ``diagnostics`` ("sim_puck: commands" after every command: counts
 of accepted and refused commands, and the last refusal, its key and its
 command's stamp, so a planner can tie a refusal to the strike it sent).
 Commands are vetted by :class:`sim.CommandGate`, the impulse and slide come
@@ -27,6 +28,7 @@ from . import params
 from .msgs import pose_from_msg, pose_to_msg, run, stamp_nanoseconds, yaw_to_quaternion
 from ..goal.logic import ANGLE_LIMIT, WORKSPACE_LIMIT
 from ..mechanics import Pose2D, rotate
+from ..mechanics.scene import Scene
 from ..sim import CommandGate, SimulatedPuck, Tracker
 
 MODEL_PREFIXES = ('object.', 'surface.')   #: the parameters the sim's object is built from
@@ -40,6 +42,7 @@ class _SimSetup:
     obj: object
     striker: object
     noise: object
+    neighbours: dict = None   #: name → body
 
 
 class SimPuckNode(Node):
@@ -58,8 +61,17 @@ class SimPuckNode(Node):
         self.pose_pub = self.create_publisher(Pose2DMsg, 'puck/pose', 10)
         self.odom_pub = self.create_publisher(Odometry, 'puck/odom', 10)
         self.diag_pub = self.create_publisher(DiagnosticArray, 'diagnostics', 10)
-        self._specs = params.OBJECT + params.SIM
+        self.neighbours, neighbour_specs = params.declare_neighbours(self)
+        self.neighbour_pubs = {
+            n: (self.create_publisher(Pose2DMsg, f'neighbours/{n}/pose', 10),
+                self.create_publisher(Odometry, f'neighbours/{n}/odom', 10))
+            for n in self.neighbours}
+        self.neighbour_trackers = {}
+        self._specs = params.OBJECT + params.SIM + params.SCENE + neighbour_specs
         params.declare(self, self._specs, build=self._build, apply=self._apply)
+        for name in self.neighbours:
+            self.create_subscription(Pose2DMsg, f'neighbours/{name}/set_pose',
+                                     lambda msg, name=name: self._on_set_pose(msg, name), 10)
         self.create_subscription(PoseStamped, 'striker/strike_pose', self._on_strike_pose, 10)
         self.create_subscription(TwistStamped, 'striker/cmd_vel', self._on_cmd_vel, 10)
         self.create_subscription(Pose2DMsg, 'sim/set_pose', self._on_set_pose, 10)
@@ -74,8 +86,10 @@ class SimPuckNode(Node):
             previous.values.get(k) == v for k, v in values.items() if k.startswith(MODEL_PREFIXES))
         # An unchanged object keeps its built tables; a new one is warmed up when applied.
         obj = previous.obj if same else params.make_object(values)
+        bodies = {n: params.make_neighbour(values, n) for n in self.neighbours}
+        self._check_surroundings(values, obj, bodies)
         return _SimSetup(dict(values), obj, params.make_striker(values),
-                         params.make_error_model(values, 'sim.noise.'))
+                         params.make_error_model(values, 'sim.noise.'), bodies)
 
     def _apply(self, setup: _SimSetup, names=()):
         v, previous, self.setup = setup.values, self.setup, setup
@@ -86,6 +100,8 @@ class SimPuckNode(Node):
             self.gate = CommandGate(v['frame_id'], v['striker.max_speed'],
                                     v['sim.command_timeout'], v['sim.orientation_tolerance'])
             self.tracker = Tracker(seed=seed + 1)
+            self.neighbour_trackers = {n: Tracker(seed=seed + 2 + k)
+                                       for k, n in enumerate(self.neighbours)}
         else:
             self._advance()
             self.puck.configure(setup.obj, setup.striker, setup.noise)   # warms a new object up
@@ -96,10 +112,11 @@ class SimPuckNode(Node):
         gate.frame_id, gate.max_speed = v['frame_id'], v['striker.max_speed']
         gate.timeout, gate.orientation_tolerance = (v['sim.command_timeout'],
                                                     v['sim.orientation_tolerance'])
-        tr = self.tracker
-        tr.position, tr.angle = v['sim.pose_noise.position'], v['sim.pose_noise.angle']
-        tr.dropout, tr.latency, tr.outliers = (v['sim.pose_dropout'], v['sim.pose_latency'],
-                                               v['sim.pose_outliers'])
+        for tracker in [self.tracker, *self.neighbour_trackers.values()]:
+            tracker.configure(v['sim.pose_noise.position'], v['sim.pose_noise.angle'],
+                              v['sim.pose_dropout'], v['sim.pose_latency'],
+                              v['sim.pose_outliers'])
+        self._place_surroundings(setup)
         rates = ('sim.rate', 'sim.publish_rate')
         if previous is None or any(previous.values[k] != v[k] for k in rates):
             for timer in (self._tick_timer, self._publish_timer):
@@ -107,6 +124,29 @@ class SimPuckNode(Node):
                     self.destroy_timer(timer)
             self._tick_timer = self.create_timer(1.0 / v['sim.rate'], self._tick)
             self._publish_timer = self.create_timer(1.0 / v['sim.publish_rate'], self._publish)
+
+    def _check_surroundings(self, values, obj, bodies):
+        """Refuse (ValueError) a table or neighbours the objects overlap or lie off."""
+        scene = Scene(params.make_world(values, {}).table, values['scene.restitution'],
+                      values['scene.friction'])
+        now = {} if self.puck is None else {n: e[1] for n, e in self.puck.neighbours.items()}
+        scene.add('puck', obj, self.puck.pose if self.puck is not None else
+                  Pose2D(values['sim.initial_x'], values['sim.initial_y'],
+                         values['sim.initial_theta']))
+        for n, body in bodies.items():
+            scene.add(n, body, now.get(n) or params.neighbour_start(values, n))
+
+    def _place_surroundings(self, setup):
+        """Give the sim its table and neighbours (where they are now, or where they start)."""
+        v = setup.values
+        table = params.make_world(v, {}).table
+        if table is None and not self.neighbours:
+            return
+        where = {n: entry[1] for n, entry in self.puck.neighbours.items()}
+        self.puck.set_surroundings(
+            table, {n: (body, where.get(n) or params.neighbour_start(v, n))
+                    for n, body in setup.neighbours.items()},
+            v['scene.restitution'], v['scene.friction'])
 
     # -- commands --------------------------------------------------------------------
     def _now(self):
@@ -175,20 +215,22 @@ class SimPuckNode(Node):
         arr.header.stamp = self.get_clock().now().to_msg()
         self.diag_pub.publish(arr)
 
-    def _on_set_pose(self, msg):
+    def _on_set_pose(self, msg, name='puck'):
+        topic = 'sim/set_pose' if name == 'puck' else f'neighbours/{name}/set_pose'
         try:
             pose = pose_from_msg(msg)
         except ValueError as exc:
-            self.get_logger().warning(f'sim/set_pose ignored: {exc}')
+            self.get_logger().warning(f'{topic} ignored: {exc}')
             return
         if max(abs(pose.x), abs(pose.y)) > WORKSPACE_LIMIT or abs(pose.theta) > ANGLE_LIMIT:
             self.get_logger().warning(
-                f'sim/set_pose ignored: ({pose.x:.6g}, {pose.y:.6g}, {pose.theta:.6g}) is outside '
+                f'{topic} ignored: ({pose.x:.6g}, {pose.y:.6g}, {pose.theta:.6g}) is outside '
                 f'the workspace (|x|, |y| ≤ {WORKSPACE_LIMIT:g} m, |θ| ≤ {ANGLE_LIMIT:g} rad)')
             return
-        self.puck.teleport(pose)
-        self.tracker.clear()
-        self.get_logger().info(f'teleported to ({pose.x:.3f}, {pose.y:.3f}, {pose.theta:.3f})')
+        self.puck.teleport(pose, name)
+        (self.tracker if name == 'puck' else self.neighbour_trackers[name]).clear()
+        self.get_logger().info(f'{name} teleported to ({pose.x:.3f}, {pose.y:.3f}, '
+                               f'{pose.theta:.3f})')
         self._publish()
 
     # -- simulation ------------------------------------------------------------------
@@ -210,21 +252,28 @@ class SimPuckNode(Node):
 
     def _publish(self):
         now = self._now() * 1e-9   # the tracker counts seconds
-        pose = self.puck.pose
-        self.tracker.observe(now, pose)
-        for seen in self.tracker.due(now):
-            self.pose_pub.publish(pose_to_msg(seen))
+        self._publish_object(now, 'puck', self.tracker, self.pose_pub, self.odom_pub,
+                             self.puck.state_of('puck'))
+        for name, (pose_pub, odom_pub) in self.neighbour_pubs.items():
+            self._publish_object(now, name, self.neighbour_trackers[name], pose_pub, odom_pub,
+                                 self.puck.state_of(name))
+
+    def _publish_object(self, now, name, tracker, pose_pub, odom_pub, state):
+        pose, velocity, omega = state
+        tracker.observe(now, pose)
+        for seen in tracker.due(now):
+            pose_pub.publish(pose_to_msg(seen))
         odom = Odometry()
         odom.header.stamp = self.get_clock().now().to_msg()
         odom.header.frame_id = self.setup.values['frame_id']
-        odom.child_frame_id = 'puck'
+        odom.child_frame_id = name
         odom.pose.pose.position.x, odom.pose.pose.position.y = pose.x, pose.y
         odom.pose.pose.orientation = yaw_to_quaternion(pose.theta)
         # nav_msgs/Odometry: twist in the child frame.
-        body = rotate(self.puck.velocity, -pose.theta)
+        body = rotate(velocity, -pose.theta)
         odom.twist.twist.linear.x, odom.twist.twist.linear.y = body
-        odom.twist.twist.angular.z = self.puck.omega
-        self.odom_pub.publish(odom)
+        odom.twist.twist.angular.z = omega
+        odom_pub.publish(odom)
 
 
 def main(args=None):

@@ -18,6 +18,8 @@ from collections import Counter
 from dataclasses import dataclass
 import math
 
+from ..mechanics.geometry import wrap
+
 __all__ = ['CommandGate', 'Refusal', 'StrikeRequest']
 
 USED_STAMPS = 4096          #: live stamps remembered against replays (more is a flood)
@@ -150,7 +152,7 @@ class CommandGate:
         if normal is None:
             return None
         yaw = 2.0 * math.atan2(qz, qw)
-        off = abs(math.remainder(yaw - normal, 2.0 * math.pi))
+        off = abs(wrap(yaw - normal))
         if off > self.orientation_tolerance:
             return Refusal('orientation', f'strike_pose yaw {yaw:.3f} rad disagrees with the '
                                           f'contact normal {normal:.3f} rad by {off:.3f} rad '

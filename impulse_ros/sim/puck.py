@@ -1,10 +1,10 @@
 """
 The simulated puck: its own impact model and the exact slide, on a clock the caller owns.
 
-The impulse comes from :func:`mechanics.impact` (friction cone, slip,
-restitution) with the sim's own object, striker and noise, never from the
-planner's intent; the slide interpolates the exact coupled trajectory
-(:meth:`SlidingObject.trajectory`).  Times are simulated seconds.
+The impulse comes from the body's own impact (:meth:`Body.strike`: friction cone, slip,
+restitution) with the sim's own object, striker and noise, never from the planner's
+intent; the slide interpolates the exact coupled trajectory
+(:meth:`Body.trajectory_twist`).  Times are simulated seconds.
 
 Everything the mechanics build lazily (a polygon's far-field wrench table, a
 planar object's equivalent disc, a symmetric object's master trajectories) is
@@ -17,27 +17,28 @@ import math
 
 import numpy as np
 
-from ..mechanics import ErrorModel, impact, Pose2D, pose_after_slide, rotate
-from ..mechanics.shapes import is_planar, planar_outcome
+from ..mechanics import ErrorModel, Pose2D, rotate
+from ..mechanics.scene import Scene
 
 __all__ = ['SimulatedPuck', 'warm_up']
 
 RIM_TOLERANCE = 0.05   #: contacts this far off the rim (relative to R) still hit it
 WARM_UP_SPEED = 0.5    #: [m/s] of the rehearsal strike (at most the striker's limit)
+SAMPLES = 400          #: samples of a slide's trajectory, interpolated linearly
+PUCK = 'puck'          #: the struck object's name in a scene
 
 
 def warm_up(obj, striker):
     """
     Build what a strike of ``obj`` needs now rather than on the first strike; returns ``obj``.
 
-    A symmetric object builds its master trajectories (:meth:`SlidingObject.warm_up`).  A
-    planar object builds, through :meth:`PlanarObject.with_friction` (which builds them once
-    on ``obj`` and shares them with every copy, as the friction noise makes one per strike),
-    its far-field wrench table and equivalent disc, then rehearses one off-centre strike (the
-    impact and the whole slide) on that copy, so nothing is left to build in a strike.
+    The body builds what it builds lazily (:meth:`Body.warm_up`: a symmetric object's master
+    trajectories); then one off-centre strike is rehearsed (the impact and the whole slide)
+    on a :meth:`Body.with_friction` copy, which builds once on ``obj`` and shares with every
+    copy (the friction noise makes one per strike) what a non-symmetric object builds lazily:
+    its far-field wrench table and equivalent disc.  Nothing is then left to build in a strike.
     """
-    if not is_planar(obj):
-        return obj.warm_up()
+    obj.warm_up()
     surface = obj.with_friction(obj.friction)
     at = Pose2D(0.0, 0.0, 0.0)
     found = obj.boundary_point(at, (-obj.radius, 0.3 * obj.radius), 2.0 * obj.radius)
@@ -47,55 +48,46 @@ def warm_up(obj, striker):
     speed = min(WARM_UP_SPEED, striker.max_speed)
     velocity = (speed * math.cos(normal), speed * math.sin(normal))
     try:
-        _, twist, _ = planar_outcome(surface, striker, at, contact, normal, velocity)
-        surface.trajectory(*twist)
+        twist = surface.strike(striker, at, contact, normal, velocity).twist
+        surface.trajectory_twist(*twist, n=SAMPLES)
     except ValueError:   # a rehearsal the physics refuses has still built the tables
         pass
     return obj
 
 
 class _Slide:
-    """One slide in world coordinates, from ``t0`` on."""
+    """One slide in world coordinates, from ``t0`` on, from its start-frame trajectory."""
 
-    def __init__(self, obj, start: Pose2D, heading, speed, omega, t0):
-        self.start, self.heading, self.t0 = start, heading, t0
-        self.path = obj.trajectory(speed, omega)
+    def __init__(self, obj, start: Pose2D, twist, t0):
+        self.start, self.t0 = start, t0
+        self.path = obj.trajectory_twist(*twist, n=SAMPLES)
         self.duration = float(self.path.t[-1])
 
     def state(self, t):
         """(pose, world velocity (vx, vy), ω, done) at time ``t``."""
-        tau = t - self.t0
-        path = self.path
-        if tau >= self.duration:
-            rest = pose_after_slide(self.start, self.heading, path.x[-1], path.theta[-1])
-            return rest, (0.0, 0.0), 0.0, True
-        tau = max(tau, 0.0)
-        x, theta, v, w = (float(np.interp(tau, path.t, q))
-                          for q in (path.x, path.theta, path.v, path.omega))
-        pose = pose_after_slide(self.start, self.heading, x, theta)
-        return pose, rotate((v, 0.0), self.heading), w, False
-
-
-class _PlanarSlide:
-    """One slide of a non-symmetric object, from its start-frame trajectory."""
-
-    def __init__(self, obj, start: Pose2D, twist, t0):
-        self.start, self.t0 = start, t0
-        self.path = {k: np.asarray(v, dtype=float) for k, v in obj.trajectory(*twist).items()}
-        self.duration = float(self.path['t'][-1])
-
-    def state(self, t):
-        """(pose, world velocity (vx, vy), ω, done) at time ``t``."""
         path, start = self.path, self.start
-        tau = min(max(t - self.t0, 0.0), self.duration)
-        done = t - self.t0 >= self.duration
-        x, y, theta, vx, vy, w = (float(np.interp(tau, path['t'], path[k]))
-                                  for k in ('x', 'y', 'theta', 'vx', 'vy', 'omega'))
-        wx, wy = rotate((x, y), start.theta)
-        pose = Pose2D(start.x + wx, start.y + wy, start.theta + theta)
-        if done:
-            return pose, (0.0, 0.0), 0.0, True
-        return pose, rotate((vx, vy), start.theta), w, False
+        if t - self.t0 >= self.duration:
+            rest = start.compose(Pose2D(path.x[-1], path.y[-1], path.theta[-1]))
+            return rest, (0.0, 0.0), 0.0, True
+        tau = max(t - self.t0, 0.0)
+        x, y, theta, vx, vy, w = (float(np.interp(tau, path.t, q))
+                                  for q in (path.x, path.y, path.theta, path.vx, path.vy,
+                                            path.omega))
+        return start.compose(Pose2D(x, y, theta)), rotate((vx, vy), start.theta), w, False
+
+
+class _SceneSlide:
+    """The slide of a whole scene after one strike, from ``t0`` on (:class:`SceneOutcome`)."""
+
+    def __init__(self, outcome, t0):
+        self.outcome, self.t0, self.duration = outcome, t0, outcome.duration
+
+    def state(self, t, name=PUCK):
+        """(pose, world velocity (vx, vy), ω, done) of ``name`` at time ``t``."""
+        tau = t - self.t0
+        pose, velocity, omega = self.outcome.state_at(name, tau)
+        done = tau >= self.duration
+        return pose, ((0.0, 0.0) if done else velocity), (0.0 if done else omega), done
 
 
 class SimulatedPuck:
@@ -115,6 +107,30 @@ class SimulatedPuck:
         self.velocity, self.omega = (0.0, 0.0), 0.0
         self.slide = None
         self.strikes = 0
+        #: the table (None: endless) and the other objects {name: [body, pose]}; with either,
+        #: a strike plays the whole scene (:class:`Scene`)
+        self.table, self.neighbours = None, {}
+        self.contact_restitution, self.contact_friction = 0.9, 0.1
+        #: every contact played so far: (time [s], :class:`Contact`)
+        self.contacts = []
+        #: the neighbours' world velocity (vx, vy) [m/s] and spin [rad/s] now
+        self.neighbour_motion = {}
+
+    def set_surroundings(self, table, neighbours, restitution=0.9, friction=0.1):
+        """
+        Take the table, the neighbours and the object–object restitution and friction.
+
+        ``table`` None is endless; ``neighbours`` maps names to (body, pose).  ValueError if
+        anything overlaps or is off the table.
+        """
+        scene = Scene(table, restitution, friction)
+        scene.add(PUCK, self.obj, self.pose)
+        for name, (body, pose) in neighbours.items():
+            scene.add(name, warm_up(body, self.striker), pose)
+        self.table = table
+        self.neighbours = {name: [scene.bodies[name], pose] for name, (_, pose) in
+                           neighbours.items()}
+        self.contact_restitution, self.contact_friction = restitution, friction
 
     def configure(self, obj, striker, noise=None):
         """
@@ -136,22 +152,30 @@ class SimulatedPuck:
 
     def inward_normal(self, contact):
         """
-        Yaw [rad] of the inward normal at ``contact`` on the rim now; None off the rim.
+        Yaw [rad] of the inward normal at ``contact`` on the boundary now; None off it.
 
-        Within the impact's rim tolerance (5 % of R) the normal of a round object
-        points at its centre.
+        Within the impact's rim tolerance (5 % of R); the normal is the body's own
+        (:meth:`Body.inward_normal`: through the centre for a round object).
         """
-        if is_planar(self.obj):
-            normal = getattr(self.obj, 'inward_normal', None)
-            return normal and normal(self.pose, contact, RIM_TOLERANCE * self.obj.radius)
-        dx, dy = self.pose.x - contact[0], self.pose.y - contact[1]
-        if abs(math.hypot(dx, dy) - self.obj.radius) > RIM_TOLERANCE * self.obj.radius:
-            return None
-        return math.atan2(dy, dx)
+        return self.obj.inward_normal(self.pose, contact, RIM_TOLERANCE * self.obj.radius)
 
-    def teleport(self, pose: Pose2D):
-        """Put the puck at ``pose``, at rest."""
-        self.pose, self.slide, self.velocity, self.omega = pose, None, (0.0, 0.0), 0.0
+    def state_of(self, name=PUCK):
+        """Return (pose, world velocity (vx, vy) [m/s], ω [rad/s]) of the puck or a neighbour."""
+        if name == PUCK:
+            return self.pose, self.velocity, self.omega
+        velocity, omega = self.neighbour_motion.get(name, ((0.0, 0.0), 0.0))
+        return self.neighbours[name][1], velocity, omega
+
+    def teleport(self, pose: Pose2D, name=PUCK):
+        """Put the puck (or the neighbour ``name``) at ``pose``, at rest; ends a slide."""
+        if name == PUCK:
+            self.pose = pose
+        elif name in self.neighbours:
+            self.neighbours[name][1] = pose
+            self.neighbour_motion.pop(name, None)
+        else:
+            raise ValueError(f'no object named {name!r} on the table')
+        self.slide, self.velocity, self.omega = None, (0.0, 0.0), 0.0
 
     def strike(self, t, contact, velocity):
         """
@@ -167,31 +191,42 @@ class SimulatedPuck:
         friction_factor, scale, delta = self.noise.sample(self.rng)
         vel = rotate((scale * velocity[0], scale * velocity[1]), delta)
         surface = self.obj.with_friction(self.obj.friction * friction_factor)
-        if is_planar(self.obj):   # its own Routh impact at the boundary normal (§4 generalised)
-            # The striker meets the true boundary (the command was planned on a tracked pose)
-            # at the point nearest the commanded contact, with the true normal there.
-            found = self.obj.boundary_point(self.pose, contact, RIM_TOLERANCE * self.obj.radius)
-            if found is None:
-                raise ValueError("the contact is not on the object's boundary")
-            # The impact depends on the striker's friction only; the slide on the surface's.
-            hit, twist, _ = planar_outcome(surface, self.striker, self.pose, *found, vel)
-            self.strikes += 1
-            self.slide = _PlanarSlide(surface, self.pose, twist, t)
-            return hit, self.slide.duration
-        hit = impact(self.obj, self.striker, (self.pose.x, self.pose.y), contact, vel,
-                     rim_tolerance=RIM_TOLERANCE * self.obj.radius)
-        rest = surface.slide_full(hit.speed, hit.omega)
-        if not all(math.isfinite(v) for v in (rest.distance, rest.rotation, rest.duration)):
+        # The striker meets the true boundary (the command was planned on a tracked pose) at
+        # the point nearest the commanded contact, with the true normal there; the impact
+        # depends on the striker's friction only, the slide on the surface's (§4).
+        found = self.obj.boundary_point(self.pose, contact, RIM_TOLERANCE * self.obj.radius)
+        if found is None:
+            raise ValueError("the contact is not on the object's boundary")
+        out = surface.strike(self.striker, self.pose, *found, vel)
+        rest = (out.rest.x, out.rest.y, out.rest.theta, out.duration)
+        if not all(math.isfinite(v) for v in rest):
             raise ValueError(f'striker speed {math.hypot(*vel):.3g} m/s overflows the slide')
+        if self.table is None and not self.neighbours:
+            self.slide = _Slide(surface, self.pose, out.twist, t)
+        else:
+            self.slide = self._play_scene(t, out.hit, friction_factor)
         self.strikes += 1
-        self.slide = _Slide(surface, self.pose, hit.heading, hit.speed, hit.omega, t)
-        return hit, self.slide.duration
+        return out.hit, self.slide.duration
+
+    def _play_scene(self, t, hit, friction_factor):
+        """Play the strike through the whole scene (every object on the drawn surface)."""
+        scene = Scene(self.table, self.contact_restitution, self.contact_friction)
+        scene.add(PUCK, self.obj.with_friction(self.obj.friction * friction_factor), self.pose)
+        for name, (body, pose) in self.neighbours.items():
+            scene.add(name, body.with_friction(body.friction * friction_factor), pose)
+        outcome = scene.simulate({PUCK: (hit.velocity[0], hit.velocity[1], hit.omega)})
+        self.contacts += [(t + c.time, c) for c in outcome.events]
+        return _SceneSlide(outcome, t)
 
     def advance(self, t):
         """Bring the state to time ``t``; True when a slide ended just now."""
         if self.slide is None:
             return False
         self.pose, self.velocity, self.omega, done = self.slide.state(t)
+        if isinstance(self.slide, _SceneSlide):
+            for name, entry in self.neighbours.items():
+                entry[1], velocity, omega, _ = self.slide.state(t, name)
+                self.neighbour_motion[name] = (velocity, omega)
         if done:
             self.slide = None
         return done

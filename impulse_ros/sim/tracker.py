@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from ..mechanics import Pose2D
+from ..mechanics import validate as check
 
 __all__ = ['Tracker']
 
@@ -24,10 +25,28 @@ class Tracker:
 
     def __init__(self, position=0.0, angle=0.0, dropout=0.0, latency=0.0, outliers=0.0,
                  outlier_distance=0.05, seed=0):
-        self.position, self.angle, self.dropout = position, angle, dropout
-        self.latency, self.outliers, self.outlier_distance = latency, outliers, outlier_distance
+        self.position = self.angle = self.dropout = self.latency = self.outliers = 0.0
+        self.outlier_distance = 0.05
+        self.configure(position, angle, dropout, latency, outliers, outlier_distance)
         self.rng = np.random.default_rng(seed)
         self._queue = deque()
+
+    def configure(self, position, angle, dropout, latency, outliers, outlier_distance=None):
+        """
+        Take new noise settings, each checked (ValueError naming it); samples in flight stay.
+
+        σ ``position`` [m] and ``angle`` [rad] ≥ 0, probabilities ``dropout`` and ``outliers``
+        in [0, 1], ``latency`` [s] ≥ 0, ``outlier_distance`` [m] ≥ 0 (None keeps it).
+        """
+        values = (check.nonnegative('tracker position σ', position, 'm'),
+                  check.nonnegative('tracker angle σ', angle, 'rad'),
+                  check.real('tracker dropout', dropout, '', 0.0, 1.0),
+                  check.nonnegative('tracker latency', latency, 's'),
+                  check.real('tracker outliers', outliers, '', 0.0, 1.0),
+                  self.outlier_distance if outlier_distance is None else
+                  check.nonnegative('tracker outlier_distance', outlier_distance, 'm'))
+        (self.position, self.angle, self.dropout, self.latency, self.outliers,
+         self.outlier_distance) = values
 
     def observe(self, t, pose: Pose2D):
         """Sample the true ``pose`` at time ``t`` [s] (what the camera sees then)."""

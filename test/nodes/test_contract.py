@@ -7,7 +7,7 @@ import rclpy
 from ros_harness import Loop
 import yaml
 
-SCHEMA = os.path.join(os.path.dirname(__file__), '..', 'msg_schemas', 'topics.yaml')
+SCHEMA = os.path.join(os.path.dirname(__file__), '..', '..', 'msg_schemas', 'topics.yaml')
 INFRA = {'/rosout', '/parameter_events'}
 
 
@@ -25,9 +25,25 @@ def test_schema_is_complete(contract):
     assert set(contract['qos_default']) == {'reliability', 'durability', 'history', 'depth'}
 
 
-def test_nodes_match_contract(contract):
+def _instantiate(contract, neighbours):
+    """Return the contract's topics with ``<name>`` replaced by each neighbour's name."""
+    out = {}
+    for name, t in contract['topics'].items():
+        if '<name>' in name:
+            out.update({name.replace('<name>', n): t for n in neighbours})
+        else:
+            out[name] = t
+    return {'topics': out}
+
+
+@pytest.mark.parametrize('neighbours', [(), ('ring', 'post')], ids=['alone', 'neighbours'])
+def test_nodes_match_contract(contract, neighbours):
     rclpy.init()
-    loop = Loop()
+    params = {'neighbours.names': list(neighbours)} if neighbours else {}
+    for k, n in enumerate(neighbours):
+        params[f'neighbours.{n}.initial_x'] = 0.3 + 0.2 * k
+    loop = Loop(**params)
+    contract = dict(contract, **_instantiate(contract, neighbours))
     try:
         loop.wait_connected()
         probe = loop.client

@@ -17,7 +17,7 @@ import time
 
 import pytest
 
-ROOT = os.path.join(os.path.dirname(__file__), '..')
+ROOT = os.path.join(os.path.dirname(__file__), '..', '..')
 # Import the node's module, say so, then run its main (what the console script does).
 WRAPPER = ('import importlib, sys\n'
            'module = importlib.import_module(sys.argv[1])\n'

@@ -9,7 +9,8 @@ first strike against the median of the next ones), with a margin for a busy mach
 import statistics
 import time
 
-from impulse_ros.mechanics import ErrorModel, PlanarObject, Pose2D, Striker
+from impulse_ros.mechanics import ErrorModel, PlanarObject, Pose2D, SlidingObject, Striker
+from impulse_ros.mechanics.scene import Table
 from impulse_ros.sim import SimulatedPuck
 import pytest
 from rclpy.parameter import Parameter
@@ -80,6 +81,7 @@ def test_configuring_the_same_object_keeps_it():
 
 
 @pytest.mark.usefixtures('ros')
+@pytest.mark.ros
 def test_the_sim_node_warms_its_object_at_start_and_at_a_set():
     from impulse_ros.nodes.sim_puck_node import SimPuckNode
     node = SimPuckNode(parameter_overrides=[Parameter('object.support', value='polygon'),
@@ -97,3 +99,27 @@ def test_the_sim_node_warms_its_object_at_start_and_at_a_set():
         assert_no_slower_than_the_rest(strike_times(node.puck))
     finally:
         node.destroy_node()
+
+
+def test_a_strike_plays_the_whole_scene_every_contact_and_cushion():
+    ring = SlidingObject(0.17, 0.03165, support='ring')
+    sim = SimulatedPuck(ring, Striker(), Pose2D(0.0, 0.0, 0.0))
+    sim.set_surroundings(Table((-0.98, -0.52, 0.98, 0.52)), {'other': (ring,
+                                                                       Pose2D(0.4, 0.0, 0.0))})
+    sim.strike(0.0, (-0.03165, 0.0), (2.0, 0.0))
+    t = 0.0
+    while sim.sliding:
+        t += 0.01
+        sim.advance(t)
+    kinds = [(c.kind, c.names) for _, c in sim.contacts]
+    assert kinds[0] == ('object', ('puck', 'other'))     # head on: the other takes the blow
+    assert ('cushion', ('other', 'x_max')) in kinds       # and bounces off the far cushion
+    assert sim.neighbours['other'][1].x < 0.98 - 0.03165 + 1e-9
+    assert sim.pose.x > 0.0
+
+
+def test_surroundings_that_overlap_are_refused():
+    ring = SlidingObject(0.17, 0.03165, support='ring')
+    sim = SimulatedPuck(ring, Striker(), Pose2D(0.0, 0.0, 0.0))
+    with pytest.raises(ValueError, match='overlaps'):
+        sim.set_surroundings(None, {'other': (ring, Pose2D(0.05, 0.0, 0.0))})

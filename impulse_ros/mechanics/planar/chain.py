@@ -50,11 +50,18 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.spatial import cKDTree
 
-__all__ = ['StrikeTable', 'features', 'leg_twist', 'solve_legs', 'strike_table']
+from .impact import approach_blocked, striker_velocity
+from .slide import slide
+from .support import EDGE_END
+from ..body import kinetic_energy
+from ..geometry import wrap
+
+__all__ = ['StrikeTable', 'features', 'leg_geometry', 'leg_twist', 'solve_legs', 'strike_table',
+           'compose', 'inverse', 'EDGE_END', 'MARGIN', 'SPEEDS', 'TABLE_TOL']
 
 MARGIN = 0.7                #: fraction of the friction-cone angle planned strikes may use
-EDGE_END = 0.04             #: edge strikes stay this fraction of the edge length off vertices
 #: Table energy speeds λ = |(v, ρ ω)| = √(2E/M) [m/s] (the slide's scale is λ²/μg).
 SPEEDS = (0.3, 0.5, 0.75, 1.05, 1.45)
 _N_BETA = 24                #: contact angles per barbell disc in the table
@@ -63,26 +70,13 @@ TABLE_TOL = 1e-7            #: integrator tolerance of the table's slides (seeds
 
 
 def features(obj):
-    """Strike features of the object: ('disc', centre) or ('edge', a, b, inward normal)."""
-    if obj.kind == 'polygon':
-        v = obj.vertices
-        out = []
-        for a, b in zip(v, np.roll(v, -1, axis=0)):
-            e = b - a
-            out.append(('edge', a.copy(), b.copy(), np.array([-e[1], e[0]]) / math.hypot(*e)))
-        return out
-    return [('disc', p.copy()) for p in obj.points]
+    """Return the strike features of the object (end discs, edges: :mod:`.support`)."""
+    return obj.support.features()
 
 
 def leg_geometry(obj, feat, u1):
     """Contact c [m] and inward unit normal n of feature ``feat`` at parameter ``u1``."""
-    if feat[0] == 'disc':
-        ca, sa = math.cos(u1), math.sin(u1)
-        r = obj.end_radius
-        return (feat[1][0] + r * ca, feat[1][1] + r * sa), (-ca, -sa)
-    t = 0.5 + 0.5 * (1.0 - 2.0 * EDGE_END) * math.sin(u1)
-    a, b, n = feat[1], feat[2], feat[3]
-    return (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])), (n[0], n[1])
+    return feat.contact(u1)
 
 
 def leg_twist(obj, feat, u, phi_max):
@@ -96,10 +90,11 @@ def leg_twist(obj, feat, u, phi_max):
 
 
 def _rest(obj, tw, tol=None):
+    """Rest pose (x, y, θ) of a body twist; ``tol`` None: the slide's default tolerance."""
     if tol is None:
-        r = obj._slide(tw[0], tw[1], tw[2], None)
+        r = slide(obj, tw[0], tw[1], tw[2])
     else:
-        r = obj._slide(tw[0], tw[1], tw[2], None, tol)
+        r = slide(obj, tw[0], tw[1], tw[2], None, tol)
     return r.x, r.y, r.theta
 
 
@@ -125,9 +120,6 @@ class StrikeTable:
     """
 
     def __init__(self, obj, friction):
-        from scipy.spatial import cKDTree
-
-        from .impact import approach_blocked
         self.obj, self.friction = obj, float(friction)
         self.mu_g = obj.friction * obj.gravity     #: the surface μ g [m/s²] it was built on
         self.phi_max = MARGIN * math.atan(self.friction)
@@ -135,12 +127,7 @@ class StrikeTable:
         self.weight = obj.radius
         feat, us = [], []
         for k, f in enumerate(self.features):
-            if f[0] == 'disc':
-                combos = [(2.0 * math.pi * (j + 0.5) / _N_BETA, 0.0) for j in range(_N_BETA)]
-            else:
-                combos = [(math.asin((2.0 * t - 1.0) / (1.0 - 2.0 * EDGE_END)), math.asin(g))
-                          for t in (0.2, 0.5, 0.8) for g in (-0.6, 0.0, 0.6)]
-            for u1, u2 in combos:
+            for u1, u2 in f.table_grid(_N_BETA):
                 c, n = leg_geometry(obj, f, u1)
                 if approach_blocked(obj, c, n):
                     continue
@@ -190,7 +177,6 @@ class StrikeTable:
         key = float(striker.restitution)
         unit = self._unit_speed.get(key)
         if unit is None:
-            from .impact import _striker_velocity
             cache, unit = {}, np.empty(self.n)
             for i in range(self.n):
                 k, (u1, u2, _) = int(self.feat[i]), self.u[i]
@@ -198,8 +184,8 @@ class StrikeTable:
                 if val is None:
                     tw = leg_twist(self.obj, self.features[k], (u1, u2, 1.0), self.phi_max)
                     c, n = leg_geometry(self.obj, self.features[k], u1)
-                    vel = _striker_velocity(self.obj, striker, np.array(c), np.array(n),
-                                            self.obj.mass * np.array(tw[:2]))
+                    vel = striker_velocity(self.obj, striker, np.array(c), np.array(n),
+                                           self.obj.mass * np.array(tw[:2]))
                     val = cache[(k, u1, u2)] = math.inf if vel is None else math.hypot(*vel)
                 unit[i] = val
             self._unit_speed[key] = unit
@@ -259,7 +245,7 @@ def strike_table(obj, friction):
 
     Shared with :meth:`PlanarObject.with_friction` copies: use :meth:`StrikeTable.speed_factor`.
     """
-    cache = obj.__dict__.setdefault('_strike_tables', {})
+    cache = obj.strike_tables
     key = float(friction)
     if key not in cache:
         cache[key] = StrikeTable(obj, key)
@@ -268,8 +254,7 @@ def strike_table(obj, friction):
 
 def _energy(obj, twists):
     """Total kinetic energy [J] given by the strikes of body twists (vx, vy, ω)."""
-    return sum(0.5 * obj.mass * (t[0] ** 2 + t[1] ** 2) + 0.5 * obj.inertia * t[2] ** 2
-               for t in twists)
+    return sum(kinetic_energy(obj.mass, obj.inertia, *t) for t in twists)
 
 
 def _twist_jacobian(obj, feat, u, phi_max):
@@ -285,48 +270,36 @@ def _twist_jacobian(obj, feat, u, phi_max):
     return jac
 
 
-def solve_legs(obj, table, feats, u0, goal, max_iter=30, bound=math.inf, accept=None,
-               min_drop=None):
-    """
-    Refine the strike parameters of a chain (see module docstring) to reach ``goal``.
+class _Chain:
+    """Residual and Jacobian of one chain of strikes (:func:`solve_legs`), dropped with it."""
 
-    ``feats``: feature index per strike; ``u0``: their starting parameters; ``goal``: the body
-    frame pose (x, y, θ) to reach (θ modulo 2π).  Returns (parameters, twists) or None.
+    _FAILS = (RuntimeError, ValueError, ZeroDivisionError, OverflowError)
 
-    Two phases: Gauss–Newton on slides at a loose integrator tolerance (1e-8; the Jacobian's
-    differences reuse the residual's slides as their base) down to 1e-7 of the goal scale,
-    then chord iterations on accurate slides (the default tolerance) to 1e-10 of it.  A chain
-    whose kinetic energy [J] stays above ``bound`` (one already found) by more than its
-    residual could account for is given up at once.  ``accept(r)``, given the
-    residual (x [m], y [m], R × θ [m]), may end the iteration early on accurate slides: a chain
-    that comes near enough (a last strike within tolerance, where no exact one exists).
-    ``min_drop`` (a fraction) gives up as soon as an accepted step leaves more than that
-    fraction of the residual (a chain stalling short of an unreachable goal).
-    """
-    fs = [table.features[k] for k in feats]
-    phi = table.phi_max
-    u = [list(v) for v in u0]
-    nl = len(u)
-    w = table.weight
-    scale = max(math.hypot(goal[0], goal[1]), 0.05)
-    loose, tol = 1e-8, 1e-10 * scale
+    def __init__(self, obj, table, feats, goal):
+        self.obj, self.goal = obj, goal
+        self.fs = [table.features[k] for k in feats]
+        self.phi, self.w = table.phi_max, table.weight
 
-    def evaluate(uu, itol):
-        tws = [leg_twist(obj, f, v, phi) for f, v in zip(fs, uu)]
+    def evaluate(self, uu, itol):
+        """Return (residual (x, y, R θ) [m], twists, rest poses, prefix poses), or None."""
+        obj, goal = self.obj, self.goal
+        tws = [leg_twist(obj, f, v, self.phi) for f, v in zip(self.fs, uu)]
         try:
             poses = [_rest(obj, tw, itol) for tw in tws]
-        except (RuntimeError, ValueError, ZeroDivisionError, OverflowError):
+        except self._FAILS:
             return None
         pre = [(0.0, 0.0, 0.0)]
         for p in poses:
             pre.append(compose(pre[-1], p))
         f = pre[-1]
-        r = np.array([f[0] - goal[0], f[1] - goal[1],
-                      w * math.remainder(f[2] - goal[2], 2.0 * math.pi)])
+        r = np.array([f[0] - goal[0], f[1] - goal[1], self.w * wrap(f[2] - goal[2])])
         return r, tws, poses, pre
 
-    def jacobian(uu, cur, itol):
+    def jacobian(self, uu, cur, itol):
+        """Return ∂residual/∂u (3 × 3k): F = A_i ∘ T_i ∘ B_i, one slide block per strike."""
+        obj, w = self.obj, self.w
         _, tws, poses, pre = cur
+        nl = len(uu)
         blocks = []
         suf = (0.0, 0.0, 0.0)
         sufs = [None] * nl
@@ -349,44 +322,27 @@ def solve_legs(obj, table, feats, u0, goal, max_iter=30, bound=math.inf, accept=
                 tp = list(tw)
                 tp[k] += h
                 js[:, k] = (np.array(_rest(obj, tp, itol)) - np.array(t)) / h
-            blocks.append(dft @ js @ _twist_jacobian(obj, fs[i], uu[i], phi))
+            blocks.append(dft @ js @ _twist_jacobian(obj, self.fs[i], uu[i], self.phi))
         return np.hstack(blocks)
 
-    itol = loose
-    cur = evaluate(u, itol)
-    if cur is None:
-        return None
-    nr = float(np.linalg.norm(cur[0]))
-    jac, lm, start_nr = None, 0.0, nr
-    for it in range(max_iter):
-        if accept is not None and accept(cur[0]):
-            if itol is None:
-                return u, cur[1]
-            check = evaluate(u, None)
-            if check is not None and accept(check[0]):
-                return u, check[1]
-        if itol == loose and nr <= 1e-7 * scale:
-            itol = None                 # polish on accurate slides, keeping the Jacobian
-            cur = evaluate(u, itol)
-            if cur is None:
-                return None
-            nr = float(np.linalg.norm(cur[0]))
-        if itol is None and nr <= tol:
-            return u, cur[1]
-        if it == 5 and nr > 0.05 * start_nr:
-            return None             # not converging from this seed: let the next one try
-        if _energy(obj, cur[1]) > bound * (1.0 + 3.0 * nr / scale):
-            return None             # dearer than the chain already found
-        fresh = jac is None
-        if fresh:
-            try:
-                jac = jacobian(u, cur, loose if itol is None else itol) if itol else \
-                    jacobian(u, evaluate(u, loose), loose)
-            except (RuntimeError, ValueError, ZeroDivisionError, OverflowError, TypeError):
-                return None
-        r = cur[0]
+    def fresh_jacobian(self, u, cur, itol, loose):
+        """Return a Jacobian on loose slides (the residual's own when it is loose), or None."""
+        try:
+            if itol:
+                return self.jacobian(u, cur, itol)
+            return self.jacobian(u, self.evaluate(u, loose), loose)
+        except self._FAILS + (TypeError,):
+            return None
+
+    def lm_step(self, u, r, nr, jac, lm, itol, fresh):
+        """
+        Return (u, evaluation, λ) of a minimum-norm Levenberg–Marquardt step that descends.
+
+        The evaluation is None when none does (after raising λ up to 8 times on a fresh
+        Jacobian, at once on an old one).  Steps are capped at 1 rad or 1 m/s (trust region).
+        """
         jj = jac @ jac.T
-        accepted = False
+        nl = len(u)
         for _ in range(8):
             try:
                 y = np.linalg.solve(jj + lm * np.trace(jj) * np.eye(3), r)
@@ -400,27 +356,90 @@ def solve_legs(obj, table, feats, u0, goal, max_iter=30, bound=math.inf, accept=
             un = [[u[i][k] + step[3 * i + k] for k in range(3)] for i in range(nl)]
             for v in un:
                 v[2] = max(v[2], _S_MIN)
-            new = evaluate(un, itol)
+            new = self.evaluate(un, itol)
             if new is not None and float(np.linalg.norm(new[0])) < nr:
-                accepted = True
-                break
+                return un, new, lm
             if not fresh:
                 break
             lm = max(10.0 * lm, 1e-8)
-        if not accepted:
-            if fresh:
-                # No descent even on a fresh Jacobian: the noise floor of this tolerance.
-                if itol is None and nr <= 100.0 * tol:
-                    return u, cur[1]
-                if itol == loose and nr <= 1e-5 * scale:
-                    itol = None
-                    cur = evaluate(u, itol)
-                    if cur is None:
-                        return None
-                    nr = float(np.linalg.norm(cur[0]))
-                    continue
+        return u, None, lm
+
+
+def _accepted(chain, u, cur, itol, accept):
+    """(parameters, twists) when ``accept`` holds on accurate slides, else None."""
+    if itol is None:
+        return u, cur[1]
+    check = chain.evaluate(u, None)
+    if check is not None and accept(check[0]):
+        return u, check[1]
+    return None
+
+
+def solve_legs(obj, table, feats, u0, goal, max_iter=30, bound=math.inf, accept=None,
+               min_drop=None):
+    """
+    Refine the strike parameters of a chain (see module docstring) to reach ``goal``.
+
+    ``feats``: feature index per strike; ``u0``: their starting parameters; ``goal``: the body
+    frame pose (x, y, θ) to reach (θ modulo 2π).  Returns (parameters, twists) or None.
+
+    Two phases: Gauss–Newton on slides at a loose integrator tolerance (1e-8; the Jacobian's
+    differences reuse the residual's slides as their base) down to 1e-7 of the goal scale,
+    then chord iterations on accurate slides (the default tolerance) to 1e-10 of it.  A chain
+    whose kinetic energy [J] stays above ``bound`` (one already found) by more than its
+    residual could account for is given up at once.  ``accept(r)``, given the
+    residual (x [m], y [m], R × θ [m]), may end the iteration early on accurate slides: a chain
+    that comes near enough (a last strike within tolerance, where no exact one exists).
+    ``min_drop`` (a fraction) gives up as soon as an accepted step leaves more than that
+    fraction of the residual (a chain stalling short of an unreachable goal).
+    """
+    chain = _Chain(obj, table, feats, goal)
+    u = [list(v) for v in u0]
+    scale = max(math.hypot(goal[0], goal[1]), 0.05)
+    loose, tol = 1e-8, 1e-10 * scale
+    itol = loose
+    cur = chain.evaluate(u, itol)
+    if cur is None:
+        return None
+    nr = float(np.linalg.norm(cur[0]))
+    jac, lm, start_nr = None, 0.0, nr
+    for it in range(max_iter):
+        if accept is not None and accept(cur[0]):
+            done = _accepted(chain, u, cur, itol, accept)
+            if done is not None:
+                return done
+        if itol == loose and nr <= 1e-7 * scale:
+            itol = None                 # polish on accurate slides, keeping the Jacobian
+            cur = chain.evaluate(u, itol)
+            if cur is None:
                 return None
-            jac = None
+            nr = float(np.linalg.norm(cur[0]))
+        if itol is None and nr <= tol:
+            return u, cur[1]
+        if it == 5 and nr > 0.05 * start_nr:
+            return None             # not converging from this seed: let the next one try
+        if _energy(obj, cur[1]) > bound * (1.0 + 3.0 * nr / scale):
+            return None             # dearer than the chain already found
+        fresh = jac is None
+        if fresh:
+            jac = chain.fresh_jacobian(u, cur, itol, loose)
+            if jac is None:
+                return None
+        un, new, lm = chain.lm_step(u, cur[0], nr, jac, lm, itol, fresh)
+        if new is None:
+            if not fresh:
+                jac = None
+                continue
+            # No descent even on a fresh Jacobian: the noise floor of this tolerance.
+            if itol is None and nr <= 100.0 * tol:
+                return u, cur[1]
+            if itol != loose or nr > 1e-5 * scale:
+                return None
+            itol = None
+            cur = chain.evaluate(u, itol)
+            if cur is None:
+                return None
+            nr = float(np.linalg.norm(cur[0]))
             continue
         nn = float(np.linalg.norm(new[0]))
         if min_drop is not None and nn > min_drop * nr:

@@ -32,10 +32,11 @@ from scipy.optimize import minimize_scalar
 from .impact import planar_impact_at
 from .object import PlanarObject
 from .. import validate as check
-from ..errors import ErrorBounds, ErrorModel, Performability
-from ..geometry import Pose2D, rotate
+from ..errors import ErrorBounds, ErrorModel
+from ..geometry import Pose2D, rotate, wrap
 from ..striker import Striker
 from ..symmetric.strategy import StrikePlan
+from ..verdict import Performability, single_strike_verdict
 
 __all__ = ['planar_error_bounds', 'planar_monte_carlo', 'planar_performability']
 
@@ -61,10 +62,7 @@ def _rest(surface, striker, plan: StrikePlan, speed_factor, delta):
     hit = _twist(surface, striker, plan, speed_factor, delta)
     if hit is None:
         return plan.start
-    x, y, theta = surface.slide(*hit[0])
-    start = plan.start
-    wx, wy = rotate((x, y), start.theta)
-    return Pose2D(start.x + wx, start.y + wy, start.theta + theta)
+    return surface.rest_pose(plan.start, hit[0])
 
 
 def _surface(obj, friction_factor):
@@ -129,9 +127,7 @@ class _Outcomes:
                 self.poses[key] = start
             else:
                 root = math.sqrt(k)
-                x, y, theta = self.obj.slide(*(root * v for v in hit[0]))
-                wx, wy = rotate((x, y), start.theta)
-                self.poses[key] = Pose2D(start.x + wx, start.y + wy, start.theta + theta)
+                self.poses[key] = self.obj.rest_pose(start, [root * v for v in hit[0]])
         return self.poses[key]
 
     def hit(self, delta):
@@ -231,12 +227,52 @@ def planar_error_bounds(obj, striker, plan: StrikePlan, model: ErrorModel,
     if g_rel + math.pi + 2.0 * math.pi * j <= r_hi:
         ang = math.pi
     else:
-        ang = max(abs(math.remainder(r - g_rel, 2.0 * math.pi)) for r in (r_lo, r_hi))
+        ang = max(abs(wrap(r - g_rel)) for r in (r_lo, r_hi))
     if miss:
         d_lo = 0.0
         r_lo, r_hi = min(r_lo, 0.0), max(r_hi, 0.0)
-        ang = max(ang, abs(math.remainder(start.theta - goal.theta, 2.0 * math.pi)))
-    return ErrorBounds(pos, ang, (max(d_lo, 0.0), d_hi), (r_lo, r_hi))
+        ang = max(ang, abs(wrap(start.theta - goal.theta)))
+    fine = sorted(set(hits) | {float(x) for x in np.linspace(-d, d, 2 * samples + 1)
+                               if out.hit(float(x))}) if d > 0.0 else hits
+    along, across = _region(out, start, goal, grid_k, fine, miss)
+    return ErrorBounds(pos, ang, (max(d_lo, 0.0), d_hi), (r_lo, r_hi), proved=False,
+                       along=along, across=across)
+
+
+def _region(out, start, goal, grid_k, hits, miss):
+    """
+    Return the (along, across) ranges [m] of the rest's deviation from ``goal``, widened.
+
+    On a finer grid than the other extremes, in k as well as δ (``hits``): a curved path
+    swings across its chord as the energy changes, so a projection's extreme can sit inside
+    the energy band and between the coarse directions.
+    """
+    h = math.atan2(goal.y - start.y, goal.x - start.x)
+    c, s = math.cos(h), math.sin(h)
+    ranges = []
+    ks = np.linspace(grid_k[0], grid_k[-1], 7)
+    for proj in (lambda p: (p.x - goal.x) * c + (p.y - goal.y) * s,
+                 lambda p: (p.y - goal.y) * c - (p.x - goal.x) * s):
+        hi = _extreme2d(lambda k, x: proj(out.pose(k, x)), ks, hits)
+        lo = -_extreme2d(lambda k, x: -proj(out.pose(k, x)), ks, hits)
+        if miss:
+            lo, hi = min(lo, proj(start)), max(hi, proj(start))
+        pad = MARGIN * (hi - lo)
+        ranges.append((lo - pad, hi + pad))
+    return tuple(ranges)
+
+
+def _extreme2d(value, ks, hits):
+    """Largest ``value`` over the box: the (k, δ) grid, then Brent along δ and along k."""
+    top, k, d = max(((value(k, x), k, x) for k in ks for x in hits))
+    best = _refine(value, np.array(hits), (k, d))
+    j = int(np.searchsorted(ks, k))
+    lo, hi = ks[max(j - 1, 0)], ks[min(j + 1, len(ks) - 1)]
+    if hi > lo:
+        res = minimize_scalar(lambda y: -value(y, d), bounds=(lo, hi), method='bounded',
+                              options={'xatol': 1e-2 * (hi - lo)})
+        best = max(best, -res.fun)
+    return max(best, top)
 
 
 def _extreme(value, grid_k, hits):
@@ -270,30 +306,12 @@ def planar_performability(obj, striker, plans, model: ErrorModel, *, position_to
     tol_p = check.positive('position_tolerance', position_tolerance, 'm')
     tol_a = check.positive('angle_tolerance', angle_tolerance, 'rad')
     plans = list(plans)
-    case = ''
     if len(plans) != 1:
-        single, reason = 'no', 'no single strike reaches the goal'
+        single, case, reason = 'no', '', 'no single strike reaches the goal'
     else:
-        plan = plans[0]
-        bounds = bounds or planar_error_bounds(obj, striker, plan, model)
-        box = model.box()
-        # The striker speed the model may need: the slide's energy goes about as μ.
-        hi = plan.strike.speed * math.sqrt(1.0 + box.friction_spread) / (1.0 - box.speed_error)
-        if hi > striker.max_speed:
-            single, case = 'maybe', 'b'
-            reason = (f'maybe (b): the model may need a strike speed up to {hi:.3g} m/s, above '
-                      f'the striker speed limit {striker.max_speed:g} m/s')
-        elif not bounds.within(tol_p, tol_a):
-            single, case = 'maybe', 'a'
-            reason = (f'maybe (a): sampled error bound ({bounds.position:.3g} m, '
-                      f'{bounds.angle:.3g} rad) exceeds tolerance ({tol_p:.3g} m, '
-                      f'{tol_a:.3g} rad)')
-        elif not model.bounded:
-            single, case = 'maybe', 'a'
-            reason = ('maybe (a): normal errors are unbounded; the sampled ±3σ error bound is '
-                      'within tolerance')
-        else:
-            single, reason = 'yes', 'sampled error bound within tolerance'
+        bounds = bounds or planar_error_bounds(obj, striker, plans[0], model)
+        single, case, reason = single_strike_verdict(plans[0].strike.speed, bounds, model,
+                                                     striker, tol_p, tol_a)
     if model.is_exact:
         return Performability(single, 'yes', len(plans), reason + '; an exact model',
                               single_case=case)

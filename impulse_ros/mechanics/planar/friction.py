@@ -37,11 +37,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.interpolate import CubicSpline
 
 __all__ = [
     'point_wrench', 'polygon_wrench', 'polygon_wrench_exact', 'polygon_wrench_quadrature',
     'polygon_area', 'polygon_centroid', 'polygon_polar_moment', 'polygon_is_simple',
-    'triangle_rule', 'polygon_edges', 'polygon_wrench1', 'WrenchTable',
+    'triangle_rule', 'polygon_edges', 'polygon_wrench1', 'WrenchTable', 'icr_integrals',
 ]
 
 #: ICR distance, in bounding radii, beyond which polygons use quadrature (cancellation ≤ 16²).
@@ -141,7 +142,7 @@ def polygon_is_simple(vertices):
 
 
 # -- polygon friction: closed form over ICR-fanned triangles ---------------------------------
-def _icr_integrals(vertices, c):
+def icr_integrals(vertices, c):
     """S0(c) [m³] and S1(c) [m²] of the module docstring for ICRs c (..., 2), CCW vertices."""
     a = np.asarray(vertices, dtype=float)
     b = np.roll(a, -1, axis=0)
@@ -209,7 +210,7 @@ def polygon_wrench_exact(vertices, area, twist):
     t = _twist_array(twist)
     om = t[..., 2]
     c = np.stack([-t[..., 1] / om, t[..., 0] / om], axis=-1)
-    s0, s1 = _icr_integrals(vertices, c)
+    s0, s1 = icr_integrals(vertices, c)
     sg = np.sign(om)
     out = np.empty(t.shape[:-1] + (4,))
     # ∫ û dA = sign(ω) ẑ × S1 and ∫ r × û dA = sign(ω) (S0 + c·S1).
@@ -370,7 +371,6 @@ class WrenchTable:
         return f - _translation(d)
 
     def _build(self, beta, gamma, f):
-        from scipy.interpolate import CubicSpline
         gp = np.append(gamma, 2.0 * math.pi)
         fp = np.concatenate([f, f[:, :1]], axis=1)
         fb = CubicSpline(beta, f, axis=0)(beta, 1)

@@ -27,18 +27,17 @@ search on its direction and a scale; the least striker speed wins.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 import math
 
 import numpy as np
 from scipy import optimize
 
-from .object import check_real, PlanarObject
+from .. import validate as check
+from ..body import Body
 from ..striker import Infeasibility, InfeasibleStrike, Strike, Striker
 
 __all__ = ['planar_impact', 'planar_impact_at', 'contact_matrix', 'strike_for_twist',
-           'boundary_contacts', 'approach_blocked', 'PlanarStrikePlan', 'plan_planar_strike',
-           'plan_planar_strikes']
+           'striker_velocity', 'boundary_contacts', 'approach_blocked']
 
 
 def contact_matrix(obj, contact):
@@ -46,42 +45,6 @@ def contact_matrix(obj, contact):
     cx, cy = float(contact[0]), float(contact[1])
     zc = np.array([-cy, cx])
     return np.eye(2) / obj.mass + np.outer(zc, zc) / obj.inertia
-
-
-def _on_boundary(obj, c, n, tol):
-    """Raise ValueError unless c lies on the boundary and n is the inward normal there."""
-    if obj.kind == 'polygon':
-        v = obj.vertices
-        w = np.roll(v, -1, axis=0)
-        best = math.inf
-        normal_ok = False
-        for a, b in zip(v, w):
-            e = b - a
-            ln = math.hypot(*e)
-            s = min(max(float(np.dot(c - a, e)) / ln ** 2, 0.0), 1.0)
-            dist = math.hypot(*(a + s * e - c))
-            best = min(best, dist)
-            if dist <= tol:
-                inward = np.array([-e[1], e[0]]) / ln      # CCW polygon: left normal is inward
-                if 0.0 < s < 1.0:
-                    normal_ok |= float(np.dot(inward, n)) > 1.0 - 1e-6
-                else:
-                    normal_ok |= float(np.dot(inward, n)) > 0.0   # at a vertex: any cone normal
-        if best > tol:
-            raise ValueError(f'contact is {best:.3g} m from the polygon boundary (tolerance '
-                             f'{tol:.3g} m)')
-        if not normal_ok:
-            raise ValueError('normal is not the inward normal of the boundary at the contact')
-        return
-    r = obj.end_radius
-    for p in obj.points:
-        d = p - c
-        dist = math.hypot(*d)
-        if abs(dist - r) <= tol:
-            if float(np.dot(d / dist, n)) < 1.0 - 1e-6:
-                raise ValueError('normal is not the inward normal of the end disc at the contact')
-            return
-    raise ValueError(f'contact is not on an end disc of the barbell (radius {r} m ± {tol:.3g} m)')
 
 
 def _routh(k_matrix, n, t, vel, mu, e):
@@ -136,7 +99,7 @@ def _routh(k_matrix, n, t, vel, mu, e):
     return pn, pt, mode == 'stick'
 
 
-def planar_impact(obj: PlanarObject, striker: Striker, contact, normal, velocity):
+def planar_impact(obj: Body, striker: Striker, contact, normal, velocity):
     """
     Twist just after a strike on the object at rest (body frame).
 
@@ -144,14 +107,14 @@ def planar_impact(obj: PlanarObject, striker: Striker, contact, normal, velocity
     the striker velocity [m/s].  Returns (vx, vy [m/s], ω [rad/s], impulse (P_n, P_t) [N s],
     sticking).  ValueError if the contact is off the boundary or the striker does not approach.
     """
-    c = np.array([check_real('contact x', contact[0]), check_real('contact y', contact[1])])
-    n = np.array([check_real('normal x', normal[0]), check_real('normal y', normal[1])])
-    vel = np.array([check_real('velocity x', velocity[0]), check_real('velocity y', velocity[1])])
+    c = np.array([check.real('contact x', contact[0]), check.real('contact y', contact[1])])
+    n = np.array([check.real('normal x', normal[0]), check.real('normal y', normal[1])])
+    vel = np.array([check.real('velocity x', velocity[0]), check.real('velocity y', velocity[1])])
     nn = math.hypot(*n)
     if nn == 0.0:
         raise ValueError('normal must be a non-zero vector')
     n = n / nn
-    _on_boundary(obj, c, n, 1e-6 * obj.radius)
+    obj.support.check_contact(c, n, 1e-6 * obj.radius)
     if float(vel @ n) <= 0.0:
         raise ValueError(f'velocity does not approach the object (normal speed '
                          f'{float(vel @ n):.3g} m/s ≤ 0)')
@@ -163,7 +126,7 @@ def planar_impact(obj: PlanarObject, striker: Striker, contact, normal, velocity
     return float(p[0]) / obj.mass, float(p[1]) / obj.mass, omega, (pn, pt), stuck
 
 
-def planar_impact_at(obj: PlanarObject, striker: Striker, pose, contact, normal_yaw, velocity):
+def planar_impact_at(obj: Body, striker: Striker, pose, contact, normal_yaw, velocity):
     """
     :func:`planar_impact` of a world-frame strike on the object at rest at ``pose``.
 
@@ -179,40 +142,10 @@ def planar_impact_at(obj: PlanarObject, striker: Striker, pose, contact, normal_
                          body(velocity[0], velocity[1]))
 
 
-def _edge_crossings(vertices, p0, u):
-    """Yield (s, edge vector) where the line p0 + s·u crosses a polygon edge (ends included)."""
-    for a, b in zip(vertices, np.roll(vertices, -1, axis=0)):
-        e = b - a
-        den = u[0] * e[1] - u[1] * e[0]
-        if den == 0.0:
-            continue
-        w = a - p0
-        r = (w[0] * u[1] - w[1] * u[0]) / den
-        if -1e-12 <= r <= 1.0 + 1e-12:
-            yield (w[0] * e[1] - w[1] * e[0]) / den, e
-
-
 def boundary_contacts(obj, point, direction):
     """Crossings of the line point + s·direction with the boundary: [(c, inward normal)]."""
-    p0 = np.asarray(point, dtype=float)
-    u = np.asarray(direction, dtype=float)
-    out = []
-    if obj.kind == 'polygon':
-        return [(p0 + s * u, np.array([-e[1], e[0]]) / math.hypot(*e))
-                for s, e in _edge_crossings(obj.vertices, p0, u)]
-    rad = obj.end_radius
-    uu = float(u @ u)
-    for ctr in obj.points:
-        w = p0 - ctr
-        b = float(w @ u)
-        disc = b * b - uu * (float(w @ w) - rad * rad)
-        if disc < 0.0:
-            continue
-        for sgn in (-1.0, 1.0):
-            s = (-b + sgn * math.sqrt(disc)) / uu
-            c = p0 + s * u
-            out.append((c, (ctr - c) / rad))
-    return out
+    return obj.support.line_crossings(np.asarray(point, dtype=float),
+                                      np.asarray(direction, dtype=float))
 
 
 def approach_blocked(obj, contact, normal):
@@ -224,20 +157,7 @@ def approach_blocked(obj, contact, normal):
     barbell (its inner faces are shadowed), or another edge of a non-convex polygon.
     """
     c = np.asarray(contact, dtype=float)
-    d = -np.asarray(normal, dtype=float)
-    tiny = 1e-9 * obj.radius
-    if obj.kind == 'polygon':
-        return any(s > tiny for s, _ in _edge_crossings(obj.vertices, c, d))
-    rad = obj.end_radius
-    for ctr in obj.points:
-        w = c - ctr
-        cc = float(w @ w) - rad * rad
-        if cc <= tiny * rad:
-            continue                    # the contact's own disc: the ray leaves it
-        b = float(w @ d)
-        if b < 0.0 and b * b > cc:
-            return True
-    return False
+    return obj.support.blocks(c, -np.asarray(normal, dtype=float), 1e-9 * obj.radius)
 
 
 def _edge_velocity(k_matrix, n, t, pn, pt, mu, e):
@@ -263,7 +183,7 @@ def _edge_velocity(k_matrix, n, t, pn, pt, mu, e):
     return vn * n + vt * t
 
 
-def _striker_velocity(obj, striker, c, n, p_target):
+def striker_velocity(obj, striker, c, n, p_target):
     """
     Least-speed striker velocity V (body frame) whose Routh impulse at (c, n) is p_target.
 
@@ -301,7 +221,7 @@ def _striker_velocity(obj, striker, c, n, p_target):
     return scale * (math.cos(phi) * n + math.sin(phi) * t)
 
 
-def strike_for_twist(obj: PlanarObject, striker: Striker, pose, vx, vy, omega, check_speed=True):
+def strike_for_twist(obj: Body, striker: Striker, pose, vx, vy, omega, check_speed=True):
     """
     Find the strike (world frame) giving the object at ``pose`` the body twist (vx, vy, ω).
 
@@ -310,7 +230,7 @@ def strike_for_twist(obj: PlanarObject, striker: Striker, pose, vx, vy, omega, c
     among the boundary crossings of the line of action.  Raises InfeasibleStrike with the
     reason when none lies inside the friction cone or within ``striker.max_speed``.
     """
-    vx, vy, omega = check_real('vx', vx), check_real('vy', vy), check_real('omega', omega)
+    vx, vy, omega = check.real('vx', vx), check.real('vy', vy), check.real('omega', omega)
     speed = math.hypot(vx, vy)
     if speed == 0.0:
         raise InfeasibleStrike('a strike cannot give spin without translation (the impulse '
@@ -339,7 +259,7 @@ def strike_for_twist(obj: PlanarObject, striker: Striker, pose, vx, vy, omega, c
         if abs(pt) > striker.friction * pn * (1.0 + 1e-12):
             reasons.append(f'|P_t|/P_n = {abs(pt) / pn:.3g} > μ_s = {striker.friction}')
             continue
-        vel = _striker_velocity(obj, striker, c, n, p)
+        vel = striker_velocity(obj, striker, c, n, p)
         if vel is None:
             reasons.append('no striker direction gives that impulse')
             continue
@@ -361,268 +281,3 @@ def strike_for_twist(obj: PlanarObject, striker: Striker, pose, vx, vy, omega, c
         return (cs * v[0] - sn * v[1], sn * v[0] + cs * v[1])
     cw = world(c)
     return Strike((pose.x + cw[0], pose.y + cw[1]), math.atan2(*world(n)[::-1]), world(vel))
-
-
-@dataclass(frozen=True)
-class PlanarStrikePlan:
-    """One planned strike on a non-symmetric object and its predicted outcome (world frame)."""
-
-    start: object            #: Pose2D before the strike
-    strike: Strike           #: contact, inward-normal heading, striker velocity (world)
-    velocity: tuple          #: (vx, vy) [m/s] of the centre of mass after impact, world frame
-    omega: float             #: [rad/s]
-    predicted: object        #: Pose2D rest pose predicted by the forward slide
-    twist: tuple             #: (vx, vy, ω) in the body frame of ``start``
-    energy: float            #: [J] kinetic energy given to the object
-    duration: float = math.nan   #: [s] predicted time from the strike to rest
-    distance: float = math.nan   #: [m] straight-line travel of the centre of mass
-
-
-def _relative_goal(start, goal):
-    dx, dy = goal.x - start.x, goal.y - start.y
-    c, s = math.cos(start.theta), math.sin(start.theta)
-    return c * dx + s * dy, -s * dx + c * dy, goal.theta - start.theta
-
-
-def _plan_from_twist(obj, striker, start, tw):
-    from ..geometry import Pose2D
-    strike = strike_for_twist(obj, striker, start, *tw)
-    rest = obj.slide_full(*tw)
-    x, y, th = rest.x, rest.y, rest.theta
-    c, s = math.cos(start.theta), math.sin(start.theta)
-    pred = Pose2D(start.x + c * x - s * y, start.y + s * x + c * y, start.theta + th)
-    energy = 0.5 * obj.mass * (tw[0] ** 2 + tw[1] ** 2) + 0.5 * obj.inertia * tw[2] ** 2
-    return PlanarStrikePlan(start, strike, (c * tw[0] - s * tw[1], s * tw[0] + c * tw[1]), tw[2],
-                            pred, tuple(float(v) for v in tw), energy, rest.duration,
-                            math.hypot(x, y))
-
-
-def _single(obj, striker, start_pose, goal_pose):
-    """(single-strike plans, reasons of failure) over the rotation branches (see below)."""
-    gx, gy, gth = _relative_goal(start_pose, goal_pose)
-    base = math.remainder(gth, 2.0 * math.pi)
-    if gx == 0.0 and gy == 0.0 and base == 0.0:
-        raise InfeasibleStrike('start and goal coincide: nothing to strike',
-                               Infeasibility.COINCIDE)
-    reasons, plans = [], []
-    tries = [(None, True)]
-    if base != 0.0:
-        tries.append((base - math.copysign(2.0 * math.pi, base), False))
-    for alpha, branches in tries:
-        try:
-            tw = obj.solve_inverse(gx, gy, base if alpha is None else alpha, branches=branches)
-            plans.append(_plan_from_twist(obj, striker, start_pose, tw))
-            if alpha is None:
-                break
-        except (InfeasibleStrike, ValueError) as exc:
-            reasons.append(str(exc))
-    return plans, reasons
-
-
-def plan_planar_strike(obj: PlanarObject, striker: Striker, start_pose, goal_pose):
-    """
-    Least-energy single strike sliding the object from ``start_pose`` to rest at ``goal_pose``.
-
-    Poses are world-frame :class:`Pose2D` (x, y [m], θ [rad]); the rotation is taken modulo 2π
-    and both the least-energy branch and the opposite turn are tried.  Raises InfeasibleStrike
-    (with the reasons) when neither can be produced by one strike.
-    """
-    plans, reasons = _single(obj, striker, start_pose, goal_pose)
-    if not plans:
-        raise InfeasibleStrike('no single strike reaches the goal: ' + '; '.join(reasons),
-                               Infeasibility.NO_SINGLE)
-    return min(plans, key=lambda p: p.energy)
-
-
-#: Goals smaller than this many of the table's shortest slides get scaled seeds first.
-SMALL_GOAL = 2.0
-#: Table seeds considered per chain length, refined in order of their own energy.
-SEEDS = 16
-#: A seed whose own energy exceeds the best converged chain's by this factor is not refined
-#: (a refined chain's energy stays within ~15 % of its seed's on the tables here).
-SEED_MARGIN = 1.0
-#: At most this many seeds are refined per chain length once one has converged.
-REFINE = 2
-
-
-def _blow_up(obj, rel):
-    """Return the factor K ≥ 1.2 that brings a small relative goal to table size, or None."""
-    from .chain import SPEEDS
-    th = math.remainder(rel[2], 2.0 * math.pi)
-    size = max(math.hypot(rel[0], rel[1]), obj.radius * abs(th))
-    shortest = SPEEDS[0] ** 2 / (2.0 * obj.friction * obj.gravity)
-    if size == 0.0 or size * 1.2 > SMALL_GOAL * shortest:
-        return None
-    return SMALL_GOAL * shortest / size
-
-
-#: A last strike may miss the goal by this fraction of the tolerance when no exact one exists.
-NEAR_FRACTION = 0.25
-#: Gauss–Newton iterations allowed to a near single strike (it lands near or it does not).
-NEAR_ITER = 4
-#: ... and gives up as soon as a step keeps more than this fraction of the residual.
-NEAR_DROP = 0.9
-
-
-def _check_tolerance(tolerance):
-    """Return the (position [m], angle [rad]) tolerance as floats, or None."""
-    if tolerance is None:
-        return None
-    try:
-        tol_pair = [check_real('tolerance', t) for t in tolerance]
-    except TypeError:
-        raise TypeError(f'tolerance must be (position [m], angle [rad]); got {tolerance!r}')
-    if len(tol_pair) != 2 or min(tol_pair) <= 0.0:
-        raise ValueError(f'tolerance must be two numbers > 0 (position [m], angle [rad]); '
-                         f'got {tolerance!r}')
-    return tol_pair
-
-
-class _Search:
-    """
-    The seeds, refinements and checks of one :func:`plan_planar_strikes` call.
-
-    Built per call and dropped with it: no state outlives the call.
-    """
-
-    def __init__(self, obj, striker, start, goal):
-        from .chain import strike_table
-        self.obj, self.striker, self.start, self.goal = obj, striker, start, goal
-        self.table = strike_table(obj, striker.friction)
-        self.factor = self.table.speed_factor(obj)
-        self.rel = _relative_goal(start, goal)
-        self.blow = _blow_up(obj, self.rel)
-
-    def build(self, tws):
-        """Plans of the body twists played in turn from the start (raise if infeasible)."""
-        plans, pose = [], self.start
-        for tw in tws:
-            plan = _plan_from_twist(self.obj, self.striker, pose, tw)
-            plans.append(plan)
-            pose = plan.predicted
-        return plans
-
-    def seeds(self, legs, count):
-        """
-        Seeds [(energy [J], features, parameters)], least energy first (ties: nearest first).
-
-        The scaled seeds of a small goal (:func:`_blow_up`), then the table's own.
-        """
-        from .chain import leg_twist
-        out = []
-        if self.blow is not None:
-            root = math.sqrt(self.blow)
-            out = [(f, [[v[0], v[1], v[2] / root] for v in u])
-                   for f, u in self.table.seeds(tuple(self.blow * g for g in self.rel), legs,
-                                                self.striker, count // 2, self.factor)]
-        out += self.table.seeds(self.rel, legs, self.striker, count, self.factor)
-        feats = self.table.features
-        rated = []
-        for rank, (f, u) in enumerate(out):
-            tws = [leg_twist(self.obj, feats[k], v, self.table.phi_max) for k, v in zip(f, u)]
-            energy = sum(0.5 * self.obj.mass * (t[0] ** 2 + t[1] ** 2)
-                         + 0.5 * self.obj.inertia * t[2] ** 2 for t in tws)
-            rated.append((energy, rank, f, u))
-        return [(e, f, u) for e, _, f, u in sorted(rated)]
-
-    def attempt(self, feats, seed, bound=math.inf, accept=None, within=None, max_iter=30,
-                min_drop=None):
-        """Refine a seed; (plans, energy) when its chain ends within ``within`` of the goal."""
-        from .chain import solve_legs
-        got = solve_legs(self.obj, self.table, feats, seed, self.rel, bound=bound,
-                         accept=accept, max_iter=max_iter, min_drop=min_drop)
-        if got is None:
-            return None
-        try:
-            plans = self.build(got[1])
-        except (InfeasibleStrike, ValueError):
-            return None         # over the speed limit, or the contact choice changed
-        end, goal = plans[-1].predicted, self.goal
-        if within is None:
-            within = (1e-8 * max(1.0, self.start.distance_to(goal)), 1e-8)
-        if math.hypot(end.x - goal.x, end.y - goal.y) > within[0] \
-                or abs(math.remainder(end.theta - goal.theta, 2 * math.pi)) > within[1]:
-            return None
-        return plans, sum(p.energy for p in plans)
-
-    def near(self, tol_pair):
-        """Find the least-energy single strike landing within NEAR_FRACTION of the tolerance."""
-        tol_p, tol_a = (NEAR_FRACTION * t for t in tol_pair)
-        weight = self.table.weight
-
-        def close(r):
-            return math.hypot(r[0], r[1]) <= tol_p and abs(r[2]) <= tol_a * weight
-        best = None
-        for _, feats, seed in self.seeds(1, 1):
-            got = self.attempt(feats, seed, math.inf if best is None else best[1], close,
-                               (tol_p, tol_a), NEAR_ITER, NEAR_DROP)
-            if got is not None and (best is None or got[1] < best[1]):
-                best = got
-        return best
-
-    def chains(self, max_strikes):
-        """
-        Least-energy exact chain of the fewest strikes (2 or 3) among the seeds refined.
-
-        Seeds go cheapest first (their own energy); each is refined against the best chain so
-        far (a dearer one is given up early); after the first converged chain at most REFINE
-        more are refined, none dearer than SEED_MARGIN × the best.
-        """
-        for legs in range(2, min(max_strikes, 3) + 1):
-            best, extra = None, 0
-            for energy, feats, seed in self.seeds(legs, SEEDS):
-                if best is not None:
-                    if energy > SEED_MARGIN * best[1] or extra >= REFINE:
-                        break
-                    extra += 1
-                got = self.attempt(feats, seed, math.inf if best is None else best[1])
-                if got is not None and (best is None or got[1] < best[1]):
-                    best = got
-            if best is not None:
-                return best[0]
-        return None
-
-
-def plan_planar_strikes(obj: PlanarObject, striker: Striker, start, goal, max_strikes=4,
-                        tolerance=None):
-    """
-    Strikes from ``start`` to ``goal`` (world Pose2D), the fewest that reach it.
-
-    One strike when :func:`plan_planar_strike` finds one (least energy, exact).  Otherwise
-    chains of 2 or 3 (≤ ``max_strikes``) strikes that are feasible by construction (contact
-    on an end disc or edge, impulse inside the striker's friction cone with a margin,
-    approach not blocked, within ``striker.max_speed``): seeded from the object's table of
-    strike rest poses and their pair compositions (for a goal much smaller than the table's
-    slides, also from the chains of the goal blown up K-fold with speeds divided by √K:
-    small slides are homogeneous of degree two in the twist) and refined by Gauss–Newton
-    (:mod:`impulse_ros.mechanics.planar.chain`).  Every seed is refined (one dearer than the
-    best chain so far is given up early) and the least total kinetic energy [J] among the
-    converged chains with the fewest strikes wins.  The answer depends on the arguments
-    alone: nothing is remembered between calls.  Raises InfeasibleStrike, with the reason,
-    when no chain within ``max_strikes`` reaches the goal.
-
-    ``tolerance`` (position [m], angle [rad]) also accepts one strike that lands within
-    ``NEAR_FRACTION`` of it when no strike reaches the goal exactly.  That ends a goal on a
-    real table: a barbell's single strikes reach only a thin slab of poses, so after an
-    imperfect strike the exact remaining strike may no longer exist, and exact re-planning
-    would then go on prepending small correcting strikes.
-    """
-    max_strikes = int(max_strikes)
-    if max_strikes < 1:
-        raise ValueError(f'max_strikes must be ≥ 1; got {max_strikes}')
-    tol_pair = _check_tolerance(tolerance)
-    plans, reasons = _single(obj, striker, start, goal)
-    if plans:
-        return [min(plans, key=lambda p: p.energy)]
-    first = 'no single strike reaches the goal: ' + '; '.join(reasons)
-    search = _Search(obj, striker, start, goal)
-    if tol_pair is not None:
-        near = search.near(tol_pair)
-        if near is not None:
-            return near[0]
-    plans = search.chains(max_strikes)
-    if plans is None:
-        raise InfeasibleStrike(f'goal not reachable within {max_strikes} strikes: no feasible '
-                               f'chain of strikes converged (single strike: {first})',
-                               Infeasibility.TOO_MANY)
-    return plans

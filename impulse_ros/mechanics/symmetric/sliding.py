@@ -13,11 +13,11 @@ import math
 import numpy as np
 from scipy import integrate
 
-from .impact import impact
+from .impact import cone_limit, impact
 from .slide_table import HALF_PI, SlideTable
 from .support import make_support, SupportDistribution
 from .. import validate as check
-from ..body import Body, Slide, StrikeOutcome, Trajectory
+from ..body import Body, Circle, Slide, StrikeOutcome, Trajectory
 from ..geometry import Pose2D, rotate, TWO_PI
 
 __all__ = ['SlidingObject', 'SlideResult', 'Trajectory', 'integrate_slide']
@@ -304,7 +304,8 @@ class SlidingObject(Body):
         """:meth:`trajectory` of the twist, turned into the start body frame."""
         path = self.trajectory(math.hypot(vx, vy), omega, n=max(int(n), 4))
         c, s = math.cos(math.atan2(vy, vx)), math.sin(math.atan2(vy, vx))
-        return Trajectory(path.t, c * path.x, path.theta, path.v, path.omega, y=s * path.x)
+        return Trajectory(path.t, c * path.x, path.theta, path.v, path.omega, y=s * path.x,
+                          vx=c * path.v, vy=s * path.v)
 
     def strike(self, striker, pose, contact, normal_yaw, velocity,
                rim_tolerance=None) -> StrikeOutcome:
@@ -322,6 +323,10 @@ class SlidingObject(Body):
         twist = rotate(hit.velocity, -pose.theta) + (hit.omega,)
         return StrikeOutcome(hit, twist, rest, r.duration)
 
+    def cone_limit(self, striker):
+        """Return the friction cone's R|ω0|/v0 limit, eq. 38 (:func:`.impact.cone_limit`)."""
+        return cone_limit(self, striker)
+
     def outline(self, n=32):
         """Return the rim as a closed list of ``n + 1`` body-frame points [m]."""
         a = np.linspace(0.0, TWO_PI, int(n) + 1)
@@ -335,6 +340,10 @@ class SlidingObject(Body):
             return None
         k = self.radius / dist
         return (pose.x + k * dx, pose.y + k * dy), math.atan2(-dy, -dx)
+
+    def contact_shapes(self):
+        """Return the rim: one :class:`Circle` of radius R about the centre."""
+        return (Circle(0.0, 0.0, self.radius),)
 
     def distance(self, pose, point):
         """Signed distance [m] from a world point to the rim (exact)."""

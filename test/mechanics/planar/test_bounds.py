@@ -11,7 +11,7 @@ from impulse_ros.mechanics import ErrorModel, Pose2D
 from impulse_ros.mechanics.planar.errors import planar_error_bounds, planar_monte_carlo
 from impulse_ros.mechanics.planar.impact import planar_impact
 from impulse_ros.mechanics.planar.object import PlanarObject
-from impulse_ros.mechanics.symmetric.impact import Strike, Striker
+from impulse_ros.mechanics.striker import Strike, Striker
 from impulse_ros.mechanics.symmetric.strategy import StrikePlan
 import numpy as np
 import pytest
@@ -77,6 +77,12 @@ def test_monte_carlo_never_exceeds_the_bounds(name, model):
     # Tight: Monte Carlo comes close to the bound (500 draws in a 3-D box).
     assert pos.max() > 0.7 * b.position
     assert ang.max() > 0.7 * b.angle
+    # The rest region along × across the path holds every sample.
+    h = math.atan2(plan.goal.y - START.y, plan.goal.x - START.x)
+    along = (mc[:, 0] - plan.goal.x) * math.cos(h) + (mc[:, 1] - plan.goal.y) * math.sin(h)
+    across = (mc[:, 1] - plan.goal.y) * math.cos(h) - (mc[:, 0] - plan.goal.x) * math.sin(h)
+    assert b.along[0] <= along.min() and along.max() <= b.along[1]
+    assert b.across[0] <= across.min() and across.max() <= b.across[1]
 
 
 def test_a_rotation_that_can_wrap_bounds_the_angle_by_pi():

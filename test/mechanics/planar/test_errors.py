@@ -4,10 +4,10 @@ import math
 from impulse_ros.mechanics import ErrorModel, Pose2D
 from impulse_ros.mechanics.planar.errors import (
     planar_error_bounds, planar_monte_carlo, planar_performability)
-from impulse_ros.mechanics.planar.impact import plan_planar_strikes
 from impulse_ros.mechanics.planar.object import PlanarObject
-from impulse_ros.mechanics.shapes import plan_goal_for, planar_outcome
-from impulse_ros.mechanics.symmetric.impact import Striker
+from impulse_ros.mechanics.planar.plan import plan_planar_strikes
+from impulse_ros.mechanics.shapes import plan_goal_for
+from impulse_ros.mechanics.striker import Striker
 from impulse_ros.sim.puck import SimulatedPuck
 import numpy as np
 import pytest
@@ -118,8 +118,8 @@ def test_sim_applies_friction_noise_to_a_planar_object(single):
     # Same draw as the sim's: the rest is the slide on the drawn surface.
     factor = ErrorModel(friction_spread=0.2).sample(np.random.default_rng(0))[0]
     surface = obj.with_friction(obj.friction * factor)
-    _, _, rest = planar_outcome(surface, STRIKER, START, plan.strike.contact,
-                                plan.strike.heading, plan.strike.velocity)
+    rest = surface.strike(STRIKER, START, plan.strike.contact, plan.strike.heading,
+                          plan.strike.velocity).rest
     got = (rests[0].x, rests[0].y, rests[0].theta)
     assert got == pytest.approx((rest.x, rest.y, rest.theta), abs=1e-9)
 

@@ -2,10 +2,10 @@
 import math
 
 from impulse_ros.mechanics import Pose2D
-from impulse_ros.mechanics.planar.impact import (
-    contact_matrix, plan_planar_strike, plan_planar_strikes, planar_impact, strike_for_twist)
+from impulse_ros.mechanics.planar.impact import contact_matrix, planar_impact, strike_for_twist
 from impulse_ros.mechanics.planar.object import PlanarObject
-from impulse_ros.mechanics.symmetric.impact import InfeasibleStrike, Striker
+from impulse_ros.mechanics.planar.plan import plan_planar_strike, plan_planar_strikes
+from impulse_ros.mechanics.striker import Infeasibility, InfeasibleStrike, Striker
 import numpy as np
 from planar_brute_force import strike_in_body_frame
 import pytest
@@ -71,21 +71,35 @@ def test_bad_contacts_are_rejected(box, bar):
         planar_impact(box, st, (-0.06, 0.0), (1.0, 0.0), ('a', 0.0))
 
 
-@pytest.mark.parametrize('shape', ['box', 'bar'])
-@pytest.mark.parametrize('twist', [(0.8, 0.1, 3.0), (0.5, -0.2, -6.0), (1.0, 0.0, 0.0),
-                                   (0.3, 0.4, 2.0)])
-def test_inverse_then_forward_round_trip(box, bar, shape, twist):
+FEASIBLE = None     #: a round-trip case that must be feasible (the others name the reason)
+
+
+@pytest.mark.parametrize('shape, twist, reason', [
+    ('box', (0.8, 0.1, 3.0), FEASIBLE),
+    ('box', (0.5, -0.2, -6.0), Infeasibility.OUTSIDE_CONE),     # |P_t|/P_n = 2.5
+    ('box', (1.0, 0.0, 0.0), FEASIBLE),
+    ('box', (0.3, 0.4, 2.0), Infeasibility.OUTSIDE_CONE),       # |P_t|/P_n = 0.75
+    ('bar', (0.8, 0.1, 3.0), Infeasibility.OUTSIDE_CONE),       # blocked or outside the cone
+    ('bar', (0.5, -0.2, -6.0), FEASIBLE),
+    ('bar', (1.0, 0.0, 0.0), FEASIBLE),
+    ('bar', (0.3, 0.4, 2.0), Infeasibility.MISSES),             # line of action between discs
+])
+def test_inverse_then_forward_round_trip(box, bar, shape, twist, reason):
     obj = box if shape == 'box' else bar
     st = Striker(0.3, 0.5, 5.0)
     pose = Pose2D(0.1, -0.2, 0.7)
-    try:
-        strike = strike_for_twist(obj, st, pose, *twist)
-    except InfeasibleStrike as exc:
-        assert 'cone' in str(exc) or 'misses' in str(exc)
+    if reason is not FEASIBLE:
+        with pytest.raises(InfeasibleStrike) as exc:
+            strike_for_twist(obj, st, pose, *twist)
+        assert exc.value.reason is reason
         return
+    strike = strike_for_twist(obj, st, pose, *twist)
+    assert math.hypot(*strike.velocity) <= st.max_speed
     c, n, v = strike_in_body_frame(pose, strike)
-    vx, vy, om, _, _ = planar_impact(obj, st, c, n, v)
+    assert obj.boundary_point(Pose2D(0.0, 0.0, 0.0), c, 1e-9) is not None   # on the boundary
+    vx, vy, om, (pn, pt), _ = planar_impact(obj, st, c, n, v)
     assert (vx, vy, om) == pytest.approx(twist, abs=1e-9)
+    assert pn > 0.0 and abs(pt) <= st.friction * pn * (1.0 + 1e-12)   # inside the cone
 
 
 def test_barbell_inverse_on_the_cone_boundary(bar):
@@ -101,13 +115,15 @@ def test_barbell_inverse_on_the_cone_boundary(bar):
     assert planar_impact(bar, st, cb, nb, vb)[:3] == pytest.approx(tw, abs=1e-9)
     tw_out = (p[0] * 1.2 / bar.mass, p[1] / bar.mass,
               (c[0] * p[1] - c[1] * p[0] * 1.2) / bar.inertia)
-    with pytest.raises(InfeasibleStrike):
+    with pytest.raises(InfeasibleStrike) as exc:
         strike_for_twist(bar, st, Pose2D(0.0, 0.0, 0.0), *tw_out)
+    assert exc.value.reason is Infeasibility.OUTSIDE_CONE
 
 
 def test_spin_without_translation_is_infeasible(box):
-    with pytest.raises(InfeasibleStrike, match='without translation'):
+    with pytest.raises(InfeasibleStrike, match='without translation') as exc:
         strike_for_twist(box, Striker(), Pose2D(0, 0, 0), 0.0, 0.0, 3.0)
+    assert exc.value.reason is Infeasibility.OUTSIDE_CONE
 
 
 def test_plan_single_strike_reaches_goal(box):
@@ -129,8 +145,9 @@ def test_plan_single_strike_reaches_goal(box):
 def test_plan_two_strikes_when_one_cannot(box):
     st = Striker(0.3, 0.5, 3.0)
     start, goal = Pose2D(0.0, 0.0, 0.0), Pose2D(0.05, 0.0, 2.5)
-    with pytest.raises(InfeasibleStrike):
+    with pytest.raises(InfeasibleStrike) as exc:
         plan_planar_strike(box, st, start, goal)
+    assert exc.value.reason is Infeasibility.NO_SINGLE
     plans = plan_planar_strikes(box, st, start, goal, max_strikes=4)
     assert 2 <= len(plans) <= 4
     end = plans[-1].predicted

@@ -4,7 +4,7 @@ import math
 from impulse_ros.mechanics import Pose2D
 from impulse_ros.mechanics.planar.impact import planar_impact_at, strike_for_twist
 from impulse_ros.mechanics.planar.object import PlanarObject
-from impulse_ros.mechanics.symmetric.impact import InfeasibleStrike, Striker
+from impulse_ros.mechanics.striker import InfeasibleStrike, Striker
 import numpy as np
 import pytest
 

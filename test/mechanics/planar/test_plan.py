@@ -2,10 +2,13 @@
 import math
 
 from impulse_ros.mechanics import Pose2D
-from impulse_ros.mechanics.planar.impact import (
-    approach_blocked, plan_planar_strike, plan_planar_strikes, planar_impact, strike_for_twist)
-from impulse_ros.mechanics.planar.object import _dop853_step, PlanarObject
-from impulse_ros.mechanics.symmetric.impact import InfeasibleStrike, Strike, Striker
+from impulse_ros.mechanics.planar import slide as slider
+from impulse_ros.mechanics.planar.chain import leg_twist, strike_table, TABLE_TOL
+from impulse_ros.mechanics.planar.impact import approach_blocked, planar_impact, strike_for_twist
+from impulse_ros.mechanics.planar.object import PlanarObject
+from impulse_ros.mechanics.planar.plan import plan_planar_strike, plan_planar_strikes
+from impulse_ros.mechanics.planar.support import PointSupport
+from impulse_ros.mechanics.striker import Infeasibility, InfeasibleStrike, Strike, Striker
 import numpy as np
 from planar_brute_force import brute_slide, strike_in_body_frame
 import pytest
@@ -176,7 +179,6 @@ def test_after_an_imperfect_strike_one_near_strike_ends_the_goal():
 def test_strike_table_serves_any_surface_friction_exactly(bar, box):
     # v²/(μ g) and ω/v are all a rest pose depends on: a table built on one μ serves another
     # by scaling its speeds by √(μ'/μ), and is shared by with_friction copies.
-    from impulse_ros.mechanics.planar.chain import leg_twist, strike_table, TABLE_TOL
     for obj in (bar, box):
         table = strike_table(obj, STRIKER.friction)
         rough = obj.with_friction(0.41)
@@ -187,7 +189,7 @@ def test_strike_table_serves_any_surface_friction_exactly(bar, box):
             u = table.u[i]
             tw = leg_twist(rough, table.features[table.feat[i]], (u[0], u[1], k * u[2]),
                            table.phi_max)
-            got = rough._slide(*tw, None, TABLE_TOL)
+            got = slider.slide(rough, *tw, None, TABLE_TOL)
             assert (got.x, got.y, got.theta) == pytest.approx(tuple(table.pose[i]), abs=1e-9)
 
 
@@ -213,29 +215,18 @@ def test_the_sim_strikes_the_true_boundary_of_a_mistracked_object(box):
 
 def test_single_strike_limit_raises_with_a_reason(bar):
     start, goal = Pose2D(0.0, 0.0, 0.0), Pose2D(0.25, 0.1, 2.0)
-    with pytest.raises(InfeasibleStrike):
+    with pytest.raises(InfeasibleStrike) as single:
         plan_planar_strike(bar, STRIKER, start, goal)
-    with pytest.raises(InfeasibleStrike, match='within 1 strikes'):
+    with pytest.raises(InfeasibleStrike, match='within 1 strikes') as chain:
         plan_planar_strikes(bar, STRIKER, start, goal, max_strikes=1)
-    with pytest.raises(InfeasibleStrike, match='coincide'):
+    with pytest.raises(InfeasibleStrike, match='coincide') as same:
         plan_planar_strikes(bar, STRIKER, start, start)
+    assert single.value.reason is Infeasibility.NO_SINGLE
+    assert chain.value.reason is Infeasibility.TOO_MANY
+    assert same.value.reason is Infeasibility.COINCIDE
 
 
-# -- integrator and re-slip -----------------------------------------------------------------
-def test_written_out_dop853_is_eighth_order():
-    step = _dop853_step(2)
-
-    def rhs(t, y):
-        return [-y[1], y[0]]
-
-    def err(n):
-        y, f, h = [1.0, 0.0], [0.0, 1.0], 2.0 / n
-        for k in range(n):
-            y, f, _, _ = step(rhs, k * h, y, f, h)
-        return math.hypot(y[0] - math.cos(2.0), y[1] - math.sin(2.0))
-    assert 2 ** 7.5 < err(4) / err(8) < 2 ** 9.5
-
-
+# -- re-slip -----------------------------------------------------------------
 def test_reslip_after_a_stick_matches_brute_force():
     # Three support points; the light one sticks, its static force then saturates and it
     # slips again before the object pivots to rest on another point.
@@ -243,14 +234,17 @@ def test_reslip_after_a_stick_matches_brute_force():
     w = np.array([0.2, 0.4, 0.4])
     mass = 0.2
     inertia = mass * float(np.sum(w * np.sum(pts ** 2, axis=1)))
-    obj = PlanarObject('points', mass, inertia, 0.25, 9.81, points=pts, weights=w,
-                       end_radius=0.01)
+    obj = PlanarObject(PointSupport(pts, w, 0.01), mass, inertia, 0.25, 9.81)
+    assert obj.kind == 'points' and obj.strike_tables == {}
     tw = (0.189, -0.324, -6.503)
     record = []
-    got = obj._slide(*tw, record)
-    kinds = [item[0] for item in record]
-    assert kinds == ['slip', 'pivot', 'slip', 'pivot']
-    assert record[1][4] > 0.0            # the first pivot ends in a re-slip
+    got = slider.slide(obj, *tw, record)
+    kinds = [type(item) for item in record]
+    assert kinds == [slider.SlipRecord, slider.PivotRecord, slider.SlipRecord,
+                     slider.PivotRecord]
+    assert record[1].x_end > 0.0            # the first pivot ends in a re-slip
+    assert record[3].x_end == 0.0 and record[3].point == 2   # the last one ends at rest
+    assert record[0].sigma[0] == 0.0 and len(record[0].states) == len(record[0].sigma)
     # The regularised brute force converges linearly in δ; δ = 1e-8 m/s is ~1e-9 off.
     ref = brute_slide(pts, w, mass, inertia, 0.25, 9.81, *tw, reg=1e-8, rtol=1e-11)
     scale = math.hypot(ref[0], ref[1])

@@ -15,7 +15,7 @@ import math
 
 from impulse_ros.mechanics.planar.impact import planar_impact
 from impulse_ros.mechanics.planar.object import PlanarObject
-from impulse_ros.mechanics.symmetric.impact import InfeasibleStrike, Striker
+from impulse_ros.mechanics.striker import InfeasibleStrike, Striker
 import numpy as np
 import pytest
 

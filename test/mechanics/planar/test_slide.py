@@ -1,6 +1,7 @@
 """Forward and inverse slides of non-symmetric planar objects (paper §5.1)."""
 import math
 
+from impulse_ros.mechanics.planar import slide as slider
 from impulse_ros.mechanics.planar.object import PlanarObject
 import numpy as np
 from planar_brute_force import barbell_support, brute_slide, rectangle_grid
@@ -66,8 +67,8 @@ def test_barbell_ends_pivoting_and_stays_stuck():
     tr = obj.trajectory(0.3, 0.0, 15.0, n=400)
     # Once pivoting, the stuck end is fixed in the start frame until rest.
     px, py = obj.points[r.pivot]
-    wx = tr['x'] + np.cos(tr['theta']) * px - np.sin(tr['theta']) * py
-    wy = tr['y'] + np.sin(tr['theta']) * px + np.cos(tr['theta']) * py
+    wx = tr.x + np.cos(tr.theta) * px - np.sin(tr.theta) * py
+    wy = tr.y + np.sin(tr.theta) * px + np.cos(tr.theta) * py
     assert abs(wx[-1] - wx[-2]) < 1e-9 and abs(wy[-1] - wy[-2]) < 1e-9
 
 
@@ -110,7 +111,7 @@ def test_loose_tolerance_slides_stay_close(shape, twist, tol, bound):
     obj = PlanarObject.barbell(0.2, 0.12, 0.3) if shape == 'barbell' else \
         PlanarObject.polygon(BOX, 0.2)
     ref = obj.slide_full(*twist)
-    got = obj._slide(*twist, None, tol)
+    got = slider.slide(obj, *twist, None, tol)
     scale = max(math.hypot(ref.x, ref.y), obj.rho * abs(ref.theta))
     err = max(abs(got.x - ref.x), abs(got.y - ref.y), obj.rho * abs(got.theta - ref.theta))
     assert err <= bound * scale
@@ -136,11 +137,16 @@ def test_slide_is_not_scale_invariant():
 def test_trajectory_ends_at_the_rest_pose():
     obj = PlanarObject.polygon(BOX, 0.2)
     tr = obj.trajectory(0.7, 0.1, 6.0, n=150)
-    assert len(tr['t']) == 150 and np.all(np.diff(tr['t']) > 0)
-    assert (tr['x'][-1], tr['y'][-1], tr['theta'][-1]) == obj.slide(0.7, 0.1, 6.0)
-    assert tr['vx'][0] == pytest.approx(0.7, rel=1e-6) and tr['omega'][0] == pytest.approx(6.0)
-    # Velocities integrate to the path (trapezoid, coarse sampling).
-    assert np.trapezoid(tr['vx'], tr['t']) == pytest.approx(tr['x'][-1], rel=2e-3)
+    assert len(tr.t) == 150 and np.all(np.diff(tr.t) > 0)
+    assert (tr.x[-1], tr.y[-1], tr.theta[-1]) == obj.slide(0.7, 0.1, 6.0)
+    assert tr.v[0] == pytest.approx(math.hypot(0.7, 0.1), rel=1e-6)
+    assert tr.omega[0] == pytest.approx(6.0) and tr.v[-1] == 0.0 and tr.omega[-1] == 0.0
+    # The dense samples behind it: velocities integrate to the path (trapezoid, coarse).
+    rest, (t, x, y, th, vx, vy, om) = slider.sample(obj, 0.7, 0.1, 6.0, 150)
+    assert (rest.x, rest.y) == (x[-1], y[-1]) and np.array_equal(t, tr.t)
+    assert vx[0] == pytest.approx(0.7, rel=1e-6) and vy[0] == pytest.approx(0.1, rel=1e-6)
+    assert np.trapezoid(vx, t) == pytest.approx(x[-1], rel=2e-3)
+    assert np.trapezoid(vy, t) == pytest.approx(y[-1], abs=2e-3 * abs(x[-1]))
 
 
 GOALS = [(0.3, 0.05, 1.0), (0.2, -0.1, -2.0), (0.05, 0.02, 3.0), (0.4, 0.0, 0.0),

@@ -106,6 +106,13 @@ def test_error_bounds_contain_monte_carlo(obj, striker, model):
     assert pos.max() >= 0.6 * b.position  # and they are not loose
     d = np.hypot(mc[:, 0], mc[:, 1])
     assert b.distance_range[0] - 1e-12 <= d.min() and d.max() <= b.distance_range[1] + 1e-12
+    # The rest region (along × across the path) holds every sample, and tightly.
+    h = math.atan2(goal.y - start.y, goal.x - start.x)
+    along = (mc[:, 0] - goal.x) * math.cos(h) + (mc[:, 1] - goal.y) * math.sin(h)
+    across = (mc[:, 1] - goal.y) * math.cos(h) - (mc[:, 0] - goal.x) * math.sin(h)
+    assert b.along[0] - 1e-12 <= along.min() and along.max() <= b.along[1] + 1e-12
+    assert b.across[0] - 1e-12 <= across.min() and across.max() <= b.across[1] + 1e-12
+    assert np.ptp(along) >= 0.6 * np.ptp(b.along) and np.ptp(across) >= 0.6 * np.ptp(b.across)
 
 
 def test_friction_bound_is_exact_scaling(puck, striker):

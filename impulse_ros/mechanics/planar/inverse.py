@@ -1,0 +1,233 @@
+"""
+The inverse slide of a non-symmetric planar object: the least-energy twist reaching a pose.
+
+Frames and units: SI, radians; the goal (x, y, θ) is in the body frame of the start pose and
+the twist (vx, vy, ω) too.  ``obj`` is a :class:`PlanarObject` (``mass``, ``inertia``,
+``rho``, ``mu_g``, ``mean_support_radius``, ``equivalent_disc()`` and the slide of
+:mod:`.slide`).
+
+Method.  A damped Newton/Broyden iteration in the scaled unknowns u = (vx, vy, ρω) started
+from the equivalent symmetric disc (same M, I, friction and mean support radius), with
+goal-scale continuation as a fallback, over the rotation branches θ + 2πk that can be
+cheapest; the least kinetic energy wins.  Its first Jacobian is the disc's (no slide,
+:func:`disc_jacobian`), later ones finite differences; its stages slide at tolerances 1e-6,
+1e-8 and finally 1e-11 (:data:`LADDER`), so only the last one or two slides are accurate
+ones, and a branch whose energy is clearly above the other's is dropped before it is polished.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .slide import LOOSE, slide, TOL
+from .. import validate as check
+from ..body import kinetic_energy
+from ..geometry import TWO_PI, wrap_angle
+
+__all__ = ['LADDER', 'disc_jacobian', 'guess', 'newton', 'residual', 'solve_branch',
+           'solve_inverse']
+
+#: Newton stages (slide tolerance, residual target per metre of goal): cheap slides while far.
+LADDER = ((1e-6, 1e-5), (LOOSE, 1e-7), (TOL, 2e-11))
+
+
+def _energy(obj, u):
+    """Kinetic energy [J] of the scaled unknowns u = (vx, vy, ρω)."""
+    return kinetic_energy(obj.mass, obj.mass, u[0], u[1], u[2])   # ½ I ω² = ½ M (ρω)²
+
+
+def guess(obj, dist, heading, alpha):
+    """
+    Return the equivalent disc's twist for a slide ``dist`` [m] along ``heading`` [rad].
+
+    Scaled unknowns (vx, vy, ρω) for the rotation ``alpha`` [rad]; the uncoupled closed
+    forms (eqs. 27–28) when the disc has no answer.
+    """
+    try:
+        v0, w0 = obj.equivalent_disc().solve_inverse(dist, alpha)
+    except Exception:   # noqa: B902 - fall back to the uncoupled closed forms
+        v0 = math.sqrt(2.0 * obj.mu_g * dist)
+        w0 = math.copysign(math.sqrt(2.0 * obj.mu_g * obj.mass * obj.mean_support_radius
+                                     * abs(alpha) / obj.inertia), alpha)
+    return [v0 * math.cos(heading), v0 * math.sin(heading), obj.rho * w0]
+
+
+def residual(obj, u, goal, tol=TOL):
+    """Return the slide's miss (x, y, ρθ) [m] of the goal from the scaled unknowns u."""
+    # Python floats: np.float64 arithmetic would make the unrolled integrator ~3x slower.
+    r = slide(obj, float(u[0]), float(u[1]), float(u[2]) / obj.rho, None, tol)
+    return [r.x - goal[0], r.y - goal[1], obj.rho * (r.theta - goal[2])]
+
+
+def disc_jacobian(obj, u):
+    """
+    Jacobian of the equivalent disc's slide map at u = (vx, vy, ρω) (costs no slide).
+
+    The disc goes straight along v, its distance D and rotation A from the symmetric
+    table: (x, y, ρθ) = (D cos h, D sin h, ρ A), h the heading of v.  Central
+    differences on it; the first Newton steps try it before any finite-difference slide.
+    """
+    disc = obj.equivalent_disc()
+    jac = np.empty((3, 3))
+    hk = 1e-6 * max(math.sqrt(sum(v * v for v in u)), 1e-9)
+
+    def fmap(w):
+        v = math.hypot(w[0], w[1])
+        dist, rot = disc.slide(v, w[2] / obj.rho)
+        c, s = (w[0] / v, w[1] / v) if v > 0.0 else (1.0, 0.0)
+        return np.array([dist * c, dist * s, obj.rho * rot])
+    for k in range(3):
+        up, um = list(u), list(u)
+        up[k] += hk
+        um[k] -= hk
+        jac[:, k] = (fmap(up) - fmap(um)) / (2.0 * hk)
+    return jac
+
+
+def _fd_jacobian(obj, u, goal, r, slide_tol):
+    """Forward differences on loose slides (1e-4 relative Jacobian error)."""
+    jac = np.empty((3, 3))
+    jac_tol = max(slide_tol, LOOSE)
+    base = r if slide_tol == jac_tol else residual(obj, u, goal, jac_tol)
+    for k in range(3):
+        hk = 1e-4 * max(math.sqrt(sum(v * v for v in u)), 1e-6)
+        up = list(u)
+        up[k] += hk
+        jac[:, k] = (np.array(residual(obj, up, goal, jac_tol)) - np.array(base)) / hk
+    return jac
+
+
+def _line_search(obj, u, step, goal, nr, slide_tol):
+    """Return (u, residual, |residual|) of the first halving of ``step`` that descends, or None."""
+    lam = 1.0
+    for _ in range(12):
+        un = [u[k] + lam * step[k] for k in range(3)]
+        rn = residual(obj, un, goal, slide_tol)
+        nn = math.sqrt(sum(v * v for v in rn))
+        if nn < nr:
+            return un, rn, nn
+        lam *= 0.5
+    return None
+
+
+def newton(obj, u, goal, scale, bound=math.inf, max_iter=40):
+    """
+    Damped Newton with Broyden updates in the scaled unknowns u = (vx, vy, ρω).
+
+    The stages of :data:`LADDER` share one Jacobian (the equivalent disc's first, finite
+    differences on loose slides when it fails to descend): each slides at its tolerance
+    until the residual is within its target times the goal ``scale`` [m] or stops falling
+    (its noise floor); the last, accurate one then takes one or two iterations.
+    An iterate whose energy is clearly above ``bound`` [J] (another branch's) is given up.
+    Returns (u, |residual|), the residual infinite when given up.
+    """
+    jac, tried_disc, fresh = None, False, False
+    for slide_tol, target in LADDER:
+        target *= scale
+        r = residual(obj, u, goal, slide_tol)
+        nr = math.sqrt(sum(v * v for v in r))
+        for _ in range(max_iter):
+            # The energy is known to about the relative residual (distance ∝ speed²):
+            # give up once even 3x that margin cannot bring it under the bound.
+            if _energy(obj, u) > bound * (1.0 + 3.0 * nr / scale + 1e-6):
+                return u, math.inf
+            if nr <= target:
+                break
+            if jac is None and not tried_disc:
+                jac, fresh, tried_disc = disc_jacobian(obj, u), False, True
+            elif jac is None:
+                jac, fresh = _fd_jacobian(obj, u, goal, r, slide_tol), True
+            else:
+                fresh = False
+            try:
+                step = -np.linalg.solve(jac, r)
+            except np.linalg.LinAlgError:
+                break
+            found = _line_search(obj, u, step, goal, nr, slide_tol)
+            if found is None:
+                if fresh:
+                    break       # no descent even along a fresh Newton step: noise floor
+                jac = None
+                continue
+            un, rn, nn = found
+            dx = np.array(un) - u
+            df = np.array(rn) - r
+            jac = jac + np.outer(df - jac @ dx, dx) / float(dx @ dx)
+            u, r, nr = un, rn, nn
+    return u, nr
+
+
+def solve_branch(obj, gx, gy, alpha, bound=math.inf):
+    """
+    Return the twist (vx, vy, ω) reaching (gx, gy) [m] turning by ``alpha`` [rad], or None.
+
+    None when the branch is dearer than ``bound`` [J] or neither Newton from the disc guess
+    nor its continuation in the size of the goal converges.
+    """
+    dist, heading = math.hypot(gx, gy), math.atan2(gy, gx)
+    scale = max(dist, obj.rho * abs(alpha))
+    tol = 2e-11 * scale         # a few times the slide's own accuracy
+    goal = (gx, gy, alpha)
+    u, nr = newton(obj, guess(obj, dist, heading, alpha), goal, scale, bound)
+    if math.isinf(nr):
+        return None             # dearer than the branch already solved
+    if nr > tol:
+        # Continuation in the size of the goal from where the disc guess is good.
+        u = None
+        prev = None
+        for f in (0.05, 0.15, 0.3, 0.5, 0.75, 1.0):
+            g = (f * gx, f * gy, f * alpha)
+            start = guess(obj, f * dist, heading, f * alpha) if u is None else \
+                [v * math.sqrt(f / prev) for v in u]
+            u, nr = newton(obj, start, g, f * scale)
+            if nr > 1e-9 * f * scale:
+                return None
+            prev = f
+    return [float(u[0]), float(u[1]), float(u[2]) / obj.rho]
+
+
+def _branches(obj, gx, gy, base):
+    """Return the rotations to solve: θ, and the other turn (first if the disc rates it less)."""
+    other = base - math.copysign(TWO_PI, base)
+    # The far turn only when the equivalent disc says it may be cheaper (20 % margin
+    # for the asymmetry), and the one it rates cheaper first: the other is polished
+    # only if it still undercuts it after the loose Newton stage.
+    e_near = _energy(obj, guess(obj, math.hypot(gx, gy), 0.0, base))
+    e_far = _energy(obj, guess(obj, math.hypot(gx, gy), 0.0, other))
+    if e_far < 1.2 * e_near:
+        return [base, other] if e_near <= e_far else [other, base]
+    return [base]
+
+
+def solve_inverse(obj, x, y, theta, branches=True):
+    """
+    Least-energy body twist (vx, vy [m/s], ω [rad/s]) that slides the object to (x, y, θ).
+
+    Goal in the body frame of the start pose [m, rad].  With ``branches`` the rotation is
+    taken modulo 2π and the branches θ + 2πk that can be cheapest (the nearest turn each
+    way) are solved, keeping the least kinetic energy M|v|²/2 + Iω²/2; otherwise θ is the
+    literal rotation.  Raises ValueError when no twist reaches the goal.
+    """
+    gx, gy, gth = check.real('x', x), check.real('y', y), check.real('theta', theta)
+    base = wrap_angle(gth) if branches else gth
+    if gx == 0.0 and gy == 0.0 and base == 0.0:
+        return 0.0, 0.0, 0.0
+    if base == 0.0:
+        # Pure translation: straight, eq. 27 (any other branch turns a full 2π more).
+        d = math.hypot(gx, gy)
+        v0 = math.sqrt(2.0 * obj.mu_g * d)
+        return v0 * gx / d, v0 * gy / d, 0.0
+    best = None
+    for a in (_branches(obj, gx, gy, base) if branches else [base]):
+        sol = solve_branch(obj, gx, gy, a, math.inf if best is None else best[0])
+        if sol is None:
+            continue
+        e = _energy(obj, [sol[0], sol[1], obj.rho * sol[2]])
+        if best is None or e < best[0]:
+            best = (e, sol)
+    if best is None:
+        raise ValueError(f'no initial twist slides the object to the goal '
+                         f'(x={gx:.6g} m, y={gy:.6g} m, theta={gth:.6g} rad): the Newton '
+                         f'iteration and its continuation failed on every rotation branch')
+    return tuple(best[1])

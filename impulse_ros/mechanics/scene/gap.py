@@ -1,0 +1,157 @@
+"""
+Gaps between placed contact primitives: how far apart two outlines are, where, and along what.
+
+A primitive is a :class:`~..body.Circle` or a :class:`~..body.Polygon` (body frame) placed at
+a world pose.  A *gap* is a signed distance [m]: > 0 apart, 0 touching, < 0 overlapping, and
+continuous along a motion, so the first contact is its first root.  With it come the contact
+point (world) and the unit normal pointing from the first body into the second.  Between two
+polygons the first contact is always a vertex on an edge, so the gap is the least signed
+distance of a vertex of one to the other's boundary.
+"""
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from ..body import Circle
+
+__all__ = ['Gap', 'place', 'primitive_gap', 'wall_gap', 'signed_distance']
+
+
+class Gap(NamedTuple):
+    """Signed distance [m], contact point (x, y) [m] and unit normal (from the first body)."""
+
+    gap: float
+    point: tuple
+    normal: tuple
+
+
+def place(shape, pose):
+    """
+    Return a primitive in world coordinates: ('circle', (cx, cy), r) or ('polygon', k × 2, 0).
+
+    ``pose`` is a world (x [m], y [m], θ [rad]) triple or a :class:`~..geometry.Pose2D`.
+    """
+    px, py, th = pose
+    c, s = math.cos(th), math.sin(th)
+    if isinstance(shape, Circle):
+        return ('circle', (px + c * shape.x - s * shape.y, py + s * shape.x + c * shape.y),
+                shape.r)
+    return ('polygon', [(px + c * x - s * y, py + s * x + c * y) for x, y in shape.vertices],
+            0.0)
+
+
+def signed_distance(vertices, points):
+    """
+    Signed distances [m] of (n × 2) points to a polygon's boundary (< 0 inside), and more.
+
+    Returns (distance (n,), nearest boundary points (n × 2), outward unit normals (n × 2)):
+    the normal is the edge's outward normal, or, at a vertex, the direction from it to the
+    point (outward for a point outside).  Inside is the even–odd rule, so the polygon may be
+    non-convex; it must be counter-clockwise for the edge normals to point out.
+    """
+    p = np.asarray(points, dtype=float).reshape(-1, 2)
+    a = vertices
+    e = np.roll(vertices, -1, axis=0) - a                         # k × 2 edges
+    ee = np.einsum('ij,ij->i', e, e)
+    w = p[:, None, :] - a[None, :, :]                              # n × k × 2
+    t = np.clip(np.einsum('nkj,kj->nk', w, e) / ee, 0.0, 1.0)
+    q = a[None, :, :] + t[..., None] * e[None, :, :]
+    d = np.hypot(*(p[:, None, :] - q).transpose(2, 0, 1))
+    k = np.argmin(d, axis=1)
+    rows = np.arange(len(p))
+    near, dist = q[rows, k], d[rows, k]
+    up = (a[None, :, 1] > p[:, None, 1]) != (np.roll(a, -1, axis=0)[None, :, 1] > p[:, None, 1])
+    with np.errstate(divide='ignore', invalid='ignore'):
+        cross = a[None, :, 0] + (p[:, None, 1] - a[None, :, 1]) * e[None, :, 0] / e[None, :, 1]
+    inside = np.count_nonzero(up & (cross > p[:, None, 0]), axis=1) % 2 == 1
+    edge_n = np.column_stack((e[:, 1], -e[:, 0])) / np.sqrt(ee)[:, None]
+    tk = t[rows, k]
+    at_end = (tk <= 0.0) | (tk >= 1.0)
+    diff = p - near
+    ln = np.hypot(diff[:, 0], diff[:, 1])
+    sign = np.where(inside, -1.0, 1.0)[:, None]
+    normal = np.where((at_end & (ln > 0.0))[:, None],
+                      diff / np.where(ln > 0.0, ln, 1.0)[:, None] * sign, edge_n[k])
+    return np.where(inside, -dist, dist), near, normal
+
+
+def _circle_circle(ca, ra, cb, rb):
+    dx, dy = cb[0] - ca[0], cb[1] - ca[1]
+    dist = math.hypot(dx, dy)
+    n = (dx / dist, dy / dist) if dist > 0.0 else (1.0, 0.0)
+    gap = dist - ra - rb
+    return Gap(gap, (ca[0] + n[0] * (ra + 0.5 * gap), ca[1] + n[1] * (ra + 0.5 * gap)), n)
+
+
+def point_to_polygon(verts, px, py):
+    """
+    Return (signed distance, nearest point, outward unit normal) of one point to a polygon.
+
+    ``verts`` a sequence of (x, y) counter-clockwise.  The normal is the nearest edge's
+    outward normal, or at a nearest vertex the direction from the polygon to the point
+    outside it (its reverse inside).  Pure Python, for the few vertices of a contact shape;
+    :func:`signed_distance` serves many points at once.
+    """
+    best, near, normal, inside, at_vertex = math.inf, None, None, False, False
+    n = len(verts)
+    for k in range(n):
+        ax, ay = verts[k]
+        bx, by = verts[(k + 1) % n]
+        ex, ey = bx - ax, by - ay
+        if (ay > py) != (by > py) and px < ax + (py - ay) * ex / ey:
+            inside = not inside
+        ee = ex * ex + ey * ey
+        t = min(max(((px - ax) * ex + (py - ay) * ey) / ee, 0.0), 1.0)
+        qx, qy = ax + t * ex, ay + t * ey
+        d = math.hypot(px - qx, py - qy)
+        if d < best:
+            ln = math.sqrt(ee)
+            best, near, normal, at_vertex = d, (qx, qy), (ey / ln, -ex / ln), t in (0.0, 1.0)
+    if at_vertex and best > 0.0:
+        sign = -1.0 if inside else 1.0
+        normal = (sign * (px - near[0]) / best, sign * (py - near[1]) / best)
+    return (-best if inside else best), near, normal
+
+
+def _circle_polygon(c, r, verts):
+    """Gap from a circle to a polygon; the normal points from the circle into the polygon."""
+    d, near, out = point_to_polygon(verts, c[0], c[1])
+    return Gap(d - r, near, (-out[0], -out[1]))
+
+
+def _polygon_polygon(va, vb):
+    best = None
+    for verts, others, sign in ((va, vb, 1.0), (vb, va, -1.0)):
+        for px, py in others:        # a vertex of one against the other's boundary
+            d, _, out = point_to_polygon(verts, px, py)
+            if best is None or d < best[0]:
+                best = (d, (px, py), (sign * out[0], sign * out[1]))
+    return Gap(*best)
+
+
+def primitive_gap(pa, pb):
+    """Return the :class:`Gap` between two placed primitives (normal from ``pa`` into ``pb``)."""
+    ka, ga, ra = pa
+    kb, gb, rb = pb
+    if ka == 'circle' and kb == 'circle':
+        return _circle_circle(ga, ra, gb, rb)
+    if ka == 'circle':
+        return _circle_polygon(ga, ra, gb)
+    if kb == 'circle':
+        g = _circle_polygon(gb, rb, ga)
+        return Gap(g.gap, g.point, (-g.normal[0], -g.normal[1]))
+    return _polygon_polygon(ga, gb)
+
+
+def wall_gap(prim, wall):
+    """Return the :class:`Gap` from a placed primitive to a cushion (normal: into the wall)."""
+    kind, geom, r = prim
+    pts = np.asarray(geom, dtype=float).reshape(-1, 2)
+    g = wall.gap(pts)
+    i = int(np.argmin(g))
+    ox, oy = wall.normal
+    return Gap(float(g[i]) - r, (float(pts[i, 0]) + r * ox, float(pts[i, 1]) + r * oy),
+               (ox, oy))

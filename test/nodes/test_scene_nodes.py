@@ -1,0 +1,68 @@
+"""The nodes on a table with cushions and a neighbour: strikes keep clear, or goals are refused."""
+import math
+
+from geometry_msgs.msg import Pose2D as Pose2DMsg
+from nav_msgs.msg import Odometry
+import pytest
+from rclpy.exceptions import InvalidParameterValueException
+from rclpy.parameter import Parameter
+from ros_harness import Loop
+
+pytestmark = pytest.mark.usefixtures('ros')
+
+TABLE = {'table.bounds': [-0.98, -0.52, 0.98, 0.52], 'object.radius': 0.03165,
+         'neighbours.names': ['ring'], 'neighbours.ring.radius': 0.03165,
+         'neighbours.ring.initial_x': 0.3, 'neighbours.ring.initial_y': 0.0}
+
+
+@pytest.fixture
+def loop():
+    lp = Loop(**TABLE, **{'planner.learn': False})
+    yield lp
+    lp.close()
+
+
+def test_a_goal_behind_the_neighbour_is_reached_without_moving_it(loop):
+    seen, odom = [], []
+    loop.client.create_subscription(Pose2DMsg, 'neighbours/ring/pose', seen.append, 10)
+    loop.client.create_subscription(Odometry, 'neighbours/ring/odom', odom.append, 10)
+    loop.wait_connected()
+    out = loop.goal(0.6, 0.0, 0.5)
+    assert out['state'] == 'succeeded', out
+    assert float(out['position_error']) <= 0.005
+    assert loop.spin_until(lambda: seen and odom, 5.0)
+    ring = odom[-1].pose.pose.position
+    assert math.hypot(ring.x - 0.3, ring.y) < 1e-9 and odom[-1].child_frame_id == 'ring'
+    assert math.hypot(seen[-1].x - 0.3, seen[-1].y) < 1e-9
+    assert loop.planner.logic.world.neighbours['ring'][1].x == pytest.approx(0.3)
+
+
+def test_a_goal_on_the_neighbour_is_rejected_naming_it(loop):
+    loop.wait_connected()
+    out = loop.goal(0.31, 0.0, 0.0)
+    assert out['state'] == 'rejected' and out['reason'].startswith('blocked: ')
+
+
+def test_a_goal_off_the_table_is_rejected(loop):
+    loop.wait_connected()
+    out = loop.goal(1.2, 0.0, 0.0)
+    assert out['state'] == 'rejected' and 'off the table' in out['reason']
+
+
+def test_a_moved_neighbour_is_where_the_planner_plans_around(loop):
+    loop.wait_connected()
+    pub = loop.client.create_publisher(Pose2DMsg, 'neighbours/ring/set_pose', 10)
+    assert loop.spin_until(lambda: pub.get_subscription_count() > 0, 5.0)
+    pub.publish(Pose2DMsg(x=0.0, y=0.3, theta=0.0))
+    world = loop.planner.logic.world
+    assert loop.spin_until(
+        lambda: abs(loop.planner.logic.world.neighbours['ring'][1].y - 0.3) < 1e-9, 5.0), world
+    out = loop.goal(0.0, 0.45, 0.0)      # the ring now stands on the way: round it
+    assert out['state'] == 'succeeded', out
+    assert loop.sim.puck.contacts == []
+
+
+def test_a_neighbour_name_that_is_no_ros_name_is_refused_at_start():
+    from impulse_ros.nodes.planner_node import PlannerNode
+    with pytest.raises((ValueError, InvalidParameterValueException), match='neighbours.names'):
+        PlannerNode(parameter_overrides=[Parameter('neighbours.names', value=['bad name'])])
