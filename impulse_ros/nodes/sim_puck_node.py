@@ -5,9 +5,10 @@ Subscribes ``striker/strike_pose`` + ``striker/cmd_vel`` (paired by equal
 stamp), ``sim/set_pose`` and ``neighbours/<name>/set_pose``; publishes ``puck/pose`` (what a
 camera tracker reports: optional noise, dropouts, latency, outliers), ``puck/odom`` (the
 truth), ``neighbours/<name>/pose`` and ``/odom`` for every other object on the table (a
-strike plays the whole scene: every contact, every cushion) and ``diagnostics`` ("sim_puck: commands" after every command: counts
-of accepted and refused commands, and the last refusal, its key and its
-command's stamp, so a planner can tie a refusal to the strike it sent).
+strike plays the whole scene: every contact, every cushion) and ``diagnostics``
+("sim_puck: commands" after every command: counts of accepted and refused commands, and the
+last refusal, its key and its command's stamp, so a planner can tie a refusal to the strike
+it sent).
 Commands are vetted by :class:`sim.CommandGate`, the impulse and slide come
 from :class:`sim.SimulatedPuck` (its models warmed up before the timers start
 and whenever the object changes), the camera from :class:`sim.Tracker`; this
