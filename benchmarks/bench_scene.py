@@ -11,7 +11,8 @@ plays the same scene: the largest difference of the rest poses, whether the cont
 and the time ratio in this run.
 
 Then the planner in a scene (``--goals``, default 100): random goals for the puck on the same
-table with four ring pucks as neighbours at random (10 layouts), on the ROS-free loop of the
+table with four ring pucks as neighbours at random (10 layouts; goals 0.1 m or more from the
+cushions, where a striker head of 2 cm fits beside the puck all round), on the ROS-free loop of the
 nodes (:class:`VirtualTable`), noise-free and on the real table (the tracker and the unknown
 table of ``bench_real_table.py``, learning on): goals reached (of those a clear plan exists
 for), strikes per goal, unplanned contacts (target 0 noise-free, ≤ 1 % with noise), neighbours
@@ -160,9 +161,9 @@ def loop(label, goals, rng, noisy):
         vt = VirtualTable(planner, sim)
         vt.settle(0.5)
         for _ in range(per):
-            while True:
-                gx, gy = rng.uniform(BOUNDS[0] + 0.06, BOUNDS[2] - 0.06), \
-                    rng.uniform(BOUNDS[1] + 0.06, BOUNDS[3] - 0.06)
+            while True:   # room for the striker's head all round (R + 2 r_s + margin < 0.1 m)
+                gx, gy = rng.uniform(BOUNDS[0] + 0.1, BOUNDS[2] - 0.1), \
+                    rng.uniform(BOUNDS[1] + 0.1, BOUNDS[3] - 0.1)
                 if all(math.hypot(gx - x, gy - y) > 0.08 for x, y in placed[1:]):
                     break
             t = time.perf_counter()
@@ -170,8 +171,7 @@ def loop(label, goals, rng, noisy):
             times.append((time.perf_counter() - t) / max(out.strikes, 1))
             outcomes.append(out)
             if out.state.value != 'succeeded':
-                refused[out.reason.split(';')[0].split(':')[0] + ': ' +
-                        (out.reason.split(': ')[1] if ': ' in out.reason else '')[:40]] += 1
+                refused[out.reason.split(';')[0]] += 1
             vt.settle(0.5)
     n = len(outcomes)
     ok = [o for o in outcomes if o.state.value == 'succeeded']

@@ -97,8 +97,9 @@ class Motion:
     frame); between two samples the position and the yaw are the cubic Hermite interpolants
     of the sampled positions and velocities (x' = vx, y' = vy, θ' = ω), the velocities linear.
     That is the dense output of an ODE solver of order 3: with the samples the slides take
-    (a few hundred, denser where the state changes fastest) it is within ~1e-9 m of the exact
-    slide (tests say so).  ``duration`` [s]; times before 0 are 0, after it the rest.
+    (a few hundred, denser where the state changes fastest) it is within ~1e-9 m of a
+    symmetric object's exact slide and ~1e-7 m of a non-symmetric one's (the interpolant of
+    its integrator's steps).  ``duration`` [s]; times before 0 are 0, after it the rest.
 
     Friction only takes energy, so ½M(|v|² + ρ²ω²) (ρ² = I/M) never grows: the sample at the
     start of an interval bounds the speed and the spin over all of it, and :meth:`travel`

@@ -233,22 +233,34 @@ def error_bounds(obj, striker, plan: StrikePlan, model: ErrorModel, samples=81) 
         rows += _refine_extremes(obj, striker, plan, ks, grid, rows)
     dists = [v for r in rows for v in r[2]]
     rots = [v for r in rows for v in r[3]]
-    along = [v for r in rows for v in r[4]]
-    across = [v for r in rows for v in r[5]]
     return ErrorBounds(
         max(r[0] for r in rows),
         max(r[1] for r in rows),
         (min(dists), max(dists)),
         (min(rots), max(rots)),
-        along=(min(along), max(along)),
-        across=(min(across), max(across)),
+        along=_padded_range(rows, 4, len(grid)),
+        across=_padded_range(rows, 5, len(grid)),
     )
 
 
+def _padded_range(rows, index, n_grid):
+    """
+    Return the (min, max) of a projection over the sweep, widened by half its largest step.
+
+    Along the direction grid the rest point moves smoothly (it is linear in k), so an
+    extreme between two grid points exceeds them by at most about half the step between
+    them: a pad of half the largest step holds it (the Monte Carlo tests say so) without the
+    local searches the radius and the angle need to be tight.
+    """
+    values = np.array([r[index] for r in rows])           # (grid and refined) × k ends
+    steps = np.abs(np.diff(values[:n_grid], axis=0))
+    pad = 0.5 * float(np.max(steps)) if len(steps) else 0.0
+    return float(np.min(values)) - pad, float(np.max(values)) + pad
+
+
 def _refine_extremes(obj, striker, plan, ks, grid, rows):
-    """Polish each extreme of the sweep between its grid neighbours (bounded Brent)."""
-    measures = [lambda r: r[0], lambda r: r[1], lambda r: max(r[4]), lambda r: -min(r[4]),
-                lambda r: max(r[5]), lambda r: -min(r[5])]
+    """Polish the largest position and angle errors between their grid neighbours (Brent)."""
+    measures = [lambda r: r[0], lambda r: r[1]]
     refined = []
     for measure in measures:
         i = int(np.argmax([measure(r) for r in rows]))

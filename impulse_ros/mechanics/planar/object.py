@@ -241,12 +241,14 @@ class PlanarObject(Body):
         """
         Return the slide as a function of time, on the integrator's own dense output.
 
-        The samples are those of every DOP853 step (and of every phase's switch), so the
-        :class:`Motion` interpolates within steps, never across a kink of the dynamics.
+        The samples are the ends and middles of every DOP853 step (and every phase's switch),
+        so the :class:`Motion` interpolates within steps, never across a kink of the dynamics;
+        it is within ~1e-7 m of the slide (finer samples do not do better: the order-3
+        interpolant of a step is the limit).
         """
         record = []
         rest = slider.slide(self, *self._twist(vx, vy, omega), record)
-        t, x, y, theta, wx, wy, om = slider.dense(self, record)
+        t, x, y, theta, wx, wy, om = slider.dense(self, record, sub=2)
         t, x, y, theta = (np.append(a, b) for a, b in ((t, rest.duration), (x, rest.x),
                                                        (y, rest.y), (theta, rest.theta)))
         wx, wy, om = (np.append(a, 0.0) for a in (wx, wy, om))
