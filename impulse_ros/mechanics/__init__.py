@@ -18,6 +18,7 @@ from .planar.impact import planar_impact, strike_for_twist
 from .planar.object import PlanarObject
 from .planar.plan import plan_planar_strike, plan_planar_strikes
 from .planning import GoalPlan, plan_goal
+from .scene import Contact, Scene, SceneOutcome, Table
 from .striker import ImpactResult, Infeasibility, InfeasibleStrike, Strike, Striker
 from .symmetric.baseline import forward_by_integration, paper_bisection
 from .symmetric.impact import cone_limit, impact, strike_for
@@ -29,6 +30,10 @@ from .symmetric.support import SupportDistribution
 from .verdict import Performability, performability
 
 __all__ = [
+    'Contact',
+    'Scene',
+    'SceneOutcome',
+    'Table',
     'Body',
     'Slide',
     'StrikeOutcome',
