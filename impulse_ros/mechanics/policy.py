@@ -24,6 +24,55 @@ independent of e.  :func:`policy_constants` computes ``p* = sup p`` and
 :func:`.errors.error_bounds` at one size, on a grid clustered at the cone
 edge, each sup raised by the largest jump between neighbouring samples (the
 numerical part of the argument).  ``E* = max(p*, a*)``.
+
+The proof
+---------
+The policy (what plan_goal executes, re-planning from every rest pose), with
+e_s the success size (:meth:`PolicyConstants.success_size`, policy level) and
+γ = :data:`APPROACH_FRACTION`:
+
+* F, bound within tolerance: strike at the goal;
+* F, otherwise: approach — strike at the waypoint on the way that leaves a
+  tail of size γ e_s (same shape, so its own bound is within γ·tolerance);
+* I: two strikes over the bisector point, each leg turning α/2 at ratio
+  q/m (leg size ≤ c_L e, c_L = ½ max(m/q, 1)); only the first is executed.
+
+Lemma 1 (one strike).  A strike aimed at pose T leaves the object at T
+moved by at most (p e_T', a e_T' / R) with e_T' the strike's own size, so
+the new residual has size ≤ e(T) + E e_T' (triangle inequality in the max
+norm; wrapping only shrinks α).  Hence, with the level's constants:
+
+* F direct, e ≤ e_s: within tolerance (p e ≤ tol_p, a e ≤ tol_a R);
+  otherwise e' ≤ E e;
+* F approach: e' ≤ γ e_s + E (e − γ e_s);
+* I: e' ≤ (1 + E) c_L e, and the new residual is feasible: its ratio is at
+  most (q/m + a)/(1 − p) ≤ q for m ≥ q, (q/m)(1 + a)/(1 − p q/m) ≤ q
+  otherwise — exactly the conditions on m in :func:`policy_constants`.
+
+The class after an F strike is unknown, so the recursion takes the worse
+of both; whether the policy strikes directly or approaches is decided by
+the strike's own bound, so for sizes where both can happen (between e_s
+and the size where the *best* shape fits) it takes the worse as well.
+
+Lemma 2 (monotonicity).  Every map above increases with e and the success
+test is monotone, so P_n(c, e) does not increase with e (induction on n):
+evaluating on a geometric grid with sizes rounded *up* is conservative.
+
+Theorem.  For a bounded model the recursion
+N(F, e) = 1 (e ≤ e_s), max(1 + N(·, h(e)), …) and N(I, e) = 1 + N(F, K e),
+K = c_L (1 + E*), h(e) = γ e_s + E*(e − γ e_s), terminates when
+K (γ + E*(1 − γ)) < 1 (then every map shrinks sizes above e_s), and its
+value is the strikes_bound: no realisation of the errors needs more.
+A strike for a residual of size e needs at most √e × sup(speed/√size)
+(scaling again); states whose strikes (legs: c_L e) could pass the speed
+limit, and counts above MAX_COUNT, are counted as failure (P = 0): the
+policy splits such strikes (plan_strikes) and nothing is claimed for them.
+
+For a normal model each strike's errors are within the smallest level
+k σ that contains all three (rounded up, probability from erf(k/√2)^n),
+transitions use that level's constants (the policy's own tail and margin
+stay those of ±3σ; above it leg 2 may be infeasible) and errors beyond the
+last level count as failure, so P_n is a lower bound.
 """
 
 from __future__ import annotations
@@ -224,52 +273,8 @@ def strike_count_distribution(
     sups of :func:`policy_constants`); for a normal model they bound the
     distribution of the number of strikes from below.
 
-    The policy (what plan_goal executes, re-planning from every rest pose), with
-    e_s the success size (:meth:`PolicyConstants.success_size`, policy level) and
-    γ = :data:`APPROACH_FRACTION`:
-
-    * F, bound within tolerance: strike at the goal;
-    * F, otherwise: approach — strike at the waypoint on the way that leaves a
-      tail of size γ e_s (same shape, so its own bound is within γ·tolerance);
-    * I: two strikes over the bisector point, each leg turning α/2 at ratio
-      q/m (leg size ≤ c_L e, c_L = ½ max(m/q, 1)); only the first is executed.
-
-    Lemma 1 (one strike).  A strike aimed at pose T leaves the object at T
-    moved by at most (p e_T', a e_T' / R) with e_T' the strike's own size, so
-    the new residual has size ≤ e(T) + E e_T' (triangle inequality in the max
-    norm; wrapping only shrinks α).  Hence, with the level's constants:
-
-    * F direct, e ≤ e_s: within tolerance (p e ≤ tol_p, a e ≤ tol_a R);
-      otherwise e' ≤ E e;
-    * F approach: e' ≤ γ e_s + E (e − γ e_s);
-    * I: e' ≤ (1 + E) c_L e, and the new residual is feasible: its ratio is at
-      most (q/m + a)/(1 − p) ≤ q for m ≥ q, (q/m)(1 + a)/(1 − p q/m) ≤ q
-      otherwise — exactly the conditions on m in :func:`policy_constants`.
-
-    The class after an F strike is unknown, so the recursion takes the worse
-    of both; whether the policy strikes directly or approaches is decided by
-    the strike's own bound, so for sizes where both can happen (between e_s
-    and the size where the *best* shape fits) it takes the worse as well.
-
-    Lemma 2 (monotonicity).  Every map above increases with e and the success
-    test is monotone, so P_n(c, e) does not increase with e (induction on n):
-    evaluating on a geometric grid with sizes rounded *up* is conservative.
-
-    Theorem.  For a bounded model the recursion
-    N(F, e) = 1 (e ≤ e_s), max(1 + N(·, h(e)), …) and N(I, e) = 1 + N(F, K e),
-    K = c_L (1 + E*), h(e) = γ e_s + E*(e − γ e_s), terminates when
-    K (γ + E*(1 − γ)) < 1 (then every map shrinks sizes above e_s), and its
-    value is the strikes_bound: no realisation of the errors needs more.
-    A strike for a residual of size e needs at most √e × sup(speed/√size)
-    (scaling again); states whose strikes (legs: c_L e) could pass the speed
-    limit, and counts above MAX_COUNT, are counted as failure (P = 0): the
-    policy splits such strikes (plan_strikes) and nothing is claimed for them.
-
-    For a normal model each strike's errors are within the smallest level
-    k σ that contains all three (rounded up, probability from erf(k/√2)^n),
-    transitions use that level's constants (the policy's own tail and margin
-    stay those of ±3σ; above it leg 2 may be infeasible) and errors beyond the
-    last level count as failure, so P_n is a lower bound.
+    The policy, its lemmas and the theorem behind the bound are in the module docstring
+    ("The proof").
     """
     tol_ar = angle_tolerance * radius
     e_s = consts.success_size(position_tolerance, angle_tolerance, radius)
