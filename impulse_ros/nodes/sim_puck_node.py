@@ -29,8 +29,8 @@ from . import params
 from .msgs import pose_from_msg, pose_to_msg, run, stamp_nanoseconds, yaw_to_quaternion
 from ..goal.logic import ANGLE_LIMIT, WORKSPACE_LIMIT
 from ..mechanics import Pose2D, rotate
-from ..mechanics.scene import Scene
 from ..sim import CommandGate, SimulatedPuck, Tracker
+from ..sim.puck import place_scene
 
 MODEL_PREFIXES = ('object.', 'surface.')   #: the parameters the sim's object is built from
 
@@ -126,28 +126,28 @@ class SimPuckNode(Node):
             self._tick_timer = self.create_timer(1.0 / v['sim.rate'], self._tick)
             self._publish_timer = self.create_timer(1.0 / v['sim.publish_rate'], self._publish)
 
+    def _surroundings(self, values, bodies):
+        """Return the table and the neighbours {name: (body, pose)}: where they are, or start."""
+        now = {} if self.puck is None else {n: e[1] for n, e in self.puck.neighbours.items()}
+        return params.make_world(values, {}).table, {
+            n: (body, now.get(n) or params.neighbour_start(values, n))
+            for n, body in bodies.items()}
+
     def _check_surroundings(self, values, obj, bodies):
         """Refuse (ValueError) a table or neighbours the objects overlap or lie off."""
-        scene = Scene(params.make_world(values, {}).table, values['scene.restitution'],
-                      values['scene.friction'])
-        now = {} if self.puck is None else {n: e[1] for n, e in self.puck.neighbours.items()}
-        scene.add('puck', obj, self.puck.pose if self.puck is not None else
-                  Pose2D(values['sim.initial_x'], values['sim.initial_y'],
-                         values['sim.initial_theta']))
-        for n, body in bodies.items():
-            scene.add(n, body, now.get(n) or params.neighbour_start(values, n))
+        table, neighbours = self._surroundings(values, bodies)
+        pose = self.puck.pose if self.puck is not None else Pose2D(
+            values['sim.initial_x'], values['sim.initial_y'], values['sim.initial_theta'])
+        place_scene(table, values['scene.restitution'], values['scene.friction'],
+                    {'puck': (obj, pose), **neighbours})
 
     def _place_surroundings(self, setup):
         """Give the sim its table and neighbours (where they are now, or where they start)."""
-        v = setup.values
-        table = params.make_world(v, {}).table
-        if table is None and not self.neighbours:
+        table, neighbours = self._surroundings(setup.values, setup.neighbours)
+        if table is None and not neighbours:
             return
-        where = {n: entry[1] for n, entry in self.puck.neighbours.items()}
-        self.puck.set_surroundings(
-            table, {n: (body, where.get(n) or params.neighbour_start(v, n))
-                    for n, body in setup.neighbours.items()},
-            v['scene.restitution'], v['scene.friction'])
+        self.puck.set_surroundings(table, neighbours, setup.values['scene.restitution'],
+                                   setup.values['scene.friction'])
 
     # -- commands --------------------------------------------------------------------
     def _now(self):

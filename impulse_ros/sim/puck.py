@@ -20,7 +20,7 @@ import numpy as np
 from ..mechanics import ErrorModel, Pose2D, rotate
 from ..mechanics.scene import Scene
 
-__all__ = ['SimulatedPuck', 'warm_up']
+__all__ = ['SimulatedPuck', 'place_scene', 'warm_up']
 
 RIM_TOLERANCE = 0.05   #: contacts this far off the rim (relative to R) still hit it
 WARM_UP_SPEED = 0.5    #: [m/s] of the rehearsal strike (at most the striker's limit)
@@ -90,6 +90,18 @@ class _SceneSlide:
         return pose, ((0.0, 0.0) if done else velocity), (0.0 if done else omega), done
 
 
+def place_scene(table, restitution, friction, bodies):
+    """
+    Return a :class:`Scene` holding ``bodies`` ({name: (body, pose)}, in order) on ``table``.
+
+    ValueError naming the body that overlaps another or lies off the table.
+    """
+    scene = Scene(table, restitution, friction)
+    for name, (body, pose) in bodies.items():
+        scene.add(name, body, pose)
+    return scene
+
+
 class SimulatedPuck:
     """
     An object on the table: strike it, advance time, read its state.
@@ -123,10 +135,10 @@ class SimulatedPuck:
         ``table`` None is endless; ``neighbours`` maps names to (body, pose).  ValueError if
         anything overlaps or is off the table.
         """
-        scene = Scene(table, restitution, friction)
-        scene.add(PUCK, self.obj, self.pose)
-        for name, (body, pose) in neighbours.items():
-            scene.add(name, warm_up(body, self.striker), pose)
+        scene = place_scene(table, restitution, friction, {
+            PUCK: (self.obj, self.pose),
+            **{name: (warm_up(body, self.striker), pose) for name, (body, pose) in
+               neighbours.items()}})
         self.table = table
         self.neighbours = {name: [scene.bodies[name], pose] for name, (_, pose) in
                            neighbours.items()}
@@ -210,10 +222,11 @@ class SimulatedPuck:
 
     def _play_scene(self, t, hit, friction_factor):
         """Play the strike through the whole scene (every object on the drawn surface)."""
-        scene = Scene(self.table, self.contact_restitution, self.contact_friction)
-        scene.add(PUCK, self.obj.with_friction(self.obj.friction * friction_factor), self.pose)
-        for name, (body, pose) in self.neighbours.items():
-            scene.add(name, body.with_friction(body.friction * friction_factor), pose)
+        everything = {PUCK: (self.obj, self.pose), **{n: tuple(e) for n, e in
+                                                      self.neighbours.items()}}
+        scene = place_scene(self.table, self.contact_restitution, self.contact_friction, {
+            name: (body.with_friction(body.friction * friction_factor), pose)
+            for name, (body, pose) in everything.items()})
         outcome = scene.simulate({PUCK: (hit.velocity[0], hit.velocity[1], hit.omega)})
         self.contacts += [(t + c.time, c) for c in outcome.events]
         return _SceneSlide(outcome, t)
