@@ -192,7 +192,7 @@ def _table_gap(shapes, poses, table):
     return best
 
 
-def _approach(world, plan, obj_name_shapes):
+def _approach(world, plan):
     """Return a :class:`Verdict` on the striker's approach to the plan's contact."""
     cx, cy = plan.strike.contact
     if world.reach is not None and not inside_polygon(world.reach, cx, cy):
@@ -226,7 +226,7 @@ def check_strike(obj: Body, striker, plan, model, world: World) -> Verdict:
     table' (the swept region crosses a cushion), 'blocked by <name>' (it comes within the
     margin of a neighbour).
     """
-    approach = _approach(world, plan, obj.contact_shapes())
+    approach = _approach(world, plan)
     if not approach.clear:
         return approach
     shapes = obj.contact_shapes()
