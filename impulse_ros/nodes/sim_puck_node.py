@@ -181,8 +181,9 @@ class SimPuckNode(Node):
             return
         self.gate.accept()
         self.get_logger().info(
-            f'strike {self.puck.strikes}: v0={hit.speed:.4f} m/s ω0={hit.omega:+.3f} rad/s '
-            f'({"sticking" if hit.sticking else "slipping"}), slide of {duration:.3f} s')
+            f'strike {self.puck.strikes} ({self.puck.last_struck}): v0={hit.speed:.4f} m/s '
+            f'ω0={hit.omega:+.3f} rad/s ({"sticking" if hit.sticking else "slipping"}), '
+            f'slide of {duration:.3f} s')
         self._publish_counts('accepted')
 
     def _refused(self, refusal):

@@ -119,6 +119,7 @@ class SimulatedPuck:
         self.velocity, self.omega = (0.0, 0.0), 0.0
         self.slide = None
         self.strikes = 0
+        self.last_struck = None    #: name of the object the last strike hit
         #: the table (None: endless) and the other objects {name: [body, pose]}; with either,
         #: a strike plays the whole scene (:class:`Scene`)
         self.table, self.neighbours = None, {}
@@ -164,12 +165,37 @@ class SimulatedPuck:
 
     def inward_normal(self, contact):
         """
-        Yaw [rad] of the inward normal at ``contact`` on the boundary now; None off it.
+        Yaw [rad] of the inward normal at ``contact`` on the struck object now; None off all.
 
         Within the impact's rim tolerance (5 % of R); the normal is the body's own
         (:meth:`Body.inward_normal`: through the centre for a round object).
         """
-        return self.obj.inward_normal(self.pose, contact, RIM_TOLERANCE * self.obj.radius)
+        found = self.struck(contact)
+        return None if found is None else found[2][1]
+
+    def struck(self, contact):
+        """
+        Return (name, body, (boundary point, normal yaw)) of the object the contact is on.
+
+        The object whose boundary lies nearest ``contact``, within the rim tolerance of
+        each (5 % of its R); None when the contact is on no object.  The puck is one of
+        them, the neighbours the others: one striker serves the whole table.
+        """
+        best = None
+        for name, body, pose in self._objects():
+            found = body.boundary_point(pose, contact, RIM_TOLERANCE * body.radius)
+            if found is None:
+                continue
+            gap = math.dist(found[0], contact)
+            if best is None or gap < best[0]:
+                best = (gap, name, body, found)
+        return None if best is None else best[1:]
+
+    def _objects(self):
+        """Yield (name, body, pose) of every object on the table, the puck first."""
+        yield PUCK, self.obj, self.pose
+        for name, (body, pose) in self.neighbours.items():
+            yield name, body, pose
 
     def state_of(self, name=PUCK):
         """Return (pose, world velocity (vx, vy) [m/s], ω [rad/s]) of the puck or a neighbour."""
@@ -191,43 +217,45 @@ class SimulatedPuck:
 
     def strike(self, t, contact, velocity):
         """
-        Hit the puck at time ``t``; returns (ImpactResult, slide duration) or raises ValueError.
+        Hit the object at ``contact`` at time ``t``; (ImpactResult, slide duration), or ValueError.
 
         ``contact`` [m] and ``velocity`` [m/s] are world-frame; the striker meets the true
-        object (its commanded orientation is the gate's to check).  Refused (ValueError with
-        the reason) while sliding, off the rim, when the striker does not approach, or when
-        the slide would overflow.
+        object whose boundary is nearest the contact (:meth:`struck`: the puck or a
+        neighbour; its commanded orientation is the gate's to check).  Refused (ValueError
+        with the reason) while anything slides, off every boundary, when the striker does not
+        approach, or when the slide would overflow.
         """
         if self.sliding:
-            raise ValueError('the puck is still sliding')
+            raise ValueError('an object is still sliding')
+        found = self.struck(contact)
+        if found is None:
+            raise ValueError("the contact is on no object's boundary")
+        name, body, (point, normal) = found
+        pose = self.state_of(name)[0]
         friction_factor, scale, delta = self.noise.sample(self.rng)
         vel = rotate((scale * velocity[0], scale * velocity[1]), delta)
-        surface = self.obj.with_friction(self.obj.friction * friction_factor)
+        surface = body.with_friction(body.friction * friction_factor)
         # The striker meets the true boundary (the command was planned on a tracked pose) at
         # the point nearest the commanded contact, with the true normal there; the impact
         # depends on the striker's friction only, the slide on the surface's (§4).
-        found = self.obj.boundary_point(self.pose, contact, RIM_TOLERANCE * self.obj.radius)
-        if found is None:
-            raise ValueError("the contact is not on the object's boundary")
-        out = surface.strike(self.striker, self.pose, *found, vel)
+        out = surface.strike(self.striker, pose, point, normal, vel)
         rest = (out.rest.x, out.rest.y, out.rest.theta, out.duration)
         if not all(math.isfinite(v) for v in rest):
             raise ValueError(f'striker speed {math.hypot(*vel):.3g} m/s overflows the slide')
         if self.table is None and not self.neighbours:
             self.slide = _Slide(surface, self.pose, out.twist, t)
         else:
-            self.slide = self._play_scene(t, out.hit, friction_factor)
+            self.slide = self._play_scene(t, name, out.hit, friction_factor)
         self.strikes += 1
+        self.last_struck = name
         return out.hit, self.slide.duration
 
-    def _play_scene(self, t, hit, friction_factor):
-        """Play the strike through the whole scene (every object on the drawn surface)."""
-        everything = {PUCK: (self.obj, self.pose), **{n: tuple(e) for n, e in
-                                                      self.neighbours.items()}}
+    def _play_scene(self, t, name, hit, friction_factor):
+        """Play a strike of ``name`` through the whole scene (each object on the drawn surface)."""
         scene = place_scene(self.table, self.contact_restitution, self.contact_friction, {
-            name: (body.with_friction(body.friction * friction_factor), pose)
-            for name, (body, pose) in everything.items()})
-        outcome = scene.simulate({PUCK: (hit.velocity[0], hit.velocity[1], hit.omega)})
+            other: (body.with_friction(body.friction * friction_factor), pose)
+            for other, body, pose in self._objects()})
+        outcome = scene.simulate({name: (hit.velocity[0], hit.velocity[1], hit.omega)})
         self.contacts += [(t + c.time, c) for c in outcome.events]
         return _SceneSlide(outcome, t)
 

@@ -6,6 +6,7 @@ equivalent disc (0.1–0.7 s here, more on a busy machine) while the sim's timer
 the planner saw its pose stream fall silent.  Timings are compared within one run (the
 first strike against the median of the next ones), with a margin for a busy machine.
 """
+import math
 import statistics
 import time
 
@@ -123,3 +124,26 @@ def test_surroundings_that_overlap_are_refused():
     sim = SimulatedPuck(ring, Striker(), Pose2D(0.0, 0.0, 0.0))
     with pytest.raises(ValueError, match='overlaps'):
         sim.set_surroundings(None, {'other': (ring, Pose2D(0.05, 0.0, 0.0))})
+
+
+def test_the_striker_hits_whichever_object_the_contact_is_on():
+    ring = SlidingObject(0.17, 0.03165, support='ring')
+    sim = SimulatedPuck(ring, Striker(), Pose2D(0.0, 0.0, 0.0))
+    sim.set_surroundings(Table((-0.98, -0.52, 0.98, 0.52)),
+                         {'other': (box(), Pose2D(0.3, 0.2, 0.5))})
+    rim = Pose2D(0.3, 0.2, 0.5).apply((-0.06, 0.0))          # the box's −x face
+    name, body, (point, normal) = sim.struck(rim)
+    assert name == 'other' and math.dist(point, rim) < 1e-12
+    assert normal == pytest.approx(0.5) and sim.inward_normal(rim) == pytest.approx(0.5)
+    sim.strike(0.0, rim, (0.6 * math.cos(0.5), 0.6 * math.sin(0.5)))
+    t = 0.0
+    while sim.sliding:
+        t += 0.01
+        sim.advance(t)
+    assert sim.last_struck == 'other' and sim.contacts == []
+    assert sim.pose == Pose2D(0.0, 0.0, 0.0)                 # the puck was not touched
+    moved = sim.state_of('other')[0]
+    assert math.hypot(moved.x - 0.3, moved.y - 0.2) > 0.05
+    assert sim.struck((0.6, -0.3)) is None                   # on no object
+    with pytest.raises(ValueError, match="on no object's boundary"):
+        sim.strike(t, (0.6, -0.3), (0.5, 0.0))
