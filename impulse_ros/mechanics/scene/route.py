@@ -5,8 +5,12 @@ Planning in a world with edges and neighbours: strikes that keep clear, or a rou
 strike of the plan to :func:`.clearance.check_strike`.  A plan that is not clear is replaced
 by a route through a waypoint (a first strike to it, then the plan from it, each checked the
 same way; the least energy of the first few clear routes, nearest detours first); where none
-is clear the goal is refused with what blocks it (:class:`Blocked`).  The goal logic
-re-plans after every strike, so only the first strike is ever executed as planned.
+is clear the goal is refused with what blocks it (:class:`Blocked`), unless ``probe``
+allows a *probe*: while the table is still being learnt the error model is wide (μ known
+to some tens of percent, so every slide's region is long) and nothing far is provably clear;
+a short strike whose whole region is clear, toward the goal where possible, then teaches
+the model what the next plan needs.  The goal logic re-plans after every strike, so only
+the first strike is ever executed as planned.
 """
 from __future__ import annotations
 
@@ -22,12 +26,15 @@ from ..shapes import error_bounds_for, plan_goal_for, single_strike_for
 from ..striker import Infeasibility, InfeasibleStrike
 from ..verdict import Performability
 
-__all__ = ['Blocked', 'plan_goal_in_world', 'waypoints']
+__all__ = ['Blocked', 'plan_goal_in_world', 'probe_strike', 'waypoints']
 
 #: Waypoints tried at most per goal (nearest detours first).
 MAX_WAYPOINTS = 16
 #: Clear routes compared for the least energy before the search stops.
 ROUTES = 3
+#: [m] probe lengths tried (longest first: a longer slide teaches more), and directions.
+PROBE_LENGTHS = (0.12, 0.08, 0.05, 0.03)
+PROBE_DIRECTIONS = 16
 
 
 class Blocked(InfeasibleStrike):
@@ -124,13 +131,16 @@ def _legs_pass_clear(obj, poses, world):
 
 
 def plan_goal_in_world(obj, striker, start: Pose2D, goal: Pose2D, model, world: World, *,
-                       position_tolerance, angle_tolerance, max_strikes) -> GoalPlan:
+                       position_tolerance, angle_tolerance, max_strikes,
+                       probe=False) -> GoalPlan:
     """
     Return a :class:`~..planning.GoalPlan` whose strikes keep clear of ``world``.
 
     Raises :class:`Blocked` naming what is in the way when no clear plan exists within
     ``max_strikes`` (``blocked by ring``, ``out of reach``, ``against the cushion``, …), and
-    :class:`~..striker.InfeasibleStrike` when the goal cannot be planned at all.
+    :class:`~..striker.InfeasibleStrike` when the goal cannot be planned at all.  With
+    ``probe`` (the caller learns from every strike) a blocked goal gets a clear probe
+    strike instead where one exists (:func:`probe_strike`).
     """
     _check_ends(obj, start, goal, world)
     tol = {'position_tolerance': position_tolerance, 'angle_tolerance': angle_tolerance}
@@ -147,14 +157,44 @@ def plan_goal_in_world(obj, striker, start: Pose2D, goal: Pose2D, model, world: 
                 if len(routes) == ROUTES:
                     break
     if not routes:
-        raise Blocked(f'{blocked.reason}; no clear route within {max_strikes} strikes',
-                      blocked.blocker)
+        why = f'{blocked.reason}; no clear route within {max_strikes} strikes'
+        found = probe_strike(obj, striker, start, goal, model, world) \
+            if probe and max_strikes >= 2 else None
+        if found is None:
+            raise Blocked(why, blocked.blocker)
+        verdict = Performability('no', 'maybe', 0, f'{why} under the model as learnt so far: '
+                                 'a probe strike to learn from')
+        return GoalPlan([found], None, why, error_bounds_for(obj, striker, found, model),
+                        verdict)
     _, w, strikes = min(routes, key=lambda r: r[0])
     reason = f'the direct strike is {blocked.reason}'
     verdict = Performability('no', 'maybe', 0, f'{reason}; routed through ({w.x:.3f}, '
                              f'{w.y:.3f}) m: no strike bound is proved for a route')
     return GoalPlan(strikes, None, reason, error_bounds_for(obj, striker, strikes[0], model),
                     verdict)
+
+
+def probe_strike(obj, striker, start: Pose2D, goal: Pose2D, model, world: World):
+    """
+    Return a short strike whose whole error region under ``model`` is clear, or None.
+
+    Translations of ``PROBE_LENGTHS`` in ``PROBE_DIRECTIONS`` directions, the longest first
+    (a longer slide teaches the model more) and, of one length, those that end nearest the
+    goal first; the first whose :func:`.clearance.check_strike` passes.
+    """
+    heading = math.atan2(goal.y - start.y, goal.x - start.x)
+    turns = np.linspace(0.0, 2.0 * math.pi, PROBE_DIRECTIONS, endpoint=False)
+    for length in PROBE_LENGTHS:
+        ends = [Pose2D(start.x + length * math.cos(heading + a),
+                       start.y + length * math.sin(heading + a), start.theta) for a in turns]
+        for end in sorted(ends, key=lambda p: math.hypot(goal.x - p.x, goal.y - p.y)):
+            try:
+                plan = single_strike_for(obj, striker, start, end)
+            except (InfeasibleStrike, ValueError):
+                continue
+            if check_strike(obj, striker, plan, model, world).clear:
+                return plan
+    return None
 
 
 def _via(obj, striker, start, w, goal, model, world, max_strikes, tol):

@@ -131,3 +131,32 @@ def test_a_goal_off_the_table_or_on_a_neighbour_is_refused(goal, word):
     with pytest.raises(Blocked, match=word):
         plan_goal_in_world(PUCK, STRIKER, START, goal, EXACT,
                            world({'ring': (PUCK, Pose2D(0.3, 0.0, 0.0))}), **TOL)
+
+
+WIDE = ErrorModel(friction_spread=0.9, direction_error=0.12)   #: a table not learnt yet
+
+
+def test_under_a_wide_model_a_blocked_goal_gets_a_clear_probe_or_is_refused():
+    w = world({'ring': (PUCK, Pose2D(0.3, 0.0, 0.0)), 'post': (PUCK, Pose2D(-0.25, 0.2, 0.0))})
+    goal = Pose2D(0.6, 0.0, 0.5)
+    with pytest.raises(Blocked):
+        plan_goal_in_world(PUCK, STRIKER, START, goal, WIDE, w, **TOL)
+    out = plan_goal_in_world(PUCK, STRIKER, START, goal, WIDE, w, probe=True, **TOL)
+    probe, = out.strikes
+    assert out.verdict.multi == 'maybe' and 'probe' in out.verdict.reason
+    assert check_strike(PUCK, STRIKER, probe, WIDE, w).clear
+    moved = math.hypot(probe.goal.x - START.x, probe.goal.y - START.y)
+    assert 0.0 < moved <= 0.12 + 1e-9 and probe.goal.theta == START.theta
+    # Toward the goal where it can: it ends nearer the goal than it started.
+    assert math.hypot(goal.x - probe.goal.x, goal.y - probe.goal.y) < 0.6
+    for factor in (0.1, 1.9):   # the model's extremes of μ: the slide ten times as long
+        assert play(PUCK.with_friction(PUCK.friction * factor), probe, w).events == []
+
+
+def test_a_probe_needs_room_for_its_whole_region():
+    crowd = {f'n{k}': (PUCK, Pose2D(0.075 * math.cos(a), 0.075 * math.sin(a), 0.0))
+             for k, a in enumerate(np.linspace(0.0, 2 * math.pi, 8, endpoint=False))}
+    w = world(crowd)
+    with pytest.raises(Blocked):
+        plan_goal_in_world(PUCK, STRIKER, START, Pose2D(0.6, 0.0, 0.0), WIDE, w, probe=True,
+                           **TOL)
