@@ -22,15 +22,20 @@ from .mechanics.planar.object import PlanarObject
 from .mechanics.scene import Table, World
 
 
-def default_config():
-    """Path of the shipped parameter YAML: the source tree's, else the installed share's."""
+def default_config(name='impulse_ros.yaml'):
+    """
+    Return the path of a shipped parameter YAML: the source tree's, else the installed share's.
+
+    ``impulse_ros.yaml`` holds every parameter; ``air_hockey.yaml`` layers a table with three
+    neighbours over it.
+    """
     here = os.path.dirname(os.path.abspath(__file__))
-    source = os.path.normpath(os.path.join(here, '..', 'config', 'impulse_ros.yaml'))
+    source = os.path.normpath(os.path.join(here, '..', 'config', name))
     if os.path.exists(source):
         return source
     from ament_index_python.packages import get_package_share_directory
 
-    return os.path.join(get_package_share_directory('impulse_ros'), 'config', 'impulse_ros.yaml')
+    return os.path.join(get_package_share_directory('impulse_ros'), 'config', name)
 
 
 @dataclass(frozen=True)
@@ -200,6 +205,7 @@ SCENE = (
           'frame, x0, y0, x1, y1, … [m]; [0.0] = the whole table', -ENDLESS, ENDLESS),
     _spec('scene.margin', 0.005, 'clearance kept from cushions and neighbours [m]', 0.0, 0.5),
 )
+FIRST_OBJECT = 'puck'   #: the first object's name (object.*, puck/*); no neighbour's
 #: What a neighbour ``neighbours.<name>.`` takes of ``object.*``, and where the sim puts it.
 NEIGHBOUR_FIELDS = ('support', 'mass', 'radius', 'inertia', 'support_inner_radius', 'length',
                     'mass_ratio', 'vertices')
@@ -210,6 +216,9 @@ def neighbour_specs(name):
     if not name or not all(c.isalnum() or c == '_' for c in name):
         raise ValueError(f'neighbours.names: {name!r} must be letters, digits and _ (a ROS '
                          'name part)')
+    if name == FIRST_OBJECT:
+        raise ValueError(f"neighbours.names: {FIRST_OBJECT!r} is the first object's name "
+                         '(object.*, puck/*)')
     table = {s.name: s for s in OBJECT}
     out = [Spec(f'neighbours.{name}.{f}', *_fields(table[f'object.{f}']), read_only=True)
            for f in NEIGHBOUR_FIELDS]
@@ -253,13 +262,32 @@ def cross_check(values):
 
 def load_yaml(path, specs=None):
     """
-    Flattened ``ros__parameters`` of a node YAML file, validated against ``specs``.
+    Flattened ``ros__parameters`` of node YAML files, validated against ``specs``.
 
-    Raises ``ValueError`` with one clear line for a missing file, bad YAML or an
-    invalid parameter.  Keys not in ``specs`` (other nodes' parameters) are
-    ignored; unset parameters take their defaults.
+    ``path``: one file, or a sequence of files layered as ``--params-file`` layers them
+    (a later file's value wins).  With the default specs, ``neighbours.names`` and each
+    named neighbour's ``neighbours.<name>.*`` are read too.  Raises ``ValueError`` with one
+    clear line for a missing file, bad YAML or an invalid parameter.  Keys not in ``specs``
+    (other nodes' parameters) are ignored; unset parameters take their defaults.
     """
-    specs = specs or (OBJECT + PLANNER + SIM + SCENE)
+    flat = {}
+    for one in [path] if isinstance(path, (str, os.PathLike)) else path:
+        flat.update(_parameters_of(one))
+    if specs is not None:
+        return _checked(flat, specs)
+    names = flat.get('neighbours.names', [])
+    if not (isinstance(names, list) and all(isinstance(n, str) for n in names)):
+        raise ValueError(f'neighbours.names must be a list of names; got {names!r}')
+    if len(set(names)) != len(names):
+        raise ValueError(f'neighbours.names names an object twice: {names}')
+    specs = OBJECT + PLANNER + SIM + SCENE
+    for name in names:
+        specs += neighbour_specs(name)      # ValueError naming a bad name
+    return dict(_checked(flat, specs), **{'neighbours.names': list(names)})
+
+
+def _parameters_of(path):
+    """Return the flattened ``ros__parameters`` of every node section of one YAML file."""
     try:
         with open(path) as fh:
             doc = yaml.safe_load(fh) or {}
@@ -267,10 +295,15 @@ def load_yaml(path, specs=None):
         raise ValueError(f'cannot read {path}: {exc.strerror}') from None
     except yaml.YAMLError as exc:
         raise ValueError(f'{path} is not valid YAML: {exc}'.splitlines()[0]) from None
-    flat = {}
+    out = {}
     for section in doc.values() if isinstance(doc, dict) else ():
         if isinstance(section, dict) and isinstance(section.get('ros__parameters'), dict):
-            _flatten(section['ros__parameters'], '', flat)
+            _flatten(section['ros__parameters'], '', out)
+    return out
+
+
+def _checked(flat, specs):
+    """Return the values of ``specs``: their defaults, then ``flat``'s, each checked."""
     table = {s.name: s for s in specs}
     values = {s.name: s.default for s in specs}
     for name, value in flat.items():

@@ -18,13 +18,15 @@ the node's ``diagnostics`` do.  :meth:`VirtualTable.bump` and
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+import functools
 import math
 
 from . import config
-from .goal import GoalLogic, GoalState, TableEstimator
+from .goal import GoalLogic, GoalState, TableEstimator, TableGoals
 from .mechanics import Pose2D
 from .sim import CommandGate, SimulatedPuck, Tracker
 from .sim.commands import NS
+from .sim.puck import PUCK
 
 __all__ = ['GoalOutcome', 'VirtualTable']
 
@@ -41,7 +43,7 @@ class GoalOutcome:
     duration: float              #: [s] from goal to terminal status
     refused: int                 #: strikes the sim refused (a moving puck among them)
     contacts: int = 0            #: contacts the sim played during the goal (none planned)
-    displaced: float = 0.0       #: [m] largest move of a neighbour during the goal
+    displaced: float = 0.0       #: [m] largest move of any other object during the goal
 
 
 class VirtualTable:
@@ -67,10 +69,8 @@ class VirtualTable:
         self._unread_refusals = []             #: refusals the planner has not read yet
         self._strike_stamp = None              #: [ns] of the command the planner sent last
         self.moving_strikes = 0                #: commands that reached a sliding object
-        self.logic = GoalLogic(config.make_object(planner), config.make_striker(planner),
-                               config.make_goal_config(planner), self._on_strike,
-                               self.statuses.append,
-                               estimator=estimator, clock=self._planner_clock)
+        self.goals = TableGoals(self._logics(planner, estimator))
+        self.logic = self.goals.first           #: the puck's
         start = Pose2D(sim['sim.initial_x'], sim['sim.initial_y'], sim['sim.initial_theta'])
         self.puck = SimulatedPuck(config.make_object(sim), config.make_striker(sim), start,
                                   config.make_error_model(sim, 'sim.noise.'),
@@ -83,6 +83,24 @@ class VirtualTable:
         self._ids = 0
         self.neighbour_trackers = {}
         self._scene(planner, sim)
+
+    def _logics(self, planner, estimator):
+        """Build a GoalLogic per object the planner knows, the puck's first, one estimator."""
+        striker, cfg = config.make_striker(planner), config.make_goal_config(planner)
+        first = GoalLogic(config.make_object(planner), striker, cfg, self._on_strike,
+                          self.statuses.append, functools.partial(self._on_model, PUCK),
+                          estimator=estimator, clock=self._planner_clock)
+        logics = {PUCK: first}
+        for n in planner.get('neighbours.names', []):
+            logics[n] = GoalLogic(config.make_neighbour(planner, n), striker, cfg,
+                                  self._on_strike, self.statuses.append,
+                                  functools.partial(self._on_model, n),
+                                  estimator=first.estimator, clock=self._planner_clock, name=n)
+        return logics
+
+    def _on_model(self, name, estimate):
+        """Refresh the other objects' models: a strike of ``name`` taught the whole table."""
+        self.goals.refresh_models(besides=name)
 
     def _scene(self, planner, sim):
         """
@@ -99,11 +117,10 @@ class VirtualTable:
             self.puck.set_surroundings(table, truth, sim.get('scene.restitution', 0.9),
                                        sim.get('scene.friction', 0.1))
         known = list(planner.get('neighbours.names', []))
-        belief = {n: (config.make_neighbour(planner, n), config.neighbour_start(planner, n))
-                  for n in known}
-        world = config.make_world({**self._scene_defaults(), **planner}, belief)
-        if not world.empty:
-            self.logic.set_world(world)
+        starts = {n: config.neighbour_start(planner, n) for n in known}
+        for name, logic in self.goals.logics.items():
+            logic.set_world(config.make_world({**self._scene_defaults(), **planner},
+                                              self.goals.others(name, starts)))
         for k, n in enumerate(n for n in known if n in truth):
             self.neighbour_trackers[n] = Tracker(
                 sim['sim.pose_noise.position'], sim['sim.pose_noise.angle'],
@@ -170,7 +187,7 @@ class VirtualTable:
         unread, self._unread_refusals = self._unread_refusals, []
         for refusal in unread:
             if refusal.stamp == self._strike_stamp:
-                self.logic.on_refusal(self.t, refusal.key, refusal.text)
+                self.goals.on_refusal(self.t, refusal.key, refusal.text)
 
     def _planner_clock(self):
         """Read the planner's clock after a plan: ``plan_latency`` of table time has passed."""
@@ -196,14 +213,17 @@ class VirtualTable:
         """Advance the fake clock by one sim step."""
         self._advance_table()
         self._read_refusals()
-        for seen in self.tracker.due(self.t):
-            self.logic.on_pose(self.t, seen)
-        for name, tracker in self.neighbour_trackers.items():
+        for name, tracker in self._trackers():
             for seen in tracker.due(self.t):
-                self.logic.on_neighbour(name, seen)
+                self.goals.on_pose(name, self.t, seen)
         if self.t >= self._next_tick:
             self._next_tick += 0.05
-            self.logic.tick(self.t)
+            self.goals.tick(self.t)
+
+    def _trackers(self):
+        """Yield (name, tracker) of every object the planner sees, the puck first."""
+        yield PUCK, self.tracker
+        yield from self.neighbour_trackers.items()
 
     def settle(self, seconds):
         """Run the clock for ``seconds`` with no goal change."""
@@ -211,19 +231,25 @@ class VirtualTable:
         while self.t < end:
             self.step()
 
-    def run_goal(self, x, y, theta, timeout=120.0) -> GoalOutcome:
-        """Send a goal and run until it ends (or ``timeout`` simulated seconds pass)."""
+    def run_goal(self, x, y, theta, timeout=120.0, subject=PUCK) -> GoalOutcome:
+        """
+        Send a goal for ``subject`` (the puck or a neighbour) and run until it ends.
+
+        Or until ``timeout`` simulated seconds pass.  The errors are the subject's true ones;
+        ``displaced`` is the largest move of any other object.
+        """
         self._ids += 1
         refused_before, contacts_before = len(self.refusals), len(self.puck.contacts)
-        before = {n: entry[1] for n, entry in self.puck.neighbours.items()}
+        names = [PUCK, *self.puck.neighbours]
+        before = {n: self.puck.state_of(n)[0] for n in names}
         t0 = self.t
-        task = self.logic.on_goal(self.t, str(self._ids), x, y, theta)
+        task = self.goals.on_goal(subject, self.t, str(self._ids), x, y, theta)
         while not task.state.terminal and self.t - t0 < timeout:
             self.step()
-        truth = self.puck.pose
+        truth = self.puck.state_of(subject)[0]
         goal = task.goal or Pose2D(0.0, 0.0, 0.0)
-        moved = max([before[n].distance_to(entry[1]) for n, entry in
-                     self.puck.neighbours.items()] + [0.0])
+        moved = max([before[n].distance_to(self.puck.state_of(n)[0]) for n in names
+                     if n != subject] + [0.0])
         return GoalOutcome(task.state, task.strikes, task.reason, truth.distance_to(goal),
                            truth.angle_error(goal), self.t - t0,
                            len(self.refusals) - refused_before,

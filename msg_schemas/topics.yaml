@@ -23,7 +23,7 @@ topics:
     subscribers: [impulse_planner]
     frame: world
     units: {x: m, y: m, theta: rad}
-    semantics: desired rest configuration; a new goal preempts the current one.
+    semantics: desired rest configuration of the puck; a new goal (for any object) preempts the current one.
   striker/strike_pose:
     type: geometry_msgs/msg/PoseStamped
     publishers: [impulse_planner]
@@ -55,6 +55,16 @@ topics:
     frame: world (header.frame_id), child_frame_id <name>
     units: {pose: m and quaternion, twist.linear: m/s in the object's frame, twist.angular.z: rad/s}
     semantics: the neighbour's full state, as puck/odom is the puck's (it moves only when struck by another object).
+  neighbours/<name>/goal_pose:
+    type: geometry_msgs/msg/Pose2D
+    publishers: []
+    subscribers: [impulse_planner]
+    frame: world
+    units: {x: m, y: m, theta: rad}
+    semantics: >-
+      desired rest configuration of that neighbour; one goal at a time over the whole table: a
+      new goal for any object (goal_pose included) preempts the running one, and each goal's
+      status names its object (key "object").
   neighbours/<name>/set_pose:
     type: geometry_msgs/msg/Pose2D
     publishers: []
@@ -78,7 +88,8 @@ topics:
     semantics: >-
       impulse_planner: one DiagnosticStatus per goal and state change, name "impulse_planner: goal",
       message = state (planning | striking | sliding | succeeded | failed | rejected | preempted);
-      values goal_id (unique across planner restarts), state, strike, reason, goal_*, pose_*,
+      values goal_id (unique across planner restarts), object (puck, or the neighbour's name),
+      state, strike, reason, goal_*, pose_*,
       position_error [m], angle_error [rad], v0 [m/s], omega0 [rad/s], rotation_branch [rad],
       predicted_x|y|theta, striker_speed [m/s], error_bound_position [m], error_bound_angle [rad],
       performability_single (no|maybe|yes), performability_multi, strikes_bound; and after every

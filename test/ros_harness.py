@@ -26,7 +26,7 @@ class Loop:
         self.executor = SingleThreadedExecutor()
         self.planner = PlannerNode(parameter_overrides=overrides(values))
         self.sim = None
-        self.client = GoalClient()
+        self.client = GoalClient(neighbours=values.get('neighbours.names', ()))
         self.commands = []
         self.client.create_subscription(TwistStamped, 'striker/cmd_vel', self.commands.append, 10)
         for n in (self.planner, self.client):
@@ -55,8 +55,8 @@ class Loop:
     def wait_connected(self):
         assert self.spin_until(lambda: self.client.connected, 10.0), 'nodes did not connect'
 
-    def goal(self, x, y, theta, timeout=30.0):
-        self.client.send(x, y, theta)
+    def goal(self, x, y, theta, timeout=30.0, subject='puck'):
+        self.client.send(x, y, theta, subject)
         assert self.spin_until(lambda: self.client.outcome() is not None, timeout), (
             f'no outcome for goal {(x, y, theta)}: {self.client.history()[-1:]}'
         )

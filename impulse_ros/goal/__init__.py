@@ -10,9 +10,10 @@ from .estimator import ModelEstimate, Observation, TableEstimator
 from .logic import GoalConfig, GoalLogic, StrikeCommand
 from .rest import RestDetector, RestEstimate
 from .states import GoalState, TERMINAL_STATES
+from .table_goals import TableGoals
 
 __all__ = [
     'GoalConfig', 'GoalLogic', 'GoalState', 'ModelEstimate', 'Observation', 'RestDetector',
-    'RestEstimate', 'StrikeCommand', 'TableEstimator', 'TERMINAL_STATES', 'load_calibration',
-    'save_calibration',
+    'RestEstimate', 'StrikeCommand', 'TableEstimator', 'TableGoals', 'TERMINAL_STATES',
+    'load_calibration', 'save_calibration',
 ]

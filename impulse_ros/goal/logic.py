@@ -101,6 +101,7 @@ class GoalTask:
     extra: dict = field(default_factory=dict)
     #: strikes of this goal that moved nothing, each with why (a refusal's text, or '')
     no_motion: list = field(default_factory=list)
+    subject: str = 'puck'           #: the name of the object the goal moves
 
 
 @dataclass
@@ -113,10 +114,18 @@ class _Experiment:
 
 
 class GoalLogic:
-    """See the module docstring; ``obj``, ``striker`` are the configured models."""
+    """
+    See the module docstring; ``obj``, ``striker`` are the configured models.
+
+    ``name`` is the object's (a task's ``subject``), ``pose_source`` where its poses come
+    from (named when they stop).  ``estimator`` may be shared with the logics of other
+    objects on the same table (:class:`TableGoals`): the surface and the striker are theirs.
+    """
 
     def __init__(self, obj, striker, config: GoalConfig, strike, status, model=None, log=None,
-                 estimator: TableEstimator = None, clock=None):
+                 estimator: TableEstimator = None, clock=None, name='puck',
+                 pose_source='puck/pose'):
+        self.name, self.pose_source = name, pose_source
         self._strike_cb, self._status_cb = strike, status
         #: reads the clock [s] when a strike is sent: a plan takes time, and the strike's
         #: clock starts when it leaves, not when the pose it was planned from arrived
@@ -132,6 +141,9 @@ class GoalLogic:
         self.estimator = None
         #: the table, the neighbours and the striker's body and reach (empty: free space)
         self.world = World()
+        #: '' when the rest of the table is still, else why not (a plan waits for it):
+        #: set by :class:`TableGoals`, which sees the other objects' poses
+        self.elsewhere = _nothing_moves
         self.configure(obj, striker, config, estimator)
 
     # -- configuration -----------------------------------------------------------
@@ -145,17 +157,21 @@ class GoalLogic:
             self.estimator = TableEstimator(obj.friction, striker.restitution, striker.friction)
         rest = self.rest
         rest.rest_speed, rest.radius = config.rest_speed, obj.radius
-        self._refresh_models()
+        self.refresh_models()
 
     def set_world(self, world: World):
         """Take the table, neighbours, striker radius and reach the next plans keep clear of."""
         self.world = world
 
-    def on_neighbour(self, name, pose: Pose2D):
-        """Take a neighbour's new pose (it must be in the world already; others are ignored)."""
+    def on_neighbour(self, name, pose: Pose2D, body=None):
+        """
+        Take a neighbour's new pose; ``body`` adds one the world does not hold yet.
+
+        A pose of a name the world does not hold, without a body, is ignored.
+        """
         neighbours = dict(self.world.neighbours or {})
-        if name in neighbours:
-            neighbours[name] = (neighbours[name][0], pose)
+        if name in neighbours or body is not None:
+            neighbours[name] = (neighbours[name][0] if name in neighbours else body, pose)
             self.world = replace(self.world, neighbours=neighbours)
 
     @property
@@ -163,7 +179,8 @@ class GoalLogic:
         """Whether strikes are learnt from."""
         return self.config.learn
 
-    def _refresh_models(self):
+    def refresh_models(self):
+        """Plan with the estimator's current table (a shared estimator learnt elsewhere)."""
         cfg = self.config
         if self.learning:
             self.obj = self.base_obj.with_friction(self.estimator.surface_friction())
@@ -188,25 +205,37 @@ class GoalLogic:
         """
         reason = _goal_problem(x, y, theta)
         if reason:
-            task = GoalTask(goal_id, None, t, GoalState.REJECTED, reason=reason)
+            task = GoalTask(goal_id, None, t, GoalState.REJECTED, reason=reason,
+                            subject=self.name)
             task.extra = {'goal_x': x, 'goal_y': y, 'goal_theta': theta}
             self._status_cb(task)
             return task
         previous = self.task
-        self.task = GoalTask(goal_id, Pose2D(float(x), float(y), wrap_angle(theta)), t)
+        self.task = GoalTask(goal_id, Pose2D(float(x), float(y), wrap_angle(theta)), t,
+                             subject=self.name)
         # Strike first when the puck is ready, report after: keeps goal-to-command latency low.
         self.step(t)
         if previous is not None and not previous.state.terminal:
             self._set(previous, GoalState.PREEMPTED, f'preempted by goal {goal_id}')
         if self.task.state is GoalState.PLANNING and self.task.strikes == 0:
-            waiting = ('waiting for the puck pose' if self.last_pose_time is None
-                       else 'waiting for the puck to be at rest')
+            waiting = (f'waiting for the {self.name} pose' if self.last_pose_time is None
+                       else self.elsewhere() or f'waiting for the {self.name} to be at rest')
             self._set(self.task, GoalState.PLANNING, waiting)
         return self.task
 
     def tick(self, t):
         """Advance timeouts without a new pose (call a few times per second)."""
         self.step(t)
+
+    def preempt(self, reason):
+        """
+        End the current goal, if it runs, as preempted with ``reason`` (a goal elsewhere).
+
+        A strike in flight is still learnt from once its slide ends.
+        """
+        task = self.task
+        if task is not None and not task.state.terminal:
+            self._set(task, GoalState.PREEMPTED, reason)
 
     def on_refusal(self, t, key, text):
         """
@@ -249,8 +278,8 @@ class GoalLogic:
         cfg = self.config
         silent = self._pose_silence(t)
         if silent > cfg.pose_timeout:
-            what = ('no pose ever arrived on puck/pose' if self.last_pose_time is None
-                    else 'the puck/pose stream fell silent')
+            what = (f'no pose ever arrived on {self.pose_source}' if self.last_pose_time is None
+                    else f'the {self.pose_source} stream fell silent')
             self._set(task, GoalState.FAILED,
                       f'{what} for {silent:.2f} s (planner.pose_timeout {cfg.pose_timeout} s)')
             return
@@ -273,7 +302,7 @@ class GoalLogic:
 
     def _check_strike(self, t, task):
         if self.rest.motion_seen:
-            self._set(task, GoalState.SLIDING, f'strike {task.strikes} moving the puck')
+            self._set(task, GoalState.SLIDING, f'strike {task.strikes} moving the {self.name}')
             return
         if t - task.strike_time > self.config.strike_timeout:
             self._no_motion(t, task, '')
@@ -307,6 +336,8 @@ class GoalLogic:
             return   # never plan from a moving puck or from an old pose
         if not self._precise(rest) or self._experiment is not None:
             return   # more still samples make the start pose precise; learn before planning
+        if self.elsewhere():
+            return   # another object still slides: the world to plan in is not known yet
         task.pose = rest.pose
         cfg = self.config
         pos_err, ang_err = rest.pose.distance_to(task.goal), rest.pose.angle_error(task.goal)
@@ -361,7 +392,8 @@ class GoalLogic:
                                           **tolerances)
             else:
                 goal_plan = plan_goal_in_world(self.obj, self.striker, rest.pose, task.goal,
-                                               model, self.world, **tolerances)
+                                               model, self.world, probe=self.learning,
+                                               **tolerances)
         except Blocked as exc:
             self._set(task, first, f'blocked: {exc}')
             return
@@ -415,7 +447,7 @@ class GoalLogic:
                                               obs, self.base_striker.max_speed,
                                               self.config.error_model)
         if rejection is None:
-            self._refresh_models()
+            self.refresh_models()
             self._model_cb(self.estimator.estimate())
             # Prepare the new model's planning now, while the object lies still: the next
             # goal's first strike then need not wait for it.
@@ -428,6 +460,10 @@ class GoalLogic:
     def _set(self, task, state, reason):
         task.state, task.reason = state, reason
         self._status_cb(task)
+
+
+def _nothing_moves():
+    return ''
 
 
 def _track_problem(exp, rest, restarts):

@@ -1,10 +1,12 @@
 """
-A small goal client: publishes ``goal_pose`` and follows the planner's ``diagnostics``.
+A small goal client: publishes ``goal_pose`` (or a neighbour's) and follows ``diagnostics``.
 
 Used by the demo and the integration tests; spin it with any executor.  A
 goal's statuses are found by what they echo, not by guessing ids: the first
 new goal id whose status echoes the goal that was sent (wrapped yaw) is that
 goal's, so a planner that restarted (and counts from 1 again) cannot confuse it.
+A goal for a neighbour (``neighbours``: their names) goes to
+``neighbours/<name>/goal_pose``, and its statuses also echo the object's name.
 """
 from __future__ import annotations
 
@@ -14,6 +16,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Pose2D as Pose2DMsg
 from rclpy.node import Node
 
+from ..config import FIRST_OBJECT as PUCK
 from ..goal import GoalState
 from ..mechanics import wrap_angle
 
@@ -23,16 +26,20 @@ _ECHO = 1e-6   #: echoed goal values are printed with 9 significant digits
 class GoalClient(Node):
     """Send goals and follow their statuses; see the module docstring."""
 
-    def __init__(self, name='impulse_goal_client', on_status=None, **kwargs):
+    def __init__(self, name='impulse_goal_client', on_status=None, neighbours=(), **kwargs):
         super().__init__(name, **kwargs)
         self.statuses = []  #: every goal status received, in order (dicts of strings)
         self.models = []    #: every "model" status received
         self.pose = None
         self._on_status = on_status
         self._goal_pub = self.create_publisher(Pose2DMsg, 'goal_pose', 10)
+        self._goal_pubs = {PUCK: self._goal_pub, **{
+            n: self.create_publisher(Pose2DMsg, f'neighbours/{n}/goal_pose', 10)
+            for n in neighbours}}
         self.create_subscription(DiagnosticArray, 'diagnostics', self._on_diag, 10)
         self.create_subscription(Pose2DMsg, 'puck/pose', self._on_pose, 10)
         self._sent = None           #: the goal last sent
+        self._subject = PUCK        #: the object it was for
         self._known = set()         #: goal ids seen before it was sent
         self._goal_id = None        #: its id, once matched
 
@@ -54,7 +61,7 @@ class GoalClient(Node):
                 self._on_status(fields)
 
     def _echoes(self, fields):
-        if fields['goal_id'] in self._known:
+        if fields['goal_id'] in self._known or fields.get('object', PUCK) != self._subject:
             return False
         try:
             echo = [float(fields[k]) for k in ('goal_x', 'goal_y', 'goal_theta')]
@@ -72,11 +79,12 @@ class GoalClient(Node):
         """Whether the planner subscribes to goals and a pose has been seen."""
         return self._goal_pub.get_subscription_count() > 0 and self.pose is not None
 
-    def send(self, x, y, theta):
-        """Publish a goal; its statuses are those that echo it under a new goal id."""
+    def send(self, x, y, theta, subject=PUCK):
+        """Publish a goal for ``subject``; its statuses echo it under a new goal id."""
         self._known = {s['goal_id'] for s in self.statuses}
         self._sent, self._goal_id = (float(x), float(y), float(theta)), None
-        self._goal_pub.publish(Pose2DMsg(x=float(x), y=float(y), theta=float(theta)))
+        self._subject = subject
+        self._goal_pubs[subject].publish(Pose2DMsg(x=float(x), y=float(y), theta=float(theta)))
 
     def history(self):
         """Statuses of the most recently sent goal."""

@@ -56,18 +56,21 @@ def scene(world, frame, stamp):
     return out
 
 
-def build(obj, frame, stamp, pose=None, goal=None, plan=None, world=None):
+def build(obj, frame, stamp, pose=None, goal=None, plan=None, world=None, target=None):
     """
     Build the MarkerArray of pose, goal, (optional) strike plan and world; absent parts go.
 
-    ``world`` (a :class:`~..mechanics.scene.World`) adds the cushions, the neighbours and
-    the striker's reach polygon.
+    ``obj`` is drawn at ``pose``; ``goal`` and ``plan`` are of ``target`` (default ``obj``:
+    a neighbour's goal draws that neighbour's body).  ``world`` (a
+    :class:`~..mechanics.scene.World`) adds the cushions, the neighbours and the striker's
+    reach polygon.
     """
     out = MarkerArray()
     if world is not None:
         out.markers += scene(world, frame, stamp)
     if pose is not None:
         out.markers.append(_body(PUCK, obj, pose, frame, stamp, (0.1, 0.2, 0.8, 1.0)))
+    obj = obj if target is None else target
     if goal is not None:
         out.markers.append(_body(GOAL, obj, goal, frame, stamp, (0.1, 0.8, 0.2, 0.35)))
     if plan is not None:

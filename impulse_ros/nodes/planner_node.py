@@ -2,11 +2,14 @@
 Planner: turns goal poses into striker commands, closing the loop on the observed pose.
 
 Subscribes ``puck/pose``, ``goal_pose``, ``diagnostics`` (a striker
-driver's refusal of the strike it sent, by stamp) and ``neighbours/<name>/pose`` for each
-name in ``neighbours.names`` (the other objects, which every strike keeps clear of, with the
-table's cushions, :mod:`impulse_ros.mechanics.scene`); publishes
+driver's refusal of the strike it sent, by stamp) and, for each name in
+``neighbours.names`` (the other objects, which every strike keeps clear of, with the
+table's cushions, :mod:`impulse_ros.mechanics.scene`), ``neighbours/<name>/pose`` and
+``neighbours/<name>/goal_pose`` (move that object: one goal at a time over the table, a new
+goal for any object preempts the running one, :class:`impulse_ros.goal.TableGoals`); publishes
 ``striker/strike_pose`` and ``striker/cmd_vel`` (equal stamps), one
-``diagnostics`` status per goal and state change ("impulse_planner: goal")
+``diagnostics`` status per goal and state change ("impulse_planner: goal", its ``object``
+the name of the object it moves)
 and the learnt table ("impulse_planner: model"), and RViz ``markers``.  The goal logic lives in
 :mod:`impulse_ros.goal` and the physics in :mod:`impulse_ros.mechanics`; this
 node translates messages, parameters and timers.
@@ -14,6 +17,7 @@ node translates messages, parameters and timers.
 from __future__ import annotations
 
 from dataclasses import dataclass
+import functools
 import itertools
 import os
 import time
@@ -26,6 +30,7 @@ from visualization_msgs.msg import MarkerArray
 
 from . import markers, params
 from .msgs import pose_from_msg, run, stamp_nanoseconds, yaw_to_quaternion
+from ..config import FIRST_OBJECT
 from ..goal import (
     GoalConfig,
     GoalLogic,
@@ -33,6 +38,7 @@ from ..goal import (
     load_calibration,
     save_calibration,
     TableEstimator,
+    TableGoals,
 )
 from ..mechanics import wrap_angle
 
@@ -65,7 +71,8 @@ class PlannerNode(Node):
         self._boot = f'{int(time.time() * 1e3) % 10 ** 10:010d}{os.getpid() % 1000:03d}'
         self._ids = itertools.count(1)
         self.setup = None
-        self.logic = None
+        self.goals = None                    #: TableGoals: one GoalLogic per object
+        self.logic = None                    #: the first object's (puck's) GoalLogic
         self._strike_stamp = None            #: [ns] stamp of the last strike sent
         self._refusals_seen = {}             #: driver status name → its refused count
         self.strike_pose_pub = self.create_publisher(PoseStamped, 'striker/strike_pose', 10)
@@ -73,13 +80,14 @@ class PlannerNode(Node):
         self.diag_pub = self.create_publisher(DiagnosticArray, 'diagnostics', 10)
         self.marker_pub = self.create_publisher(MarkerArray, 'markers', 10)
         self.neighbours, neighbour_specs = params.declare_neighbours(self)
-        self._neighbour_poses = {}           #: name → latest tracked Pose2D
         self._specs = (params.OBJECT + params.PLANNER + params.SHARED_SIM + params.SCENE
                        + neighbour_specs)
         params.declare(self, self._specs, build=self._build, apply=self._apply)
         for name in self.neighbours:
             self.create_subscription(Pose2DMsg, f'neighbours/{name}/pose',
-                                     lambda msg, name=name: self._on_neighbour(name, msg), 10)
+                                     functools.partial(self._on_pose, name=name), 10)
+            self.create_subscription(Pose2DMsg, f'neighbours/{name}/goal_pose',
+                                     functools.partial(self._on_goal, name=name), 10)
         self.create_subscription(Pose2DMsg, 'puck/pose', self._on_pose, 10)
         self.create_subscription(Pose2DMsg, 'goal_pose', self._on_goal, 10)
         self.create_subscription(DiagnosticArray, 'diagnostics', self._on_diagnostics, 10)
@@ -117,47 +125,57 @@ class PlannerNode(Node):
             path = setup.values['planner.calibration_file']
             if path:
                 self.get_logger().info(load_calibration(path, estimator, _subject(setup.values)))
-        if self.logic is None:
-            self.logic = GoalLogic(setup.obj, setup.striker, setup.config, self._publish_strike,
-                                   self._publish_status, self._on_model, self._log, estimator,
-                                   clock=self._now)
+        if self.goals is None:
+            self.goals = TableGoals(self._logics(setup, estimator))
+            self.logic = self.goals.first
         else:
-            self.logic.configure(setup.obj, setup.striker, setup.config, estimator)
-        self.logic.set_world(self._world())
+            bodies = {FIRST_OBJECT: setup.obj, **setup.neighbours}
+            for name, logic in self.goals.logics.items():
+                logic.configure(bodies[name], setup.striker, setup.config, estimator)
+        for name, logic in self.goals.logics.items():
+            logic.set_world(self._world(name))
         self._publish_model()
 
-    def _world(self):
-        """Return the planner's world: the table, the neighbours where they were last seen."""
+    def _logics(self, setup, estimator):
+        """Build a GoalLogic per object, the puck's first, all sharing one estimator."""
+        def logic(name, body, source):
+            return GoalLogic(body, setup.striker, setup.config, self._publish_strike,
+                             self._publish_status, functools.partial(self._on_model, name),
+                             self._log, estimator, clock=self._now, name=name,
+                             pose_source=source)
+        logics = {FIRST_OBJECT: logic(FIRST_OBJECT, setup.obj, 'puck/pose')}
+        for name, body in setup.neighbours.items():
+            logics[name] = logic(name, body, f'neighbours/{name}/pose')
+        return logics
+
+    def _world(self, name):
+        """
+        Return the world of object ``name``'s plans: the table and the other objects.
+
+        Each where it was last seen; a neighbour not seen yet where the sim starts it, the
+        puck (whose start only the sim knows) once it is seen.
+        """
         v = self.setup.values
-        return params.make_world(v, {
-            n: (body, self._neighbour_poses.get(n) or params.neighbour_start(v, n))
-            for n, body in self.setup.neighbours.items()})
+        starts = {n: params.neighbour_start(v, n) for n in self.neighbours}
+        return params.make_world(v, self.goals.others(name, starts))
 
     # -- inputs ----------------------------------------------------------------------
-    def _on_pose(self, msg):
+    def _on_pose(self, msg, name=FIRST_OBJECT):
         try:
             pose = pose_from_msg(msg)
         except ValueError as exc:
-            self.get_logger().warning(f'puck/pose ignored: {exc}', throttle_duration_sec=1.0)
-            return
-        self.logic.on_pose(self._now(), pose)
-
-    def _on_neighbour(self, name, msg):
-        try:
-            pose = pose_from_msg(msg)
-        except ValueError as exc:
-            self.get_logger().warning(f'neighbours/{name}/pose ignored: {exc}',
+            self.get_logger().warning(f'{self.goals.logics[name].pose_source} ignored: {exc}',
                                       throttle_duration_sec=1.0)
             return
-        self._neighbour_poses[name] = pose
-        self.logic.on_neighbour(name, pose)
+        self.goals.on_pose(name, self._now(), pose)
 
-    def _on_goal(self, msg):
+    def _on_goal(self, msg, name=FIRST_OBJECT):
         goal_id = f'{self._boot}-{next(self._ids)}'
-        self.logic.on_goal(self._now(), goal_id, float(msg.x), float(msg.y), float(msg.theta))
+        self.goals.on_goal(name, self._now(), goal_id, float(msg.x), float(msg.y),
+                           float(msg.theta))
 
     def _tick(self):
-        self.logic.tick(self._now())
+        self.goals.tick(self._now())
 
     def _on_diagnostics(self, msg):
         """Pass on a striker driver's refusal of the strike this planner sent last."""
@@ -171,7 +189,7 @@ class PlannerNode(Node):
             self._refusals_seen[status.name] = count
             if values.get('last_refused_stamp') == str(self._strike_stamp):
                 text = status.message.split(': ', 1)[-1]   # 'refused (<key>): <text>'
-                self.logic.on_refusal(self._now(), key, text)
+                self.goals.on_refusal(self._now(), key, text)
 
     # -- outputs ---------------------------------------------------------------------
     def _publish_strike(self, command):
@@ -197,7 +215,8 @@ class PlannerNode(Node):
         else:
             self.get_logger().info(text)
 
-    def _on_model(self, estimate):
+    def _on_model(self, name, estimate):
+        self.goals.refresh_models(besides=name)   # the estimator is the whole table's
         self._publish_model()
         path = self.setup.values['planner.calibration_file']
         if path:
@@ -221,26 +240,29 @@ class PlannerNode(Node):
     def _publish_markers(self):
         if self.marker_pub.get_subscription_count() == 0:
             return
-        task = self.logic.task
-        active = task is not None and task.state in (GoalState.STRIKING, GoalState.SLIDING)
+        first, active = self.logic, self.goals.active
+        task = active.task
+        moving = task is not None and task.state in (GoalState.STRIKING, GoalState.SLIDING)
         shown = task is not None and task.state not in (GoalState.REJECTED, GoalState.PREEMPTED)
         self.marker_pub.publish(markers.build(
-            self.logic.obj, self.setup.values['frame_id'], self.get_clock().now().to_msg(),
-            self.logic.latest_pose, task.goal if shown else None, task.plan if active else None,
-            world=self.logic.world))
+            first.obj, self.setup.values['frame_id'], self.get_clock().now().to_msg(),
+            first.latest_pose, task.goal if shown else None, task.plan if moving else None,
+            world=first.world, target=active.obj))
 
     def _publish_status(self, task):
         # rclpy pins one severity per call site, hence two calls.
         if task.state in (GoalState.FAILED, GoalState.REJECTED):
-            self.get_logger().error(f'goal {task.id}: {task.state.value}: {task.reason}')
+            self.get_logger().error(
+                f'goal {task.id} ({task.subject}): {task.state.value}: {task.reason}')
         else:
-            self.get_logger().info(f'goal {task.id}: {task.state.value}: {task.reason}')
-        fields = {'goal_id': task.id, 'state': task.state.value, 'strike': task.strikes,
-                  'reason': task.reason}
+            self.get_logger().info(
+                f'goal {task.id} ({task.subject}): {task.state.value}: {task.reason}')
+        fields = {'goal_id': task.id, 'object': task.subject, 'state': task.state.value,
+                  'strike': task.strikes, 'reason': task.reason}
         if task.goal is not None:
             fields.update(goal_x=task.goal.x, goal_y=task.goal.y, goal_theta=task.goal.theta)
         fields.update(task.extra)
-        pose = task.pose or self.logic.latest_pose
+        pose = task.pose or self.goals.logics[task.subject].latest_pose
         if pose is not None and task.goal is not None:
             fields.update(pose_x=pose.x, pose_y=pose.y, pose_theta=pose.theta,
                           position_error=pose.distance_to(task.goal),

@@ -2,6 +2,7 @@
 import math
 
 from geometry_msgs.msg import Pose2D as Pose2DMsg
+from impulse_ros.mechanics import Pose2D
 from nav_msgs.msg import Odometry
 import pytest
 from rclpy.exceptions import InvalidParameterValueException
@@ -35,6 +36,30 @@ def test_a_goal_behind_the_neighbour_is_reached_without_moving_it(loop):
     assert math.hypot(ring.x - 0.3, ring.y) < 1e-9 and odom[-1].child_frame_id == 'ring'
     assert math.hypot(seen[-1].x - 0.3, seen[-1].y) < 1e-9
     assert loop.planner.logic.world.neighbours['ring'][1].x == pytest.approx(0.3)
+
+
+def test_a_neighbour_goal_moves_that_neighbour_and_its_status_names_it(loop):
+    loop.wait_connected()
+    out = loop.goal(0.5, 0.25, 1.0, subject='ring')
+    assert out['state'] == 'succeeded' and out['object'] == 'ring', out
+    ring = loop.sim.puck.state_of('ring')[0]
+    assert math.hypot(ring.x - 0.5, ring.y - 0.25) <= 0.005
+    assert loop.sim.puck.pose == Pose2D(0.0, 0.0, 0.0)   # the puck stayed where it started
+    assert loop.sim.puck.contacts == []
+
+
+def test_a_goal_for_the_puck_preempts_the_neighbour_s_naming_both(loop):
+    loop.wait_connected()
+    loop.client.send(0.6, -0.3, 0.0, 'ring')
+    assert loop.spin_until(lambda: any(s['object'] == 'ring' for s in loop.client.statuses),
+                           5.0)
+    ring_goal = loop.client.statuses[-1]['goal_id']
+    out = loop.goal(-0.4, 0.2, 0.0)
+    assert out['state'] == 'succeeded' and out['object'] == 'puck', out
+    ends = [s for s in loop.client.statuses if s['goal_id'] == ring_goal
+            and s['state'] == 'preempted']
+    assert ends and ends[0]['reason'] == f"preempted by goal {out['goal_id']} for puck"
+    assert loop.sim.puck.contacts == []
 
 
 def test_a_goal_on_the_neighbour_is_rejected_naming_it(loop):

@@ -1,0 +1,133 @@
+"""The goals of every object on a table: one at a time, the others kept clear and still."""
+import math
+
+from impulse_ros import config
+from impulse_ros.goal import GoalLogic, GoalState, TableGoals
+from impulse_ros.mechanics import Pose2D
+from impulse_ros.virtual_table import VirtualTable
+import pytest
+
+DEFAULTS = {s.name: s.default for s in
+            config.OBJECT + config.PLANNER + config.SIM + config.SCENE}
+R = 0.03165
+
+
+def scene_values(neighbours, **extra):
+    """Return parameter values of an air-hockey table holding ``neighbours`` {name: (x, y)}."""
+    values = dict(DEFAULTS, **{'table.bounds': [-0.98, -0.52, 0.98, 0.52],
+                               'object.radius': R, 'neighbours.names': list(neighbours),
+                               'planner.learn': False})
+    values.update(extra)
+    for name, (x, y) in neighbours.items():
+        for spec in config.neighbour_specs(name):
+            values.setdefault(spec.name, spec.default)
+        values.update({f'neighbours.{name}.radius': R, f'neighbours.{name}.initial_x': x,
+                       f'neighbours.{name}.initial_y': y})
+    return values
+
+
+@pytest.fixture
+def table():
+    values = scene_values({'ring': (0.3, 0.0), 'post': (-0.2, 0.25)})
+    vt = VirtualTable(dict(values), dict(values))
+    vt.settle(0.5)
+    return vt
+
+
+def test_each_neighbour_reaches_its_goal_and_nothing_else_moves(table):
+    for subject, goal in (('ring', (0.5, 0.3, 0.0)), ('post', (-0.6, -0.3, 1.0)),
+                          ('puck', (0.6, 0.0, 0.5)), ('ring', (0.3, 0.0, 0.0))):
+        out = table.run_goal(*goal, subject=subject)
+        assert out.state is GoalState.SUCCEEDED, (subject, out.reason)
+        assert out.position_error <= 0.005 and out.angle_error <= 0.05
+        assert out.contacts == 0 and out.displaced == 0.0, subject
+    assert table.puck.state_of('post')[0].distance_to(Pose2D(-0.6, -0.3, 1.0)) <= 0.005
+    assert {t.subject for t in table.statuses} == {'ring', 'post', 'puck'}
+
+
+def test_a_neighbour_goal_behind_the_puck_is_routed_round_it(table):
+    out = table.run_goal(-0.2, 0.0, 0.0, subject='ring')   # the puck lies at the origin
+    assert out.state is GoalState.SUCCEEDED, out.reason
+    assert out.contacts == 0 and out.displaced == 0.0 and out.strikes >= 2
+
+
+def test_a_goal_for_another_object_preempts_and_waits_for_the_table_to_be_still(table):
+    ring = table.goals.on_goal('ring', table.t, 'a', 0.8, -0.3, 0.0)
+    while ring.state is not GoalState.SLIDING:
+        table.step()
+    puck = table.goals.on_goal('puck', table.t, 'b', -0.4, -0.2, 0.0)
+    assert ring.state is GoalState.PREEMPTED and ring.reason == 'preempted by goal b for puck'
+    assert puck.state is GoalState.PLANNING and puck.reason == 'waiting for ring to come to rest'
+    assert table.logic.elsewhere() == 'waiting for ring to come to rest'
+    while not puck.state.terminal:
+        table.step()
+    assert puck.state is GoalState.SUCCEEDED, puck.reason
+    assert table.moving_strikes == 0 and table.refusals == []   # it waited for the ring
+    assert table.puck.contacts == []
+
+
+def test_a_malformed_goal_for_another_object_preempts_nothing(table):
+    ring = table.goals.on_goal('ring', table.t, 'a', 0.8, -0.3, 0.0)
+    bad = table.goals.on_goal('post', table.t, 'b', math.nan, 0.0, 0.0)
+    assert bad.state is GoalState.REJECTED and bad.subject == 'post'
+    assert not ring.state.terminal
+
+
+def test_a_goal_names_its_object_when_its_pose_stream_is_silent():
+    values = scene_values({'ring': (0.3, 0.0)})
+    goals, _ = _bare_goals(values)
+    task = goals.on_goal('ring', 0.0, 'g', 0.5, 0.0, 0.0)
+    assert task.subject == 'ring' and task.reason == 'waiting for the ring pose'
+    for k in range(1, 41):   # the planner's 20 Hz timer
+        goals.tick(0.05 * k)
+    assert task.state is GoalState.FAILED
+    assert task.reason.startswith('no pose ever arrived on neighbours/ring/pose')
+
+
+def test_a_moving_object_holds_plans_until_it_rests_or_falls_silent():
+    goals, pc = _bare_goals(scene_values({'ring': (0.3, 0.0)}))
+    for k in range(40):   # the ring slides at 0.5 m/s, then its tracker falls silent
+        t = 0.01 * k
+        goals.on_pose('ring', t, Pose2D(0.3 + 0.5 * t, 0.0, 0.0))
+        goals.on_pose('puck', t, Pose2D(0.0, 0.0, 0.0))
+    assert goals.moving_besides('puck') == 'waiting for ring to come to rest'
+    assert goals.moving_besides('ring') == ''
+    goals.tick(0.39 + pc.pose_timeout + 0.01)   # its own stream goes on: not a stall
+    assert goals.moving_besides('puck') == ''   # silent: where it was last seen
+    ring = goals.logics['puck'].world.neighbours['ring'][1]
+    assert ring.x == pytest.approx(0.3 + 0.5 * 0.39)
+
+
+def test_a_logic_must_carry_its_own_name():
+    values = scene_values({})
+    logic = _logic(values, 'puck')
+    with pytest.raises(ValueError, match="'ring' is named 'puck'"):
+        TableGoals({'ring': logic})
+
+
+def test_what_one_object_s_strike_taught_every_object_plans_with():
+    values = scene_values({'ring': (0.3, 0.0)}, **{'planner.learn': True})
+    truth = dict(values, **{'surface.friction': 0.8 * DEFAULTS['surface.friction']})
+    vt = VirtualTable(dict(values), truth)
+    vt.settle(0.5)
+    out = vt.run_goal(0.6, 0.3, 0.0, subject='ring')
+    estimate = vt.logic.estimator.estimate()
+    assert out.strikes >= 1 and estimate.updates >= 1
+    learnt = vt.logic.estimator.surface_friction()
+    assert learnt != DEFAULTS['surface.friction']
+    for logic in vt.goals.logics.values():
+        assert logic.obj.friction == pytest.approx(learnt), logic.name
+
+
+def _logic(values, name):
+    return GoalLogic(config.make_object(values), config.make_striker(values),
+                     config.make_goal_config(values), lambda c: None, lambda t: None,
+                     name=name, pose_source='puck/pose' if name == 'puck'
+                     else f'neighbours/{name}/pose')
+
+
+def _bare_goals(values):
+    """Return the puck's and the neighbours' TableGoals, with nothing on the other end."""
+    names = ['puck', *values['neighbours.names']]
+    logics = {n: _logic(values, n) for n in names}
+    return TableGoals(logics), config.make_goal_config(values)
