@@ -16,7 +16,8 @@ cushions, where a striker head of 2 cm fits beside the puck all round), on the R
 nodes (:class:`VirtualTable`), noise-free and on the real table (the tracker and the unknown
 table of ``bench_real_table.py``, learning on): goals reached (of those a clear plan exists
 for), strikes per goal, unplanned contacts (target 0 noise-free, ≤ 1 % with noise), neighbours
-displaced, goals refused with their reasons.
+displaced, goals refused with their reasons; then the same on the real table with each goal
+for any of the five objects (``neighbours/<name>/goal_pose``).
 
     python benchmarks/bench_scene.py [--scenes N] [--seed S] [--reference K] [--goals G]
 """
@@ -146,28 +147,35 @@ def layout(rng):
         placed.append((x, y))
         values[f'neighbours.{name}.initial_x'] = x
         values[f'neighbours.{name}.initial_y'] = y
-    return values, placed
+    return values
 
 
-def loop(label, goals, rng, noisy):
-    """Run ``goals`` random goals over 10 layouts; print what the issue's table counts."""
+def loop(label, goals, rng, noisy, subjects=('puck',)):
+    """
+    Run ``goals`` random goals over 10 layouts; print what the issue's table counts.
+
+    Each goal is for one of ``subjects`` at random (the puck, or the neighbours too), clear of
+    where every other object lies then.
+    """
     per = max(goals // 10, 1)
     outcomes, refused, times = [], Counter(), []
     for _ in range(10):
-        values, placed = layout(rng)
+        values = layout(rng)
         planner = dict(DEFAULTS, **values, **{'planner.learn': noisy})
         sim = dict(DEFAULTS, **values, **(TRACKER if noisy else {}),
                    **(UNKNOWN_TABLE if noisy else {}))
         vt = VirtualTable(planner, sim)
         vt.settle(0.5)
         for _ in range(per):
+            subject = subjects[int(rng.integers(len(subjects)))]
+            others = [vt.puck.state_of(n)[0] for n in ('puck', *NEIGHBOURS) if n != subject]
             while True:   # room for the striker's head all round (R + 2 r_s + margin < 0.1 m)
                 gx, gy = rng.uniform(BOUNDS[0] + 0.1, BOUNDS[2] - 0.1), \
                     rng.uniform(BOUNDS[1] + 0.1, BOUNDS[3] - 0.1)
-                if all(math.hypot(gx - x, gy - y) > 0.08 for x, y in placed[1:]):
+                if all(math.hypot(gx - p.x, gy - p.y) > 0.08 for p in others):
                     break
             t = time.perf_counter()
-            out = vt.run_goal(gx, gy, rng.uniform(-math.pi, math.pi))
+            out = vt.run_goal(gx, gy, rng.uniform(-math.pi, math.pi), subject=subject)
             times.append((time.perf_counter() - t) / max(out.strikes, 1))
             outcomes.append(out)
             if out.state.value != 'succeeded':
@@ -181,7 +189,7 @@ def loop(label, goals, rng, noisy):
     print(f'{label}: {len(ok)}/{n - len(blocked)} reached of the goals with a clear plan '
           f'({len(blocked)} refused as blocked), {statistics.mean(o.strikes for o in ok):.2f} '
           f'strikes per reached goal; unplanned contacts {contacts} in {strikes} strikes '
-          f'({100 * contacts / max(strikes, 1):.1f} %); neighbours displaced in '
+          f'({100 * contacts / max(strikes, 1):.1f} %); other objects displaced in '
           f'{sum(o.displaced > 1e-6 for o in outcomes)} goals; wall time per strike median '
           f'{statistics.median(times) * 1e3:.0f} ms')
     for reason, count in refused.most_common(6):
@@ -223,7 +231,9 @@ def main(argv=None):
     if args.goals:
         clean = loop('noise-free', args.goals, rng, noisy=False)
         noisy = loop('real table (tracker, unknown table, learning)', args.goals, rng, True)
-        met = clean == 0.0 and noisy <= 0.01
+        every = loop('goals for any of the five objects, real table', args.goals, rng, True,
+                     ('puck', *NEIGHBOURS))
+        met = clean == 0.0 and noisy <= 0.01 and every <= 0.01
         print(f'targets (unplanned contacts 0 noise-free, ≤ 1 % with noise): '
               f'{"met" if met else "NOT met"}')
         ok = ok and met
