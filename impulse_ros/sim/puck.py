@@ -3,7 +3,7 @@ The simulated puck: its own impact model and the exact slide, on a clock the cal
 
 The impulse comes from the body's own impact (:meth:`Body.strike`: friction cone, slip,
 restitution) with the sim's own object, striker and noise, never from the planner's
-intent; the slide interpolates the exact coupled trajectory
+intent; the slide is the dense output (:class:`Motion`) of the exact coupled trajectory
 (:meth:`Body.trajectory_twist`).  Times are simulated seconds.
 
 Everything the mechanics build lazily (a polygon's far-field wrench table, a
@@ -18,13 +18,14 @@ import math
 import numpy as np
 
 from ..mechanics import ErrorModel, Pose2D, rotate
+from ..mechanics.body import Motion
 from ..mechanics.scene import Scene
 
 __all__ = ['SimulatedPuck', 'place_scene', 'warm_up']
 
 RIM_TOLERANCE = 0.05   #: contacts this far off the rim (relative to R) still hit it
 WARM_UP_SPEED = 0.5    #: [m/s] of the rehearsal strike (at most the striker's limit)
-SAMPLES = 400          #: samples of a slide's trajectory, interpolated linearly
+SAMPLES = 400          #: exact samples of a slide (Hermite dense output between them)
 PUCK = 'puck'          #: the struck object's name in a scene
 
 
@@ -56,24 +57,19 @@ def warm_up(obj, striker):
 
 
 class _Slide:
-    """One slide in world coordinates, from ``t0`` on, from its start-frame trajectory."""
+    """One slide in world coordinates, from ``t0`` on: the dense output of its exact samples."""
 
     def __init__(self, obj, start: Pose2D, twist, t0):
         self.start, self.t0 = start, t0
-        self.path = obj.trajectory_twist(*twist, n=SAMPLES)
-        self.duration = float(self.path.t[-1])
+        self.motion = Motion(obj.trajectory_twist(*twist, n=SAMPLES),
+                             math.sqrt(obj.inertia / obj.mass))
+        self.duration = self.motion.duration
 
     def state(self, t):
         """(pose, world velocity (vx, vy), ω, done) at time ``t``."""
-        path, start = self.path, self.start
-        if t - self.t0 >= self.duration:
-            rest = start.compose(Pose2D(path.x[-1], path.y[-1], path.theta[-1]))
-            return rest, (0.0, 0.0), 0.0, True
-        tau = max(t - self.t0, 0.0)
-        x, y, theta, vx, vy, w = (float(np.interp(tau, path.t, q))
-                                  for q in (path.x, path.y, path.theta, path.vx, path.vy,
-                                            path.omega))
-        return start.compose(Pose2D(x, y, theta)), rotate((vx, vy), start.theta), w, False
+        x, y, theta, vx, vy, w = self.motion.state(t - self.t0)
+        pose, done = self.start.compose(Pose2D(x, y, theta)), t - self.t0 >= self.duration
+        return pose, rotate((vx, vy), self.start.theta), w, done
 
 
 class _SceneSlide:

@@ -147,3 +147,18 @@ def test_the_striker_hits_whichever_object_the_contact_is_on():
     assert sim.struck((0.6, -0.3)) is None                   # on no object
     with pytest.raises(ValueError, match="on no object's boundary"):
         sim.strike(t, (0.6, -0.3), (0.5, 0.0))
+
+
+def test_the_slide_between_samples_is_the_exact_one_to_ten_nanometres():
+    ring = SlidingObject(0.17, 0.038, support='ring', friction=0.25)
+    sim = SimulatedPuck(ring, Striker(), Pose2D(0.1, -0.2, 0.4))
+    hit, duration = sim.strike(0.0, Pose2D(0.1, -0.2, 0.4).apply((-0.038, 0.01)),
+                               (1.2 * math.cos(0.4), 1.2 * math.sin(0.4)))
+    twist = sim.slide.motion.rows[0][3:]
+    fine = ring.trajectory_twist(*twist, n=4001)     # an independent, ten times denser sampling
+    for k in range(37, 4000, 97):                    # mostly between the sim's 400 samples
+        sim.advance(float(fine.t[k]))
+        exact = Pose2D(0.1, -0.2, 0.4).compose(Pose2D(fine.x[k], fine.y[k], fine.theta[k]))
+        assert sim.pose.distance_to(exact) < 1e-8 and sim.pose.angle_error(exact) < 1e-7
+    sim.advance(duration)
+    assert not sim.sliding
