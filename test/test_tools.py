@@ -21,6 +21,7 @@ def run(module, *args):
     )
 
 
+@pytest.mark.slow
 def test_plan_cli_text():
     p = run('impulse_ros.plan', '--goal', '0.5', '0.2', '1.0')
     assert p.returncode == 0, p.stderr
@@ -37,6 +38,7 @@ def test_plan_cli_text():
         assert text in p.stdout
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('goal', [(0.5, 0.2, 1.0), (0.02, 0.0, 2.0), (-0.3, 0.4, -3.0)])
 def test_plan_cli_json_resimulates_to_goal(goal):
     p = run(
@@ -72,6 +74,7 @@ def test_plan_cli_json_resimulates_to_goal(goal):
         (('--goal', '900', '0', '0'), 'not reachable'),
     ],
 )
+@pytest.mark.slow
 def test_plan_cli_bad_input_one_line(args, text):
     p = run('impulse_ros.plan', *args)
     assert p.returncode != 0
@@ -79,6 +82,7 @@ def test_plan_cli_bad_input_one_line(args, text):
     assert p.stdout == ''
 
 
+@pytest.mark.slow
 def test_plan_cli_rejects_invalid_yaml(tmp_path):
     bad = tmp_path / 'bad.yaml'
     bad.write_text('/**:\n  ros__parameters:\n    surface:\n      friction: -1.0\n')
@@ -86,6 +90,7 @@ def test_plan_cli_rejects_invalid_yaml(tmp_path):
     assert p.returncode == 2 and 'surface.friction' in p.stderr and '[0.001, 5]' in p.stderr
 
 
+@pytest.mark.slow
 def test_plot_cli_writes_decodable_pngs(tmp_path):
     from matplotlib import image
 
@@ -109,6 +114,7 @@ def test_plot_cli_writes_decodable_pngs(tmp_path):
         assert f'{name} (800×600 px)' in p.stdout
 
 
+@pytest.mark.slow
 def test_plot_cli_draws_the_error_analysis_of_a_barbell(tmp_path):
     """A non-symmetric object gets the Monte Carlo figure (sampled bounds), not the cone."""
     bar = tmp_path / 'bar.yaml'
@@ -122,6 +128,7 @@ def test_plot_cli_draws_the_error_analysis_of_a_barbell(tmp_path):
     assert (tmp_path / 'monte_carlo.png').stat().st_size > 10000
 
 
+@pytest.mark.slow
 def test_plot_cli_bad_input():
     p = run('impulse_ros.plot', '--out', '/tmp', '--level-goal', '-1', '2')
     assert p.returncode == 2 and 'level-goal' in p.stderr
@@ -183,6 +190,7 @@ def test_config_loader_matches_node_defaults():
     assert os.path.basename(default_config()) == 'impulse_ros.yaml'
 
 
+@pytest.mark.slow
 def test_plan_cli_plans_a_box(tmp_path):
     """impulse-plan takes the non-symmetric objects too; the plan replays to the goal."""
     box = tmp_path / 'box.yaml'

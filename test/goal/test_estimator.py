@@ -84,6 +84,7 @@ def test_error_model_shrinks_as_it_learns():
     assert TableEstimator(0.25, 0.5, 0.3).error_model(base).speed_error == 0.02
 
 
+@pytest.mark.slow
 def test_learns_a_box_table_from_curved_slides():
     # A non-symmetric object: the same filter on the planar Routh impact and curved slide
     # (strike_outcome); the displacement's heading stands in for the straight one.

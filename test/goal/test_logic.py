@@ -126,6 +126,7 @@ def test_a_new_goal_preempts_and_the_old_one_ends():
     assert not second.state.terminal
 
 
+@pytest.mark.slow
 def test_noisy_mismatched_table_every_goal_reached_no_strike_at_a_moving_puck():
     vt = VirtualTable(dict(DEFAULTS), dict(DEFAULTS, **TABLE, **NOISY))
     vt.settle(0.5)
@@ -161,6 +162,7 @@ def test_learning_off_keeps_the_configured_model():
 @pytest.mark.parametrize('shape', [
     {'object.support': 'polygon'},
     {'object.support': 'barbell', 'object.length': 0.12, 'object.mass_ratio': 0.3}])
+@pytest.mark.slow
 def test_a_non_symmetric_object_learns_the_table_and_reaches_goals(shape):
     # The tracked pose is off by the tracker's noise, so the striker meets the true boundary
     # a hair away from the commanded contact; the planar object learns μ, e and μ_s.

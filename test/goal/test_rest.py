@@ -150,6 +150,7 @@ def test_a_clean_slide_has_no_restart(hostile):
 
 
 @pytest.mark.parametrize('rate', [10.0, 50.0, 200.0])
+@pytest.mark.slow
 def test_rest_is_declared_in_bounded_time_and_never_while_sliding(rate):
     """The bound of the module docstring, on 40 hostile streams per rate."""
     bound = {10.0: 2.0, 50.0: 0.6, 200.0: 0.4}[rate]

@@ -101,6 +101,7 @@ def test_errors_that_do_not_contract_are_maybe():
     assert gp.verdict.multi == 'maybe' and gp.verdict.strikes_bound == 0
 
 
+@pytest.mark.slow
 def test_normal_errors_are_eventually_with_mean_and_p99():
     model = ErrorModel(0.015, 0.007, 0.007, distribution='normal')
     verdict, counts = closed_loop(Pose2D(0.02, 0.0, 1.6), model, 0.005, 0.05, 40, seed=5)

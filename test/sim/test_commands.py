@@ -79,6 +79,7 @@ def test_a_velocity_paired_with_a_pose_sent_long_before_is_refused():
     assert req is None and refusals[0].key in ('stale', 'replay')
 
 
+@pytest.mark.slow
 def test_replays_stay_refused_after_a_flood_and_old_stamps_are_forgotten():
     g = gate()
     assert offer(g)[0] is not None

@@ -62,6 +62,7 @@ RUNS = [(END, 'mixed'), (END, 'wide'), (END, 'direction'), ('barbell end, obliqu
 
 
 @pytest.mark.parametrize('name,model', RUNS)
+@pytest.mark.slow
 def test_monte_carlo_never_exceeds_the_bounds(name, model):
     obj, plan = CASES[name]
     model = MODELS[model]
@@ -85,6 +86,7 @@ def test_monte_carlo_never_exceeds_the_bounds(name, model):
     assert b.across[0] <= across.min() and across.max() <= b.across[1]
 
 
+@pytest.mark.slow
 def test_a_rotation_that_can_wrap_bounds_the_angle_by_pi():
     # The spread of the rotation over the wide box holds the antipode of the goal's: the
     # wrapped angle error reaches π (the old bound said 2.54 rad, Monte Carlo 3.135).

@@ -253,6 +253,7 @@ def test_reslip_after_a_stick_matches_brute_force():
     assert got.pivot == 2
 
 
+@pytest.mark.slow
 def test_a_plan_depends_on_its_arguments_alone():
     # Issue 15: warm starts keyed by id() made a plan depend on earlier calls (a freed
     # object's id reused).  The same call gives the same chain after other plans, on other

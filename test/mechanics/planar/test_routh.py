@@ -105,6 +105,7 @@ def _strikes(seed):
 
 
 @pytest.mark.parametrize('seed', [15, 2026])
+@pytest.mark.slow
 def test_routh_matches_small_step_integration(seed):
     strikes = _strikes(seed)
     kmat, g0, mus, es, got, jams = [], [], [], [], [], 0

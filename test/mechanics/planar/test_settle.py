@@ -51,6 +51,7 @@ def test_the_reported_table_settles(shipped):
 
 
 @pytest.mark.parametrize('mu', [0.001, 0.005, 0.02])
+@pytest.mark.slow
 def test_slippery_fast_spins_settle(shipped, mu):
     # The table's fastest disc strikes on a slippery surface: hundreds of half turns, each
     # with an end touching zero slip and slipping through, then a pivot to rest.

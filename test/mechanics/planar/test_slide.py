@@ -74,6 +74,7 @@ def test_barbell_ends_pivoting_and_stays_stuck():
 
 @pytest.mark.parametrize('shape', ['box', 'L'])
 @pytest.mark.parametrize('twist', [(1.0, 0.2, 3.0), (0.5, 0.0, 20.0), (0.4, -0.2, -8.0)])
+@pytest.mark.slow
 def test_polygon_matches_converged_reference(shape, twist):
     obj = PlanarObject.polygon(BOX if shape == 'box' else L_SHAPE, 0.2)
     ref = _converged_reference(obj, *twist)
@@ -83,6 +84,7 @@ def test_polygon_matches_converged_reference(shape, twist):
     assert got[2] == pytest.approx(ref[2], abs=1e-8 * max(abs(ref[2]), 1.0))
 
 
+@pytest.mark.slow
 def test_box_matches_independent_grid_brute_force():
     # Midpoint grids converge like h² (the ICR sits inside the box): Richardson on h and h/2.
     obj = PlanarObject.polygon(BOX, 0.2)

@@ -97,6 +97,7 @@ def test_a_puck_against_the_cushion_cannot_be_struck_from_the_cushion_side():
 
 
 @pytest.mark.parametrize('obj', [PUCK, BOX], ids=['puck', 'box'])
+@pytest.mark.slow
 def test_a_goal_behind_a_neighbour_is_reached_around_it(obj):
     w = world({'ring': (PUCK, Pose2D(0.3, 0.0, 0.0))})
     goal = Pose2D(0.6, 0.0, 0.5)

@@ -16,6 +16,7 @@ def test_table_error_estimate_is_small(obj):
     assert obj.table.error_estimate < 1e-9
 
 
+@pytest.mark.slow
 def test_table_matches_direct_integration(obj):
     for beta in np.linspace(0.01, math.pi / 2 - 0.01, 9):
         v0, w0 = 1.3 * math.cos(beta), 1.3 * math.sin(beta) / obj.radius
@@ -44,6 +45,7 @@ def test_homogeneous_of_degree_two(obj):
     assert x2 == pytest.approx(9 * x1, rel=1e-13) and t2 == pytest.approx(9 * t1, rel=1e-13)
 
 
+@pytest.mark.slow
 def test_against_point_mass_brute_force(obj):
     pts = support_points(obj, n_ring=180, n_radial=16)
     for v0, w0 in ((1.0, 10.0), (0.5, 40.0), (1.5, 2.0)):
@@ -70,6 +72,7 @@ def test_terminal_motion_depends_on_shape():
     assert fly.table.stable_points == [math.pi / 2]
 
 
+@pytest.mark.slow
 def test_trajectory_ends_at_rest_pose(obj):
     tr = obj.trajectory(1.2, 15.0)
     r = obj.slide_full(1.2, 15.0)
@@ -120,6 +123,7 @@ def test_inverse_forward_round_trip(obj, d, a):
     # Near 1e-308 rad the library refuses (the spin underflows): test_hostile_mechanics.py.
     a=st.floats(-10.0, 10.0).filter(lambda x: x == 0.0 or abs(x) > 1e-12),
 )
+@pytest.mark.slow
 def test_round_trip_random_objects(mass, radius, inertia_factor, support, inner, d, a):
     obj = SlidingObject(
         mass,
@@ -181,6 +185,7 @@ def test_bad_query_input(puck):
         puck.slide(-1.0, 0.0)
 
 
+@pytest.mark.slow
 def test_table_trajectory_matches_direct_integration(obj):
     # Same σ samples on [0, 6] in both: compare states without re-interpolating.
     for v0, w0 in ((1.6, 3.0), (0.3, 60.0), (1.0, 25.0)):
@@ -193,6 +198,7 @@ def test_table_trajectory_matches_direct_integration(obj):
             assert err < 1e-6, (key, err)
 
 
+@pytest.mark.slow
 def test_paper_bisection_baseline_agrees(puck):
     from impulse_ros.mechanics import paper_bisection
 
@@ -218,6 +224,7 @@ class _EveryKinkABreakpoint(RadialProfile):
         return ()
 
 
+@pytest.mark.slow
 def test_forty_sample_profile_table_is_accurate():
     radii = np.linspace(0.0, 1.0, 40)
     smooth = SlidingObject(
