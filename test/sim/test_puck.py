@@ -3,22 +3,22 @@ The simulated puck builds its tables before it plays: no first strike blocks (is
 
 A barbell's or a polygon's first strike used to build the far-field wrench table and the
 equivalent disc (0.1–0.7 s here, more on a busy machine) while the sim's timers waited, so
-the planner saw its pose stream fall silent.  Timings are compared within one run (the
-first strike against the median of the next ones), with a margin for a busy machine.
+the planner saw its pose stream fall silent.  The tests count what a strike builds (the
+classes behind those tables, wrapped to count their constructions): nothing, after warm-up.
 """
 import math
-import statistics
-import time
 
 from impulse_ros.mechanics import ErrorModel, PlanarObject, Pose2D, SlidingObject, Striker
+from impulse_ros.mechanics.planar import object as planar_object, support
 from impulse_ros.mechanics.scene import Table
+from impulse_ros.mechanics.symmetric import slide_table
 from impulse_ros.sim import SimulatedPuck
 import pytest
 from rclpy.parameter import Parameter
 
 STRIKER = Striker(0.3, 0.5, 3.0)
 BOX = [(-0.06, -0.02), (0.06, -0.02), (0.06, 0.02), (-0.06, 0.02)]
-SLACK = 0.05   #: [s] a busy machine's jitter on top of 3× a normal strike
+SLIDE_TABLE = 'SlideTable'   #: the symmetric tables' class (an equivalent disc's among them)
 
 
 def barbell():
@@ -29,38 +29,54 @@ def box(vertices=BOX):
     return PlanarObject.polygon(vertices, 0.2, friction=0.36)
 
 
-def strike_times(puck, n=4):
-    """Time ``n`` strikes of the puck at rest at the origin, each on a slightly other contact."""
-    obj, out = puck.obj, []
+@pytest.fixture
+def builds(monkeypatch):
+    """Count constructions of what is built lazily: wrench tables, equivalent discs, tables."""
+    counts = {'wrench': 0, 'disc': 0, 'slide': 0}
+
+    def counted(cls, key):
+        class Counted(cls):
+            def __init__(self, *args, **kwargs):
+                counts[key] += 1
+                super().__init__(*args, **kwargs)
+        return Counted
+    monkeypatch.setattr(support, 'WrenchTable', counted(support.WrenchTable, 'wrench'))
+    monkeypatch.setattr(planar_object, 'SlidingObject',
+                        counted(planar_object.SlidingObject, 'disc'))
+    monkeypatch.setattr(slide_table, SLIDE_TABLE, counted(getattr(slide_table, SLIDE_TABLE),
+                                                          'slide'))
+    return counts
+
+
+def strike_several(puck, n=4):
+    """Strike the puck at rest at the origin ``n`` times, each on a slightly other contact."""
+    obj = puck.obj
     for k in range(n):
         puck.teleport(Pose2D(0.0, 0.0, 0.0))
         contact, _ = obj.boundary_point(Pose2D(0.0, 0.0, 0.0), (-obj.radius, 0.002 * k),
                                         obj.radius)
-        t0 = time.perf_counter()
         puck.strike(0.0, contact, (0.8, 0.1))
-        out.append(time.perf_counter() - t0)
-    return out
-
-
-def assert_no_slower_than_the_rest(times):
-    first, normal = times[0], statistics.median(times[1:])
-    assert first <= 3.0 * normal + SLACK, f'first strike {first:.3f} s, then {times[1:]}'
 
 
 @pytest.mark.parametrize('make', [barbell, box], ids=['barbell', 'polygon'])
-def test_the_first_strike_costs_what_any_strike_does(make):
+def test_the_first_strike_builds_nothing(make, builds):
     puck = SimulatedPuck(make(), STRIKER, Pose2D(0.0, 0.0, 0.0))
-    assert_no_slower_than_the_rest(strike_times(puck))
+    assert builds['disc'] == 1   # the warm-up built the equivalent disc, once
+    before = dict(builds)
+    strike_several(puck)
+    assert builds == before
 
 
 @pytest.mark.parametrize('make', [barbell, box], ids=['barbell', 'polygon'])
-def test_a_new_object_is_warmed_up_when_configured(make):
+def test_a_new_object_is_warmed_up_when_configured(make, builds):
     puck = SimulatedPuck(make(), STRIKER, Pose2D(0.0, 0.0, 0.0))
     puck.configure(make(), STRIKER)                # a new object, as a parameter set makes
-    assert_no_slower_than_the_rest(strike_times(puck))
+    before = dict(builds)
+    strike_several(puck)
+    assert builds == before
 
 
-def test_friction_noise_shares_the_tables_instead_of_building_them_per_strike():
+def test_friction_noise_shares_the_tables_instead_of_building_them_per_strike(builds):
     puck = SimulatedPuck(box(), STRIKER, Pose2D(0.0, 0.0, 0.0),
                          noise=ErrorModel(friction_spread=0.2), seed=3)
     obj = puck.obj
@@ -68,9 +84,9 @@ def test_friction_noise_shares_the_tables_instead_of_building_them_per_strike():
         surface = obj.with_friction(mu)
         assert surface.table is obj.table
         assert surface.equivalent_disc().table is obj.equivalent_disc().table
-    quiet = SimulatedPuck(box(), STRIKER, Pose2D(0.0, 0.0, 0.0))
-    noisy, plain = strike_times(puck, 6), strike_times(quiet, 6)
-    assert statistics.median(noisy) <= 3.0 * statistics.median(plain) + SLACK
+    before = dict(builds)
+    strike_several(puck, 6)
+    assert builds == before
 
 
 def test_configuring_the_same_object_keeps_it():
@@ -83,12 +99,14 @@ def test_configuring_the_same_object_keeps_it():
 
 @pytest.mark.usefixtures('ros')
 @pytest.mark.ros
-def test_the_sim_node_warms_its_object_at_start_and_at_a_set():
+def test_the_sim_node_warms_its_object_at_start_and_at_a_set(builds):
     from impulse_ros.nodes.sim_puck_node import SimPuckNode
     node = SimPuckNode(parameter_overrides=[Parameter('object.support', value='polygon'),
                                             Parameter('object.mass', value=0.2)])
     try:
-        assert_no_slower_than_the_rest(strike_times(node.puck))
+        before = dict(builds)
+        strike_several(node.puck)
+        assert builds == before
         before = node.puck.obj
         (res,) = node.set_parameters([Parameter('sim.publish_rate', value=40.0)])
         assert res.successful and node.puck.obj is before   # no new object: no new tables
@@ -97,7 +115,9 @@ def test_the_sim_node_warms_its_object_at_start_and_at_a_set():
         assert res.successful, res.reason
         assert node.puck.obj is not before
         assert node.puck.obj.radius == pytest.approx(0.0583, abs=1e-4)
-        assert_no_slower_than_the_rest(strike_times(node.puck))
+        before = dict(builds)
+        strike_several(node.puck)
+        assert builds == before
     finally:
         node.destroy_node()
 
