@@ -5,14 +5,10 @@ Frames and units: SI, radians.  The body frame (REP-103: x forward, y left, yaw 
 origin at the centre of mass C; ``slide`` takes the twist (vx, vy, ω) just after the strike in
 the body frame of the start pose and returns the rest pose (x, y, θ) of C in that same frame.
 
-:class:`PlanarObject` is a thin :class:`Body` over the package's parts:
-
-* :mod:`.support`: the support kinds (point supports / barbell, polygon) and their geometry;
-* :mod:`.slide`: the forward slide (slip and pivot phases, dense output; its docstring has
-  the equations of motion), on the DOP853 step of :mod:`.dop853`;
-* :mod:`.inverse`: the least-energy twist reaching a pose (Newton ladder over branches);
-* :mod:`.lateral`: the sideways friction of a slide;
-* :mod:`.impact`: the Routh impact of a strike.
+:class:`PlanarObject` is a thin :class:`Body` over the package's parts: :mod:`.support` (the
+support kinds and their geometry), :mod:`.slide` (the forward slide on the DOP853 step of
+:mod:`.dop853`; its docstring has the equations of motion), :mod:`.inverse` (the least-energy
+twist to a pose), :mod:`.lateral` (sideways friction) and :mod:`.impact` (the Routh impact).
 """
 from __future__ import annotations
 
