@@ -22,7 +22,8 @@ setup(
     maintainer_email='maintainers@impulse-ros.dev',
     description='Impulsive manipulation planner and simulated puck for ROS 2 Jazzy.',
     license='Apache-2.0',
-    extras_require={'plot': ['matplotlib']},
+    extras_require={'plot': ['matplotlib'],
+                    'atlas': ['dask[distributed]>=2024.1', 'pyarrow>=15', 'matplotlib']},
     entry_points={
         'console_scripts': [
             'planner_node = impulse_ros.nodes.entry:planner_main',
@@ -30,6 +31,7 @@ setup(
             'impulse-demo = impulse_ros.demo:main',
             'impulse-plan = impulse_ros.plan:main',
             'impulse-plot = impulse_ros.plot:main',
+            'impulse-atlas = impulse_ros.atlas.cli:main',
         ],
     },
 )

@@ -141,3 +141,22 @@ def test_the_graph_sees_known_imports(graph):
     assert ('mechanics.body', False) in graph['mechanics.symmetric.sliding']
     assert any(t == 'mechanics.shapes' for t, _ in graph['goal.logic'])
     assert all(t != 'nodes.msgs' for t, _ in graph['mechanics.shapes'])
+
+
+#: Optional extras: the tools' alone (the nodes, and all they rest on, run without them).
+EXTRAS = ('matplotlib', 'dask', 'distributed', 'pyarrow')
+
+
+def test_only_the_tools_import_the_optional_extras():
+    for name, path in _modules().items():
+        if _layer(name) == TOOL:
+            continue
+        tree = ast.parse(open(path, encoding='utf-8').read())
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Import):
+                heads = [a.name.split('.')[0] for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and not node.level and node.module:
+                heads = [node.module.split('.')[0]]
+            else:
+                continue
+            assert not set(heads) & set(EXTRAS), f'{name} imports {heads} (a tool-only extra)'

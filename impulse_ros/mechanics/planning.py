@@ -29,6 +29,9 @@ class GoalPlan:
     single_strike_reason: str  #: why there is no single strike ('' when there is)
     bounds: ErrorBounds  #: error bounds of the first strike
     verdict: Performability
+    #: how the plan gets there: 'direct', 'routed' (through a clear waypoint, scene/route.py)
+    #: or 'probe' (a first strike to learn from while the model is still wide)
+    mode: str = 'direct'
 
 
 def plan_goal(

@@ -165,13 +165,13 @@ def plan_goal_in_world(obj, striker, start: Pose2D, goal: Pose2D, model, world: 
         verdict = Performability('no', 'maybe', 0, f'{why} under the model as learnt so far: '
                                  'a probe strike to learn from')
         return GoalPlan([found], None, why, error_bounds_for(obj, striker, found, model),
-                        verdict)
+                        verdict, mode='probe')
     _, w, strikes = min(routes, key=lambda r: r[0])
     reason = f'the direct strike is {blocked.reason}'
     verdict = Performability('no', 'maybe', 0, f'{reason}; routed through ({w.x:.3f}, '
                              f'{w.y:.3f}) m: no strike bound is proved for a route')
     return GoalPlan(strikes, None, reason, error_bounds_for(obj, striker, strikes[0], model),
-                    verdict)
+                    verdict, mode='routed')
 
 
 def probe_strike(obj, striker, start: Pose2D, goal: Pose2D, model, world: World):
