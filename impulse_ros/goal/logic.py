@@ -17,6 +17,15 @@ puck that is not at rest (see :mod:`.rest`).  Physical durations (rest windows,
 slide times) are clock seconds times ``time_scale``, so a faster-than-real-time
 sim is understood.
 
+Plans may be made elsewhere (``planner``: an executor, as the planner node's thread): the
+logic hands over a snapshot of what the plan needs and goes on taking poses and ticks; when
+the plan is done (``wake``; or within ``PLAN_WAIT``, when the step waits for it and strikes
+at once) the next step takes it, unless the world it was made for has
+gone (another goal, a new model, the object or a neighbour moved, another object sliding):
+then it plans again, from what is known now.  So no plan, however slow, holds up a pose or
+a status, and none is struck on a world that has changed.  Without a planner, plans are made
+at once, in the step (the ROS-free loop and most tests).
+
 Time is honest: a strike's clock starts when it is sent, read from ``clock``
 after the plan is made, and the rest detector then counts only motion away
 from the pose the plan started from, so poses queued while the planner was
@@ -28,6 +37,7 @@ had stopped (a bump), is not learnt from, and the rejection is counted.
 """
 from __future__ import annotations
 
+from concurrent import futures
 from dataclasses import dataclass, field, replace
 import math
 import traceback
@@ -55,6 +65,7 @@ MAX_REST_WAIT = 5.0        #: [s] ... or after this long at rest, with the σ it
 LEARN_AFTER = 0.3          #: [s] at rest before a slide is learnt from: a bump shows by then
 STILL_SIGMAS = 6.0         #: a rest this close to the start (in σ, + 0.5 mm) moved nothing
 SAME_STRIKE = (2e-3, 0.02)  #: [m], relative speed: a strike this close repeats another
+PLAN_WAIT = 0.01           #: [s] a plan made elsewhere this quickly is struck in the same step
 
 
 @dataclass(frozen=True)
@@ -104,6 +115,39 @@ class GoalTask:
     subject: str = 'puck'           #: the name of the object the goal moves
 
 
+@dataclass(frozen=True)
+class _PlanRequest:
+    """Everything one plan is made from: a snapshot, so another thread may compute it."""
+
+    obj: object
+    striker: object
+    start: Pose2D
+    goal: Pose2D
+    model: ErrorModel
+    world: World
+    tolerances: dict
+    probe: bool
+
+    def solve(self):
+        """Plan (in whichever thread): the GoalPlan, or the planner's exception."""
+        if self.world.empty:
+            return plan_goal_for(self.obj, self.striker, self.start, self.goal, self.model,
+                                 **self.tolerances)
+        return plan_goal_in_world(self.obj, self.striker, self.start, self.goal, self.model,
+                                  self.world, probe=self.probe, **self.tolerances)
+
+
+@dataclass
+class _Pending:
+    """A plan in the planner's hands, with what it was made for."""
+
+    task: object
+    strikes: int
+    rest: object
+    request: _PlanRequest
+    future: object
+
+
 @dataclass
 class _Experiment:
     """One strike in flight, kept until its slide ends so that it can be learnt from."""
@@ -124,8 +168,12 @@ class GoalLogic:
 
     def __init__(self, obj, striker, config: GoalConfig, strike, status, model=None, log=None,
                  estimator: TableEstimator = None, clock=None, name='puck',
-                 pose_source='puck/pose'):
+                 pose_source='puck/pose', planner=None, wake=None):
         self.name, self.pose_source = name, pose_source
+        #: where plans are computed: None here, at once; else an executor (``submit``), and
+        #: ``wake()`` is called from its thread when a plan is done (the caller then steps)
+        self.planner, self._wake = planner, wake or (lambda: None)
+        self._pending = None     #: _Pending plan in the planner's hands
         self._strike_cb, self._status_cb = strike, status
         #: reads the clock [s] when a strike is sent: a plan takes time, and the strike's
         #: clock starts when it leaves, not when the pose it was planned from arrived
@@ -272,6 +320,7 @@ class GoalLogic:
             self._resumed = t
         self._last_step = t
         self._finish_experiment(t)
+        self._collect_plan(t)
         task = self.task
         if task is None or task.state.terminal:
             return
@@ -336,8 +385,8 @@ class GoalLogic:
             return   # never plan from a moving puck or from an old pose
         if not self._precise(rest) or self._experiment is not None:
             return   # more still samples make the start pose precise; learn before planning
-        if self.elsewhere():
-            return   # another object still slides: the world to plan in is not known yet
+        if self.elsewhere() or self._pending is not None:
+            return   # another object still slides (the world is not known yet), or planning
         task.pose = rest.pose
         cfg = self.config
         pos_err, ang_err = rest.pose.distance_to(task.goal), rest.pose.angle_error(task.goal)
@@ -382,18 +431,57 @@ class GoalLogic:
         return model
 
     def _plan_and_strike(self, t, task, rest, remaining):
-        first = GoalState.REJECTED if task.strikes == 0 else GoalState.FAILED
-        model = self._planning_model(rest)
         tolerances = {'position_tolerance': self.config.position_tolerance,
                       'angle_tolerance': self.config.angle_tolerance, 'max_strikes': remaining}
+        request = _PlanRequest(self.obj, self.striker, rest.pose, task.goal,
+                               self._planning_model(rest), self.world, tolerances, self.learning)
+        if self.planner is None:
+            self._take_plan(t, task, rest, request.solve)
+            return
+        future = self.planner.submit(request.solve)
+        futures.wait([future], timeout=PLAN_WAIT)   # a quick plan is struck in this step
+        if future.done():
+            self._take_plan(t, task, rest, future.result)
+            return
+        self._pending = _Pending(task, task.strikes, rest, request, future)
+        future.add_done_callback(lambda _: self._wake())
+
+    def _collect_plan(self, t):
+        """
+        Take a plan the planner has finished, unless the world it was made for has gone.
+
+        Stale (and so planned again, from what is known now): another goal, a strike since, a
+        new model, the object no longer at rest where the plan started (by more than the noise
+        of its estimate, or a tenth of the tolerance), another object sliding, or a neighbour
+        moved by half the margin the clearance keeps.
+        """
+        pending = self._pending
+        if pending is None or not pending.future.done():
+            return
+        self._pending = None
+        task, request = self.task, pending.request
+        if task is not pending.task or task.state is not GoalState.PLANNING \
+                or task.strikes != pending.strikes or self.obj is not request.obj \
+                or self.striker is not request.striker or self.elsewhere() \
+                or self._moved_since(request.start) or _world_moved(request.world, self.world):
+            pending.future.exception()   # retrieved: a stale plan's failure is no fault
+            return
+        self._take_plan(t, task, pending.rest, pending.future.result)
+
+    def _moved_since(self, start):
+        """Whether the object is no longer at rest at ``start`` (beyond its estimate's noise)."""
+        if not self.rest.at_rest:
+            return True
+        now = self.rest.estimate()
+        near = max(3.0 * now.position_sigma, 0.1 * self.config.position_tolerance)
+        turn = max(3.0 * now.angle_sigma, 0.1 * self.config.angle_tolerance)
+        return now.pose.distance_to(start) > near or now.pose.angle_error(start) > turn
+
+    def _take_plan(self, t, task, rest, solve):
+        """Strike the first strike of the plan ``solve()`` gives, or end the goal with why not."""
+        first = GoalState.REJECTED if task.strikes == 0 else GoalState.FAILED
         try:
-            if self.world.empty:
-                goal_plan = plan_goal_for(self.obj, self.striker, rest.pose, task.goal, model,
-                                          **tolerances)
-            else:
-                goal_plan = plan_goal_in_world(self.obj, self.striker, rest.pose, task.goal,
-                                               model, self.world, probe=self.learning,
-                                               **tolerances)
+            goal_plan = solve()
         except Blocked as exc:
             self._set(task, first, f'blocked: {exc}')
             return
@@ -464,6 +552,17 @@ class GoalLogic:
 
 def _nothing_moves():
     return ''
+
+
+def _world_moved(planned: World, now: World):
+    """Whether a neighbour has moved by half the clearance margin since ``planned``."""
+    if planned is now:
+        return False
+    before, after = planned.neighbours or {}, now.neighbours or {}
+    if set(before) != set(after):
+        return True
+    limit = 0.5 * now.margin
+    return any(before[n][1].distance_to(after[n][1]) > limit for n in before)
 
 
 def _track_problem(exp, rest, restarts):

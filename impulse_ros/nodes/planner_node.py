@@ -16,6 +16,7 @@ node translates messages, parameters and timers.
 """
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 import functools
 import itertools
@@ -73,6 +74,10 @@ class PlannerNode(Node):
         self.setup = None
         self.goals = None                    #: TableGoals: one GoalLogic per object
         self.logic = None                    #: the first object's (puck's) GoalLogic
+        # Plans are made off the executor's thread, so that no plan delays a pose, a timer or
+        # a status; a finished plan wakes the executor (a guard condition) to be taken at once.
+        self._planner = ThreadPoolExecutor(max_workers=1, thread_name_prefix='impulse_plan')
+        self._plan_done = self.create_guard_condition(self._tick)
         self._strike_stamp = None            #: [ns] stamp of the last strike sent
         self._refusals_seen = {}             #: driver status name → its refused count
         self.strike_pose_pub = self.create_publisher(PoseStamped, 'striker/strike_pose', 10)
@@ -142,7 +147,8 @@ class PlannerNode(Node):
             return GoalLogic(body, setup.striker, setup.config, self._publish_strike,
                              self._publish_status, functools.partial(self._on_model, name),
                              self._log, estimator, clock=self._now, name=name,
-                             pose_source=source)
+                             pose_source=source, planner=self._planner,
+                             wake=self._plan_done.trigger)
         logics = {FIRST_OBJECT: logic(FIRST_OBJECT, setup.obj, 'puck/pose')}
         for name, body in setup.neighbours.items():
             logics[name] = logic(name, body, f'neighbours/{name}/pose')
@@ -288,6 +294,11 @@ class PlannerNode(Node):
                                   message=task.state.value, hardware_id='impulse_ros')
         status.values = [KeyValue(key=k, value=_text(v)) for k, v in fields.items()]
         self._publish_statuses([status])
+
+    def destroy_node(self):
+        """Drop the plans not started, let the one under way end, then destroy the node."""
+        self._planner.shutdown(wait=True, cancel_futures=True)
+        super().destroy_node()
 
     def _publish_statuses(self, statuses):
         arr = DiagnosticArray(status=statuses)

@@ -302,3 +302,90 @@ def test_the_wait_for_a_precise_rest_pose_has_a_deadline():
         r.logic.on_pose(t, Pose2D(*rng.normal(0.0, 3e-3, 2), 0.0))
     assert r.strikes and t <= MAX_REST_WAIT + 1.5, t
     assert task.state is GoalState.STRIKING
+
+
+class Held:
+    """A planner executor that runs each plan only when told to (a plan that takes long)."""
+
+    def __init__(self):
+        self.jobs = []
+        self.woken = 0
+
+    def submit(self, fn):
+        from concurrent.futures import Future
+        future = Future()
+        self.jobs.append((fn, future))
+        return future
+
+    def finish(self):
+        fn, future = self.jobs.pop(0)
+        try:
+            future.set_result(fn())
+        except Exception as exc:  # noqa: B902 - handed over as the plan's failure
+            future.set_exception(exc)
+
+    def wake(self):
+        self.woken += 1
+
+
+def held_recorder():
+    r = Recorder(learn=False)
+    held = Held()
+    r.logic = GoalLogic(SlidingObject(0.17, 0.038, support='ring'), Striker(), GoalConfig(),
+                        r.strikes.append, r._status, planner=held, wake=held.wake)
+    return r, held
+
+
+def test_a_plan_made_elsewhere_meanwhile_poses_and_ticks_go_on_and_then_it_strikes():
+    r, held = held_recorder()
+    t = r.still(0.0, 0.5)
+    task = r.logic.on_goal(t, 'a', 0.3, 0.1, 0.5)
+    assert len(held.jobs) == 1 and not r.strikes and task.state is GoalState.PLANNING
+    t = r.still(t, t + 0.5)                      # the plan takes long: nothing waits for it
+    assert len(held.jobs) == 1 and not r.strikes   # and no second plan is started
+    held.finish()
+    assert held.woken == 1                       # the caller is told to step at once
+    r.logic.tick(t)
+    assert len(r.strikes) == 1 and task.state is GoalState.STRIKING
+    assert r.strikes[0].plan.start == Pose2D(0.0, 0.0, 0.0)
+
+
+def test_a_plan_the_world_has_left_behind_is_made_again():
+    r, held = held_recorder()
+    t = r.still(0.0, 0.5)
+    task = r.logic.on_goal(t, 'a', 0.3, 0.1, 0.5)
+    bumped = Pose2D(0.02, -0.01, 0.1)                # moved while the plan was being made
+    t = r.still(t, t + 0.2, Pose2D(0.01, 0.0, 0.05))
+    t = r.still(t, t + 1.0, bumped)
+    held.finish()
+    r.logic.tick(t)
+    assert not r.strikes and task.state is GoalState.PLANNING   # stale: not struck
+    r.still(t, t + 0.5, bumped)
+    assert len(held.jobs) == 1                   # planned again, from where it lies now
+    held.finish()
+    r.still(t + 0.5, t + 0.6, bumped)
+    assert len(r.strikes) == 1 and r.strikes[0].plan.start.distance_to(bumped) < 1e-9
+
+
+def test_a_plan_for_a_goal_since_replaced_is_dropped():
+    r, held = held_recorder()
+    t = r.still(0.0, 0.5)
+    r.logic.on_goal(t, 'a', 0.3, 0.1, 0.5)
+    second = r.logic.on_goal(t + 0.01, 'b', -0.3, 0.2, 0.0)
+    held.finish()                                # goal a's plan lands after goal b came
+    r.logic.tick(t + 0.05)
+    assert not r.strikes
+    r.still(t + 0.05, t + 0.2)
+    held.finish()
+    r.still(t + 0.2, t + 0.3)
+    assert len(r.strikes) == 1 and r.strikes[0].goal_id == 'b' and \
+        second.state is GoalState.STRIKING
+
+
+def test_a_plan_that_fails_elsewhere_ends_the_goal_with_its_reason():
+    r, held = held_recorder()
+    t = r.still(0.0, 0.5)
+    task = r.logic.on_goal(t, 'a', 200.0, 0.0, 0.0)   # beyond six strikes at full speed
+    held.finish()
+    r.logic.tick(t + 0.05)
+    assert task.state is GoalState.REJECTED and task.reason.startswith('unreachable'), task
