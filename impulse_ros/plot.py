@@ -29,6 +29,8 @@ from .mechanics.symmetric.impact import striker_components
 SIZE = (8.0, 6.0)  # inches; at DPI this is the stated pixel size
 DPI = 100
 PIXELS = (int(SIZE[0] * DPI), int(SIZE[1] * DPI))
+#: Figures ``--only`` can pick, in the order they are drawn (fig6 only with one friction cone).
+ONLY = ('fig2', 'fig3', 'fig4', 'trajectory', 'planar_slides', 'fig6', 'monte_carlo')
 
 
 def paper_disc():
@@ -321,6 +323,8 @@ def _parser():
         metavar=('D', 'ALPHA'),
         help='goal (distance [m], rotation [rad]) of Figs. 3–4 for the paper disc',
     )
+    ap.add_argument('--only', nargs='+', choices=ONLY, metavar='FIGURE',
+                    help=f'draw only these ({", ".join(ONLY)}; default: all)')
     ap.add_argument(
         '--bisection-tol',
         type=float,
@@ -356,17 +360,20 @@ def draw_all(args):
     if not (d > 0 and alpha > 0 and 0 < args.bisection_tol < 1):
         raise ValueError('--level-goal needs D > 0 and ALPHA > 0; --bisection-tol in (0, 1)')
     os.makedirs(args.out, exist_ok=True)
-    disc = paper_disc()
-    paths = [fig2(args.out, disc), fig3(args.out, disc, d, alpha),
-             fig4(args.out, disc, d, alpha, args.bisection_tol),
-             trajectory(args.out, obj, striker, start, goal, planner_model,
-                        values['goal.position_tolerance'], values['goal.angle_tolerance'],
-                        values['planner.max_strikes']),
-             planar_slides(args.out)]
-    if obj.cone_limit(striker) is not None:   # one friction cone for every contact (eq. 38)
-        paths.append(fig6(args.out, obj, striker))
-    paths.append(monte_carlo_plot(args.out, obj, striker, start, goal, model))
-    return paths
+    disc, out = paper_disc(), args.out
+    figures = {
+        'fig2': lambda: fig2(out, disc), 'fig3': lambda: fig3(out, disc, d, alpha),
+        'fig4': lambda: fig4(out, disc, d, alpha, args.bisection_tol),
+        'trajectory': lambda: trajectory(out, obj, striker, start, goal, planner_model,
+                                         values['goal.position_tolerance'],
+                                         values['goal.angle_tolerance'],
+                                         values['planner.max_strikes']),
+        'planar_slides': lambda: planar_slides(out),
+        'fig6': lambda: fig6(out, obj, striker),
+        'monte_carlo': lambda: monte_carlo_plot(out, obj, striker, start, goal, model)}
+    if obj.cone_limit(striker) is None:   # no one friction cone for every contact (eq. 38)
+        del figures['fig6']
+    return [draw() for name, draw in figures.items() if not args.only or name in args.only]
 
 
 def main(argv=None):

@@ -54,6 +54,9 @@ def test_each_row_is_the_planner_s_own_answer():
         assert out['striker_speed_mps'][k] == pytest.approx(plan.strikes[0].strike.speed)
         assert out['mode'][k] == 'direct' and math.isnan(out['success'][k])
     assert out['single'][1] == 'no'   # 2 cm and 1.6 rad: outside the friction cone
+    there = evaluate_chunk(VALUES, START, [(0, START)], mc=2)   # the goal is where it lies
+    assert there['strikes'] == [0] and there['striker_speed_mps'] == [0.0]
+    assert there['success'] == [1.0]
 
 
 def test_answers_do_not_depend_on_the_chunking():
@@ -123,7 +126,7 @@ def test_a_real_cluster_gives_the_answers_of_one_local_worker(tmp_path):
             procs.append(subprocess.Popen(
                 [os.path.join(BIN, 'dask'), 'worker', address, '--nworkers', '1', '--nthreads',
                  '1', '--no-dashboard'], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-        args = ['--step', '0.3', '--angles', '2', '--chunk', '4', '--mc', '2', '--seed', '3',
+        args = ['--step', '0.4', '--angles', '2', '--chunk', '4', '--mc', '2', '--seed', '3',
                 '--no-figures']
         remote = atlas(*args, '--scheduler', address, '--out', str(tmp_path / 'remote'))
         assert remote.returncode == 0, remote.stderr

@@ -121,10 +121,10 @@ def test_plot_cli_draws_the_error_analysis_of_a_barbell(tmp_path):
     bar.write_text('/**:\n  ros__parameters:\n    object:\n      support: barbell\n'
                    '      mass: 0.2\n      length: 0.12\n      mass_ratio: 0.3\n')
     p = run('impulse_ros.plot', '--params-file', str(bar), '--out', str(tmp_path),
-            '--bisection-tol', '0.03')
+            '--only', 'trajectory', 'fig6', 'monte_carlo')
     assert p.returncode == 0, p.stderr
     assert 'monte_carlo.png (800×600 px)' in p.stdout and 'trajectory.png' in p.stdout
-    assert 'fig6_impact_cone.png' not in p.stdout
+    assert 'fig6_impact_cone.png' not in p.stdout and 'fig4' not in p.stdout
     assert (tmp_path / 'monte_carlo.png').stat().st_size > 10000
 
 

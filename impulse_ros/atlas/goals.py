@@ -136,7 +136,8 @@ def evaluate_goal(models, start, goal, index, mc=0, seed=0):
                expected_strikes=math.nan if v.expected_strikes is None
                else float(v.expected_strikes),
                strikes_p99=int(v.strikes_p99 or 0), strikes=len(goal_plan.strikes),
-               striker_speed_mps=float(goal_plan.strikes[0].strike.speed),
+               striker_speed_mps=float(goal_plan.strikes[0].strike.speed)
+               if goal_plan.strikes else 0.0,   # a goal where the object lies needs none
                mode=goal_plan.mode, reason=v.reason)
     if mc:
         row['success'] = success_rate(models, start, goal, mc,
