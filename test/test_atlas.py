@@ -142,6 +142,7 @@ def test_a_real_cluster_gives_the_answers_of_one_local_worker(tmp_path):
                 read_table(str(tmp_path / 'local' / 'atlas.parquet'))[0])
 
 
+@pytest.mark.slow
 def test_bad_arguments_are_one_line_errors(tmp_path):
     p = atlas('--step', '-1', '--out', str(tmp_path / 'x'))
     assert p.returncode == 2 and 'step > 0' in p.stderr
