@@ -245,7 +245,9 @@ def main(argv=None):
                     help='parameter YAML (default: the shipped config)')
     ap.add_argument('--time-scale', type=float, default=4.0,
                     help='sim.time_scale (simulated s per wall s)')
-    ap.add_argument('--timeout', type=float, default=30.0, help='seconds allowed per goal')
+    ap.add_argument('--timeout', type=float, default=None,
+                    help='seconds allowed per goal (default 30; 120 with --scene, whose box '
+                         'takes seconds a plan while the table is being learnt)')
     ap.add_argument('--object', choices=sorted(OBJECTS), default='puck',
                     help="what to strike: the config's puck, a box or a barbell (non-symmetric)")
     ap.add_argument('--scene', action='store_true',
@@ -254,6 +256,8 @@ def main(argv=None):
     args = ap.parse_args(argv)
     if args.scene and args.object != 'puck':
         ap.error('--scene plays its own objects: --object does not apply')
+    if args.timeout is None:
+        args.timeout = 120.0 if args.scene else 30.0
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
 
     import rclpy
