@@ -211,6 +211,20 @@ NEIGHBOUR_FIELDS = ('support', 'mass', 'radius', 'inertia', 'support_inner_radiu
                     'mass_ratio', 'vertices')
 
 
+def neighbours_specs(names):
+    """
+    Return the specs of every neighbour in ``names`` (``neighbours.names``), checked.
+
+    ValueError for a value that is not a list of names, a name twice, or a name that cannot be
+    a ROS name part (:func:`neighbour_specs`).
+    """
+    if not (isinstance(names, list) and all(isinstance(n, str) for n in names)):
+        raise ValueError(f'neighbours.names must be a list of names; got {names!r}')
+    if len(set(names)) != len(names):
+        raise ValueError(f'neighbours.names names an object twice: {names}')
+    return tuple(s for name in names for s in neighbour_specs(name))
+
+
 def neighbour_specs(name):
     """Return the read-only parameter specs of neighbour ``name`` (``neighbours.<name>.*``)."""
     if not name or not all(c.isalnum() or c == '_' for c in name):
@@ -276,13 +290,7 @@ def load_yaml(path, specs=None):
     if specs is not None:
         return _checked(flat, specs)
     names = flat.get('neighbours.names', [])
-    if not (isinstance(names, list) and all(isinstance(n, str) for n in names)):
-        raise ValueError(f'neighbours.names must be a list of names; got {names!r}')
-    if len(set(names)) != len(names):
-        raise ValueError(f'neighbours.names names an object twice: {names}')
-    specs = OBJECT + PLANNER + SIM + SCENE
-    for name in names:
-        specs += neighbour_specs(name)      # ValueError naming a bad name
+    specs = OBJECT + PLANNER + SIM + SCENE + neighbours_specs(names)
     return dict(_checked(flat, specs), **{'neighbours.names': list(names)})
 
 
@@ -370,6 +378,12 @@ def make_neighbour(v, name):
 def neighbour_start(v, name):
     """Return the sim's start pose of neighbour ``name``."""
     return Pose2D(*(v[f'neighbours.{name}.initial_{a}'] for a in ('x', 'y', 'theta')))
+
+
+def neighbours_at_start(v):
+    """Return {name: (body, start pose)} of every neighbour in ``neighbours.names``."""
+    return {n: (make_neighbour(v, n), neighbour_start(v, n))
+            for n in v.get('neighbours.names', [])}
 
 
 def make_world(v, neighbours):

@@ -109,11 +109,9 @@ class VirtualTable:
         Each names its own ``neighbours.names``: a neighbour the planner is not told of is
         not in its world, but the sim plays it all the same.
         """
-        names = list(sim.get('neighbours.names', []))
-        truth = {n: (config.make_neighbour(sim, n), config.neighbour_start(sim, n))
-                 for n in names}
+        truth = config.neighbours_at_start(sim)
         table = config.make_world({**self._scene_defaults(), **sim}, truth).table
-        if table is not None or names:
+        if table is not None or truth:
             self.puck.set_surroundings(table, truth, sim.get('scene.restitution', 0.9),
                                        sim.get('scene.friction', 0.1))
         known = list(planner.get('neighbours.names', []))

@@ -80,9 +80,7 @@ def evaluate_chunk(values, start, items, mc=0, seed=0):
 
 def world_of(values):
     """Return the world the values describe: the table, the neighbours where they start."""
-    neighbours = {n: (config.make_neighbour(values, n), config.neighbour_start(values, n))
-                  for n in values.get('neighbours.names', [])}
-    return config.make_world(values, neighbours)
+    return config.make_world(values, config.neighbours_at_start(values))
 
 
 def warm_up(values):

@@ -17,7 +17,7 @@ from rcl_interfaces.msg import SetParametersResult
 
 # The parameter table and its builders, re-exported for the nodes.
 from ..config import cross_check, make_error_model, make_goal_config  # noqa: F401
-from ..config import make_neighbour, make_world, neighbour_specs, neighbour_start  # noqa: F401
+from ..config import make_neighbour, make_world, neighbour_start, neighbours_specs  # noqa: F401
 from ..config import make_object, make_striker, OBJECT, PLANNER, SCENE, SHARED_SIM  # noqa: F401
 from ..config import SIM  # noqa: F401
 
@@ -36,12 +36,7 @@ def declare_neighbours(node):
                             'its neighbours.<name>.* parameters and neighbours/<name>/* topics '
                             '(read at start-up only)', read_only=True)
     names = list(node.declare_parameter(NEIGHBOURS, Parameter.Type.STRING_ARRAY, d).value or [])
-    if len(set(names)) != len(names):
-        raise ValueError(f'{NEIGHBOURS} names an object twice: {names}')
-    specs = ()
-    for name in names:
-        specs += neighbour_specs(name)      # ValueError naming a bad name
-    return names, specs
+    return names, neighbours_specs(names)   # ValueError naming a name twice or a bad name
 
 
 def descriptor(spec):
