@@ -16,7 +16,7 @@ import numpy as np
 from .. import config
 from ..mechanics import InfeasibleStrike, Pose2D, wrap_angle
 from ..mechanics.scene import Blocked, plan_goal_in_world
-from ..mechanics.shapes import plan_goal_for, prepare_plans
+from ..mechanics.shapes import prepare_plans
 from ..sim import SimulatedPuck
 
 __all__ = ['COLUMNS', 'chunks', 'default_region', 'evaluate_chunk', 'grid', 'warm_up',
@@ -108,8 +108,6 @@ def _models(values):
 def plan(models, start, goal):
     """Return the planner's GoalPlan for ``goal`` from ``start`` (in the scene, if any)."""
     m = models
-    if m['world'].empty:
-        return plan_goal_for(m['obj'], m['striker'], start, goal, m['model'], **m['tol'])
     return plan_goal_in_world(m['obj'], m['striker'], start, goal, m['model'], m['world'],
                               **m['tol'])
 

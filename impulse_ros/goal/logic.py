@@ -47,7 +47,7 @@ from .rest import RestDetector
 from .states import GoalState
 from ..mechanics import ErrorModel, InfeasibleStrike, Pose2D, wrap_angle
 from ..mechanics.scene import Blocked, plan_goal_in_world, World
-from ..mechanics.shapes import plan_goal_for, prepare_plans, progress_trajectory
+from ..mechanics.shapes import prepare_plans, progress_trajectory
 
 __all__ = ['GoalConfig', 'GoalLogic', 'GoalTask', 'StrikeCommand', 'ANGLE_LIMIT',
            'WORKSPACE_LIMIT']
@@ -130,9 +130,6 @@ class _PlanRequest:
 
     def solve(self):
         """Plan (in whichever thread): the GoalPlan, or the planner's exception."""
-        if self.world.empty:
-            return plan_goal_for(self.obj, self.striker, self.start, self.goal, self.model,
-                                 **self.tolerances)
         return plan_goal_in_world(self.obj, self.striker, self.start, self.goal, self.model,
                                   self.world, probe=self.probe, **self.tolerances)
 

@@ -190,14 +190,14 @@ def test_a_new_model_prepares_its_policy_constants_before_the_next_goal(monkeypa
     computed, planning = [], []
     real = policy._compute
     monkeypatch.setattr(policy, '_compute', lambda *a: computed.append(a) or real(*a))
-    plan = logic.plan_goal_for
+    plan = logic.plan_goal_in_world   # what the goal logic plans with
 
     def spy(*a, **k):
         before = len(computed)
         out = plan(*a, **k)
         planning.append(len(computed) - before)
         return out
-    monkeypatch.setattr(logic, 'plan_goal_for', spy)
+    monkeypatch.setattr(logic, 'plan_goal_in_world', spy)
     vt.run_goal(0.0, 0.3, -1.0)
     assert planning and planning[0] == 0     # the first plan found its constants ready
     assert computed                          # (and the update after its strike made more)
@@ -219,14 +219,14 @@ def test_a_plan_slower_than_the_strike_timeout_gets_every_outcome_right():
 
 def test_an_exception_in_planning_ends_the_goal_and_the_logic_serves_on(monkeypatch):
     from impulse_ros.goal import logic
-    real, calls = logic.plan_goal_for, []
+    real, calls = logic.plan_goal_in_world, []
 
     def flaky(*a, **k):
         calls.append(1)
         if len(calls) == 1:
             raise RuntimeError('slide did not settle')
         return real(*a, **k)
-    monkeypatch.setattr(logic, 'plan_goal_for', flaky)
+    monkeypatch.setattr(logic, 'plan_goal_in_world', flaky)
     r = Recorder(learn=False)
     t = r.still(0.0, 1.0)
     first = r.logic.on_goal(t, 'a', 0.3, 0.0, 0.0)

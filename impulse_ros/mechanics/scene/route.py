@@ -140,10 +140,13 @@ def plan_goal_in_world(obj, striker, start: Pose2D, goal: Pose2D, model, world: 
     ``max_strikes`` (``blocked by ring``, ``out of reach``, ``against the cushion``, …), and
     :class:`~..striker.InfeasibleStrike` when the goal cannot be planned at all.  With
     ``probe`` (the caller learns from every strike) a blocked goal gets a clear probe
-    strike instead where one exists (:func:`probe_strike`).
+    strike instead where one exists (:func:`probe_strike`).  An empty world (no table, no
+    neighbours, no reach) has nothing to keep clear of: the plan is :func:`plan_goal_for`'s.
     """
-    _check_ends(obj, start, goal, world)
     tol = {'position_tolerance': position_tolerance, 'angle_tolerance': angle_tolerance}
+    if world.empty:
+        return plan_goal_for(obj, striker, start, goal, model, max_strikes=max_strikes, **tol)
+    _check_ends(obj, start, goal, world)
     direct = plan_goal_for(obj, striker, start, goal, model, max_strikes=max_strikes, **tol)
     blocked = _chain_verdict(obj, striker, direct.strikes, model, world)
     if blocked is None:
