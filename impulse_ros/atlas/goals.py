@@ -151,16 +151,21 @@ def success_rate(models, start, goal, trials, seeds):
     ``numpy.random.SeedSequence`` (one child per trial).
     """
     m = models
-    tol = m['tol']
+    neighbours = dict(m['world'].neighbours or {})
+    # One sim for every trial (its warm-up rehearses a strike): each trial puts every object
+    # back where it started and draws from its own seed.
+    puck = SimulatedPuck(m['obj'], m['striker'], start, m['model'])
+    if not m['world'].empty:
+        puck.set_surroundings(m['world'].table, neighbours, m['values']['scene.restitution'],
+                              m['values']['scene.friction'])
     reached = 0
     for child in seeds.spawn(trials):
-        puck = SimulatedPuck(m['obj'], m['striker'], start, m['model'],
-                             seed=int(child.generate_state(1)[0]))
-        if not m['world'].empty:
-            puck.set_surroundings(m['world'].table, dict(m['world'].neighbours or {}),
-                                  m['values']['scene.restitution'],
-                                  m['values']['scene.friction'])
-        reached += _one_run(m, puck, goal, tol)
+        puck.rng = np.random.default_rng(int(child.generate_state(1)[0]))
+        puck.teleport(start)
+        for name, (_, pose) in neighbours.items():
+            puck.teleport(pose, name)
+        puck.contacts = []
+        reached += _one_run(m, puck, goal, m['tol'])
     return reached / trials
 
 
