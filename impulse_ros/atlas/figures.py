@@ -42,8 +42,8 @@ def _cells(columns):
     return xs, ys, yaws, at
 
 
-def _image(columns, value, yaw):
-    xs, ys, _, at = _cells(columns)
+def _image(cells, value, yaw):
+    xs, ys, _, at = cells
     img = np.full((len(ys), len(xs)), np.nan)
     for r, y in enumerate(ys):
         for c, x in enumerate(xs):
@@ -83,7 +83,8 @@ def verdict_maps(out_dir, columns, world, kind):
     code = {name: k for k, (name, _) in enumerate(cats)}
     labels = ([single_label(s, c) for s, c in zip(columns['single'], columns['single_case'])]
               if kind == 'single' else columns['multi'])
-    _, _, yaws, _ = _cells(columns)
+    cells = _cells(columns)
+    yaws = cells[2]
     n = len(yaws)
     cols = math.ceil(math.sqrt(n))
     rows = math.ceil(n / cols)
@@ -93,7 +94,7 @@ def verdict_maps(out_dir, columns, world, kind):
     norm = BoundaryNorm(np.arange(len(cats) + 1) - 0.5, len(cats))
     step = _step(columns['x_m'])
     for ax, yaw in zip(axes.flat, yaws):
-        img, box = _image(columns, lambda i: code.get(labels[i], 0), yaw)
+        img, box = _image(cells, lambda i: code.get(labels[i], 0), yaw)
         ax.imshow(img, origin='lower', extent=_extent(box, step), cmap=cmap, norm=norm,
                   interpolation='nearest')
         _scene(ax, world)
