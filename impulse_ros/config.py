@@ -398,7 +398,8 @@ def make_world(v, neighbours):
         bounds, v['table.restitution'], v['table.friction'])
     flat = [float(x) for x in v['striker.reach']]
     reach = None if flat == [0.0] else tuple(zip(flat[0::2], flat[1::2]))
-    return World(table, dict(neighbours), v['striker.radius'], reach, v['scene.margin'])
+    return World(table, dict(neighbours), v['striker.radius'], reach, v['scene.margin'],
+                 v['scene.restitution'], v['scene.friction'])
 
 
 def make_striker(v):

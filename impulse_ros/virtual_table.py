@@ -24,6 +24,7 @@ import math
 from . import config
 from .goal import GoalLogic, GoalState, TableEstimator, TableGoals
 from .mechanics import Pose2D
+from .mechanics.scene.shots import unplanned
 from .sim import CommandGate, SimulatedPuck, Tracker
 from .sim.commands import NS
 from .sim.puck import PUCK
@@ -42,7 +43,7 @@ class GoalOutcome:
     angle_error: float           #: [rad]
     duration: float              #: [s] from goal to terminal status
     refused: int                 #: strikes the sim refused (a moving puck among them)
-    contacts: int = 0            #: contacts the sim played during the goal (none planned)
+    contacts: int = 0            #: contacts the sim played during the goal that no plan asked for
     displaced: float = 0.0       #: [m] largest move of any other object during the goal
 
 
@@ -69,6 +70,7 @@ class VirtualTable:
         self._unread_refusals = []             #: refusals the planner has not read yet
         self._strike_stamp = None              #: [ns] of the command the planner sent last
         self.moving_strikes = 0                #: commands that reached a sliding object
+        self.unplanned = 0                     #: contacts the sim played that no plan asked for
         self.goals = TableGoals(self._logics(planner, estimator))
         self.logic = self.goals.first           #: the puck's
         start = Pose2D(sim['sim.initial_x'], sim['sim.initial_y'], sim['sim.initial_theta'])
@@ -149,8 +151,11 @@ class VirtualTable:
         refusals = refused + more
         if request is not None:
             try:
+                played = len(self.puck.contacts)
                 self.puck.strike(self.t, request.contact, request.velocity)
                 self.gate.accept()
+                self.unplanned += unplanned([c for _, c in self.puck.contacts[played:]],
+                                            command.plan.contacts)
             except ValueError as exc:
                 refusals.append(self.gate.refuse('physics', str(exc), request.stamp))
         self.refusals += refusals
@@ -237,7 +242,7 @@ class VirtualTable:
         ``displaced`` is the largest move of any other object.
         """
         self._ids += 1
-        refused_before, contacts_before = len(self.refusals), len(self.puck.contacts)
+        refused_before, contacts_before = len(self.refusals), self.unplanned
         names = [PUCK, *self.puck.neighbours]
         before = {n: self.puck.state_of(n)[0] for n in names}
         t0 = self.t
@@ -251,4 +256,4 @@ class VirtualTable:
         return GoalOutcome(task.state, task.strikes, task.reason, truth.distance_to(goal),
                            truth.angle_error(goal), self.t - t0,
                            len(self.refusals) - refused_before,
-                           len(self.puck.contacts) - contacts_before, moved)
+                           self.unplanned - contacts_before, moved)

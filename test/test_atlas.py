@@ -75,7 +75,7 @@ def test_a_scene_goal_on_a_neighbour_is_answered_no_with_its_reason():
     scene = config.load_yaml([config.default_config(), config.default_config('air_hockey.yaml')])
     out = evaluate_chunk(scene, START, [(0, (0.3, 0.0, 0.0)), (1, (0.6, 0.0, 0.5))])
     assert out['mode'][0] == 'blocked' and out['multi'][0] == 'no' and out['reason'][0]
-    assert out['mode'][1] in ('direct', 'routed') and out['strikes'][1] >= 1
+    assert out['mode'][1] in ('direct', 'routed', 'bank') and out['strikes'][1] >= 1
 
 
 def same(a, b):

@@ -16,8 +16,10 @@ import numpy as np
 from .. import config
 from ..mechanics import InfeasibleStrike, Pose2D, wrap_angle
 from ..mechanics.scene import Blocked, plan_goal_in_world
+from ..mechanics.scene.shots import unplanned
 from ..mechanics.shapes import prepare_plans
 from ..sim import SimulatedPuck
+from ..sim.puck import PUCK
 
 __all__ = ['COLUMNS', 'chunks', 'default_region', 'evaluate_chunk', 'grid', 'warm_up',
            'world_of']
@@ -109,7 +111,7 @@ def plan(models, start, goal):
     """Return the planner's GoalPlan for ``goal`` from ``start`` (in the scene, if any)."""
     m = models
     return plan_goal_in_world(m['obj'], m['striker'], start, goal, m['model'], m['world'],
-                              **m['tol'])
+                              name=PUCK, **m['tol'])
 
 
 def evaluate_goal(models, start, goal, index, mc=0, seed=0):
@@ -147,8 +149,8 @@ def success_rate(models, start, goal, trials, seeds):
 
     Each run is the planner's loop on the sim: plan from where the object lies, strike with
     errors drawn from the error model (the sim's, :class:`SimulatedPuck`), play the whole
-    scene, again until ``max_strikes``; a run that touches anything fails.  ``seeds``: a
-    ``numpy.random.SeedSequence`` (one child per trial).
+    scene, again until ``max_strikes``; a run that touches anything no plan meant to touch
+    fails.  ``seeds``: a ``numpy.random.SeedSequence`` (one child per trial).
     """
     m = models
     neighbours = dict(m['world'].neighbours or {})
@@ -177,13 +179,14 @@ def _one_run(models, puck, goal, tol):
                 pose.angle_error(goal) <= tol['angle_tolerance']:
             return 1
         try:
-            strike = plan(models, pose, goal).strikes[0].strike
-            _, duration = puck.strike(0.0, strike.contact, strike.velocity)
+            first = plan(models, pose, goal).strikes[0]
+            _, duration = puck.strike(0.0, first.strike.contact, first.strike.velocity)
         except (InfeasibleStrike, ValueError, ArithmeticError):
             return 0
         puck.advance(duration)
-        if puck.contacts:
+        if unplanned([c for _, c in puck.contacts], first.contacts):
             return 0
+        puck.contacts = []
     pose = puck.pose
     return int(pose.distance_to(goal) <= tol['position_tolerance']
                and pose.angle_error(goal) <= tol['angle_tolerance'])

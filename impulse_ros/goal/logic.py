@@ -127,11 +127,13 @@ class _PlanRequest:
     world: World
     tolerances: dict
     probe: bool
+    name: str                       #: the object's, in the plan's contacts
 
     def solve(self):
         """Plan (in whichever thread): the GoalPlan, or the planner's exception."""
         return plan_goal_in_world(self.obj, self.striker, self.start, self.goal, self.model,
-                                  self.world, probe=self.probe, **self.tolerances)
+                                  self.world, probe=self.probe, name=self.name,
+                                  **self.tolerances)
 
 
 @dataclass
@@ -431,7 +433,8 @@ class GoalLogic:
         tolerances = {'position_tolerance': self.config.position_tolerance,
                       'angle_tolerance': self.config.angle_tolerance, 'max_strikes': remaining}
         request = _PlanRequest(self.obj, self.striker, rest.pose, task.goal,
-                               self._planning_model(rest), self.world, tolerances, self.learning)
+                               self._planning_model(rest), self.world, tolerances, self.learning,
+                               self.name)
         if self.planner is None:
             self._take_plan(t, task, rest, request.solve)
             return
@@ -507,7 +510,9 @@ class GoalLogic:
         scale = self.config.time_scale
         task.deadline = sent + (SLIDE_BOUND_FACTOR * plan.duration) / scale \
             + SLIDE_BOUND_MARGIN + self.config.strike_timeout
-        if self.learning:   # the normalised path maps the slide's progress to its duration
+        # The normalised path maps the slide's progress to its duration; a bank shot or a
+        # carom is no free slide of the object struck, so the estimator cannot learn from it.
+        if self.learning and goal_plan.slides_free:
             self._experiment = _Experiment(rest, plan, progress_trajectory(self.obj, plan))
         self.rest.reset(sent * scale, reference=rest.pose)
         self._strike_cb(StrikeCommand(task.id, plan))

@@ -228,6 +228,17 @@ class Body(abc.ABC):
         the boundary or the striker does not approach.
         """
 
+    @abc.abstractmethod
+    def strike_for_twist(self, striker, pose: Pose2D, twist, check_speed=True):
+        """
+        Return the strike (world frame) that gives the body at rest at ``pose`` a twist.
+
+        ``twist`` (vx [m/s], vy [m/s], ω [rad/s]) in the body frame; a
+        :class:`~.striker.Strike`, the inverse of :meth:`strike`.  Raises
+        :class:`~.striker.InfeasibleStrike` when the twist lies outside the friction cone,
+        or (``check_speed``) needs more than ``striker.max_speed``.
+        """
+
     def cone_limit(self, striker):
         """
         Return the largest |ω| R / v a strike can give, the same for every contact (eq. 38).

@@ -29,9 +29,15 @@ class GoalPlan:
     single_strike_reason: str  #: why there is no single strike ('' when there is)
     bounds: ErrorBounds  #: error bounds of the first strike
     verdict: Performability
-    #: how the plan gets there: 'direct', 'routed' (through a clear waypoint, scene/route.py)
-    #: or 'probe' (a first strike to learn from while the model is still wide)
+    #: how the plan gets there: 'direct', 'routed' (through a clear waypoint, scene/route.py),
+    #: 'probe' (a first strike to learn from while the model is still wide), 'bank' (off a
+    #: cushion) or 'carom' (another object struck into it; scene/shots.py)
     mode: str = 'direct'
+
+    @property
+    def slides_free(self):
+        """Whether the first strike's object slides without a planned contact (a free slide)."""
+        return not self.strikes[0].contacts
 
 
 def plan_goal(

@@ -45,10 +45,13 @@ def test_each_neighbour_reaches_its_goal_and_nothing_else_moves(table):
     assert {t.subject for t in table.statuses} == {'ring', 'post', 'puck'}
 
 
-def test_a_neighbour_goal_behind_the_puck_is_routed_round_it(table):
+def test_a_neighbour_goal_behind_the_puck_is_reached_touching_nothing(table):
     out = table.run_goal(-0.2, 0.0, 0.0, subject='ring')   # the puck lies at the origin
     assert out.state is GoalState.SUCCEEDED, out.reason
-    assert out.contacts == 0 and out.displaced == 0.0 and out.strikes >= 2
+    # Round it, or off a cushion: no contact but those planned, nothing else moved.
+    assert out.contacts == 0 and out.displaced == 0.0
+    kinds = {e.kind for _, e in table.puck.contacts}
+    assert kinds <= {'cushion'}
 
 
 def test_a_goal_for_another_object_preempts_and_waits_for_the_table_to_be_still(table):

@@ -9,6 +9,7 @@ import math
 
 from impulse_ros.mechanics import PlanarObject, Pose2D, SlidingObject, Striker
 from impulse_ros.mechanics.body import Body, require_body
+from impulse_ros.mechanics.striker import Infeasibility, InfeasibleStrike
 import numpy as np
 import pytest
 
@@ -474,6 +475,25 @@ def test_strike_conserves_momentum_and_angular_momentum(body, off):
     # The impulse pushes along the inward normal (P · n = P_n).
     assert obj.mass * (vx * math.cos(normal) + vy * math.sin(normal)) == pytest.approx(
         pn, rel=1e-9)
+
+
+@pytest.mark.parametrize('off', [0.2, -0.1])
+def test_strike_for_twist_finds_a_strike_that_gives_the_twist_back(body, off):
+    name, obj = body
+    twist = _strike(obj, name, off)[3].twist
+    strike = obj.strike_for_twist(STRIKER, POSE, twist)
+    again = obj.strike(STRIKER, POSE, strike.contact, strike.heading, strike.velocity)
+    assert again.twist == pytest.approx(twist, rel=1e-7, abs=1e-9)
+    assert obj.boundary_point(POSE, strike.contact, 1e-9) is not None
+
+
+def test_strike_for_twist_refuses_what_no_strike_gives(body):
+    name, obj = body
+    with pytest.raises(InfeasibleStrike):          # spin with no translation
+        obj.strike_for_twist(STRIKER, POSE, (0.0, 0.0, 3.0))
+    with pytest.raises(InfeasibleStrike) as info:  # above the striker's speed
+        obj.strike_for_twist(STRIKER, POSE, (9.0, 0.0, 0.0))
+    assert Infeasibility.MAX_SPEED in info.value.causes
 
 
 def test_strike_is_refused_off_the_boundary_or_when_not_approaching(body):

@@ -18,7 +18,7 @@ import numpy as np
 
 from . import inverse, slide as slider
 from .friction import polygon_polar_moment
-from .impact import planar_impact_at
+from .impact import planar_impact_at, strike_for_twist
 from .lateral import lateral_friction, LateralFriction
 from .slide import PlanarSlide
 from .support import PointSupport, PolygonSupport, Support
@@ -271,6 +271,10 @@ class PlanarObject(Body):
         hit = ImpactResult(rotate((vx, vy), pose.theta), omega, impulse, sticking)
         return StrikeOutcome(hit, (vx, vy, omega), pose.compose(Pose2D(r.x, r.y, r.theta)),
                              r.duration)
+
+    def strike_for_twist(self, striker, pose, twist, check_speed=True):
+        """Return the strike giving the body twist ``twist`` at ``pose`` (least striker speed)."""
+        return strike_for_twist(self, striker, pose, *twist, check_speed=check_speed)
 
     # -- inverse ------------------------------------------------------------------------------
     def equivalent_disc(self):

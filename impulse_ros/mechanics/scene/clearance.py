@@ -22,7 +22,8 @@ from .table import Table
 from ..body import Body, Circle
 from ..geometry import Pose2D, rotate
 
-__all__ = ['World', 'Verdict', 'error_paths', 'check_strike', 'densify', 'inside_polygon']
+__all__ = ['World', 'Verdict', 'error_paths', 'check_approach', 'check_strike', 'densify',
+           'inside_polygon', 'path_clearance']
 
 #: Samples along each swept path (the outline is placed at each).
 PATH_SAMPLES = 40
@@ -36,7 +37,9 @@ class World:
     ``table`` a :class:`Table` or None (endless); ``neighbours`` maps names to (body, world
     :class:`Pose2D`) of the objects that must stay where they are; ``striker_radius`` [m] of
     the striker's head; ``reach`` a world polygon ((x, y), …) of the contact points the
-    striker can reach, or None (everywhere); ``margin`` [m] kept from everything.
+    striker can reach, or None (everywhere); ``margin`` [m] kept from everything;
+    ``restitution`` e ∈ [0, 1] and ``friction`` μ of the contacts between objects (what a
+    carom plays, :mod:`.shots`).
     """
 
     table: Table = None
@@ -44,6 +47,8 @@ class World:
     striker_radius: float = 0.02
     reach: tuple = None
     margin: float = 0.005
+    restitution: float = 0.9
+    friction: float = 0.1
 
     @property
     def empty(self):
@@ -192,8 +197,13 @@ def _table_gap(shapes, poses, table):
     return best
 
 
-def _approach(world, plan):
-    """Return a :class:`Verdict` on the striker's approach to the plan's contact."""
+def check_approach(world, plan):
+    """
+    Return a :class:`Verdict` on the striker's approach to the plan's contact.
+
+    'out of reach' (the contact outside ``world.reach``), 'against the cushion' (the head
+    cannot come in from the open side) or 'no free approach: blocked by <name>'.
+    """
     cx, cy = plan.strike.contact
     if world.reach is not None and not inside_polygon(world.reach, cx, cy):
         return Verdict(False, 'out of reach', 'reach')
@@ -226,7 +236,7 @@ def check_strike(obj: Body, striker, plan, model, world: World) -> Verdict:
     table' (the swept region crosses a cushion), 'blocked by <name>' (it comes within the
     margin of a neighbour).
     """
-    approach = _approach(world, plan)
+    approach = check_approach(world, plan)
     if not approach.clear:
         return approach
     shapes = obj.contact_shapes()
@@ -245,6 +255,11 @@ def check_strike(obj: Body, striker, plan, model, world: World) -> Verdict:
     if g < world.margin + 0.5 * h:
         return Verdict(False, f'blocked by {name}', name, g)
     return Verdict(True, clearance=min(least, g))
+
+
+def path_clearance(obj: Body, poses, world: World):
+    """Return (gap [m], name) of the least gap of ``obj`` along (n × 3) poses to the neighbours."""
+    return _least_gap(obj.contact_shapes(), poses, list(world.placed_neighbours()))
 
 
 def check_start(obj: Body, pose: Pose2D, world: World):

@@ -1,11 +1,15 @@
 """
-Planning in a world with edges and neighbours: strikes that keep clear, or a route around.
+Planning in a world with edges and neighbours: strikes that keep clear, or a way around.
 
 :func:`plan_goal_in_world` plans as :func:`~..shapes.plan_goal_for` does, then holds every
-strike of the plan to :func:`.clearance.check_strike`.  A plan that is not clear is replaced
-by a route through a waypoint (a first strike to it, then the plan from it, each checked the
-same way; the least energy of the first few clear routes, nearest detours first); where none
-is clear the goal is refused with what blocks it (:class:`Blocked`), unless ``probe``
+strike of the plan to :func:`.clearance.check_strike`.  A plan that is not clear (or a goal
+no direct strike reaches: the friction cone, the speed limit) is replaced, in this order, by
+a bank shot whose error bounds are within the tolerances (one strike does it,
+:mod:`.shots`), by a route through a waypoint (a first strike to it, then the plan from it,
+each checked the same way; the least energy of the first few clear routes, nearest detours
+first), by any clear bank shot, and by a carom (a neighbour struck into the object: it moves
+the neighbour, so it comes last); where none is clear the goal is refused with what blocks
+it (:class:`Blocked`), unless ``probe``
 allows a *probe*: while the table is still being learnt the error model is wide (μ known
 to some tens of percent, so every slide's region is long) and nothing far is provably clear;
 a short strike whose whole region is clear, toward the goal where possible, then teaches
@@ -19,6 +23,7 @@ import math
 import numpy as np
 
 from .clearance import check_start, check_strike, World
+from .shots import plan_bank_shots, plan_caroms, ShotRefused
 from ..errors import ErrorModel
 from ..geometry import Pose2D
 from ..planning import GoalPlan
@@ -132,7 +137,7 @@ def _legs_pass_clear(obj, poses, world):
 
 def plan_goal_in_world(obj, striker, start: Pose2D, goal: Pose2D, model, world: World, *,
                        position_tolerance, angle_tolerance, max_strikes,
-                       probe=False) -> GoalPlan:
+                       probe=False, name='object') -> GoalPlan:
     """
     Return a :class:`~..planning.GoalPlan` whose strikes keep clear of ``world``.
 
@@ -142,15 +147,28 @@ def plan_goal_in_world(obj, striker, start: Pose2D, goal: Pose2D, model, world: 
     ``probe`` (the caller learns from every strike) a blocked goal gets a clear probe
     strike instead where one exists (:func:`probe_strike`).  An empty world (no table, no
     neighbours, no reach) has nothing to keep clear of: the plan is :func:`plan_goal_for`'s.
+    ``name`` is the object's in the plans' contacts (:attr:`StrikePlan.contacts`).
     """
     tol = {'position_tolerance': position_tolerance, 'angle_tolerance': angle_tolerance}
     if world.empty:
         return plan_goal_for(obj, striker, start, goal, model, max_strikes=max_strikes, **tol)
     _check_ends(obj, start, goal, world)
-    direct = plan_goal_for(obj, striker, start, goal, model, max_strikes=max_strikes, **tol)
+
+    def shot(why, caroms):
+        return _shot_plan(obj, striker, start, goal, model, world, tol, why, caroms, name)
+    try:
+        direct = plan_goal_for(obj, striker, start, goal, model, max_strikes=max_strikes, **tol)
+    except InfeasibleStrike as exc:       # the cone or the speed limit: a shot may do
+        found = shot(str(exc), False) or shot(str(exc), True)
+        if found is None:
+            raise
+        return found
     blocked = _chain_verdict(obj, striker, direct.strikes, model, world)
     if blocked is None:
         return direct
+    bank = shot(blocked.reason, False)
+    if bank is not None and bank.verdict.single == 'yes':
+        return bank                       # one strike does it: no route can do better
     routes = []
     if max_strikes >= 2:
         for w in waypoints(obj, start, goal, world, blocked.blocker):
@@ -160,6 +178,9 @@ def plan_goal_in_world(obj, striker, start: Pose2D, goal: Pose2D, model, world: 
                 if len(routes) == ROUTES:
                     break
     if not routes:
+        found = bank or shot(blocked.reason, True)
+        if found is not None:
+            return found
         why = f'{blocked.reason}; no clear route within {max_strikes} strikes'
         found = probe_strike(obj, striker, start, goal, model, world) \
             if probe and max_strikes >= 2 else None
@@ -175,6 +196,29 @@ def plan_goal_in_world(obj, striker, start: Pose2D, goal: Pose2D, model, world: 
                              f'{w.y:.3f}) m: no strike bound is proved for a route')
     return GoalPlan(strikes, None, reason, error_bounds_for(obj, striker, strikes[0], model),
                     verdict, mode='routed')
+
+
+def _shot_plan(obj, striker, start, goal, model, world, tol, why, caroms, name):
+    """
+    Return the GoalPlan of a clear bank shot (or, with ``caroms``, a carom), or None.
+
+    ``why`` says what was wrong with the direct strike.  A carom moves a neighbour (the
+    cue), so it is tried only once neither the direct strike, a bank shot nor a route does.
+    """
+    plan = plan_caroms if caroms else plan_bank_shots
+    try:
+        shot, bounds = plan(obj, striker, start, goal, model, world,
+                            angle_tolerance=tol['angle_tolerance'], name=name)
+    except ShotRefused:
+        return None
+    single = 'yes' if bounds.within(tol['position_tolerance'], tol['angle_tolerance']) \
+        else 'maybe'
+    how = (f'a carom: {shot.struck} struck into it' if caroms
+           else f'a bank shot off {"/".join(shot.contacts)}')
+    verdict = Performability(single, 'maybe', 0, f'the direct strike: {why}; {how} (error '
+                             'bounds sampled through the contacts)',
+                             single_case='' if single == 'yes' else 'a')
+    return GoalPlan([shot.plan], shot.plan, '', bounds, verdict, mode=shot.mode)
 
 
 def probe_strike(obj, striker, start: Pose2D, goal: Pose2D, model, world: World):

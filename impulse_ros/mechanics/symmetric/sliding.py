@@ -13,7 +13,7 @@ import math
 import numpy as np
 from scipy import integrate
 
-from .impact import cone_limit, impact
+from .impact import cone_limit, impact, strike_for
 from .slide_table import HALF_PI, SlideTable
 from .support import make_support, SupportDistribution
 from .. import validate as check
@@ -322,6 +322,13 @@ class SlidingObject(Body):
         rest = Pose2D(pose.x + r.distance * c, pose.y + r.distance * s, pose.theta + r.rotation)
         twist = rotate(hit.velocity, -pose.theta) + (hit.omega,)
         return StrikeOutcome(hit, twist, rest, r.duration)
+
+    def strike_for_twist(self, striker, pose, twist, check_speed=True):
+        """Return the strike giving the body twist ``twist`` at ``pose`` (:func:`.strike_for`)."""
+        vx, vy, omega = twist
+        wx, wy = rotate((vx, vy), pose.theta)
+        return strike_for(self, striker, (pose.x, pose.y), math.atan2(wy, wx),
+                          math.hypot(vx, vy), omega, check_speed=check_speed)
 
     def cone_limit(self, striker):
         """Return the friction cone's R|ω0|/v0 limit, eq. 38 (:func:`.impact.cone_limit`)."""

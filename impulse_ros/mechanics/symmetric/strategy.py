@@ -36,6 +36,9 @@ class StrikePlan:
     strike: Strike  #: contact point and striker velocity (world)
     energy: float  #: [J] kinetic energy given to the object
     duration: float  #: [s] predicted slide time
+    #: the contacts the strike is planned to play, in order: pairs of names as a scene names
+    #: them (a cushion by its side); empty for a free slide (a bank shot or a carom has some)
+    contacts: tuple = ()
 
     @property
     def distance(self):

@@ -99,7 +99,8 @@ def test_a_puck_against_the_cushion_cannot_be_struck_from_the_cushion_side():
 @pytest.mark.parametrize('obj', [PUCK, BOX], ids=['puck', 'box'])
 @pytest.mark.slow
 def test_a_goal_behind_a_neighbour_is_reached_around_it(obj):
-    w = world({'ring': (PUCK, Pose2D(0.3, 0.0, 0.0))})
+    # No cushions to bank off: the way round is a route through a waypoint.
+    w = World(None, {'ring': (PUCK, Pose2D(0.3, 0.0, 0.0))}, 0.02, None, 0.005)
     goal = Pose2D(0.6, 0.0, 0.5)
     gp = plan_goal_in_world(obj, STRIKER, START, goal, EXACT, w, **TOL)
     assert 'blocked by ring' in gp.single_strike_reason and len(gp.strikes) >= 2
