@@ -12,6 +12,7 @@ last three use the object, striker and error model of the parameter file.
 
 from __future__ import annotations
 
+from dataclasses import replace
 import math
 import os
 import sys
@@ -30,7 +31,10 @@ SIZE = (8.0, 6.0)  # inches; at DPI this is the stated pixel size
 DPI = 100
 PIXELS = (int(SIZE[0] * DPI), int(SIZE[1] * DPI))
 #: Figures ``--only`` can pick, in the order they are drawn (fig6 only with one friction cone).
-ONLY = ('fig2', 'fig3', 'fig4', 'trajectory', 'planar_slides', 'fig6', 'monte_carlo')
+ONLY = ('fig2', 'fig3', 'fig4', 'trajectory', 'planar_slides', 'fig6', 'monte_carlo',
+        'reachable_sets')
+#: Figures drawn only when ``--only`` names them: a study of minutes, not a picture.
+ASKED_FOR = ('reachable_sets',)
 
 
 def paper_disc():
@@ -324,7 +328,11 @@ def _parser():
         help='goal (distance [m], rotation [rad]) of Figs. 3–4 for the paper disc',
     )
     ap.add_argument('--only', nargs='+', choices=ONLY, metavar='FIGURE',
-                    help=f'draw only these ({", ".join(ONLY)}; default: all)')
+                    help=f'draw only these ({", ".join(ONLY)}; default: all but '
+                    f'{", ".join(ASKED_FOR)})')
+    ap.add_argument('--reach-step', type=float, default=0.1,
+                    help='grid step [m] of the reachable_sets study (bank shots and caroms '
+                    'on an air-hockey table: about 2 s per goal and core)')
     ap.add_argument(
         '--bisection-tol',
         type=float,
@@ -370,10 +378,27 @@ def draw_all(args):
                                          values['planner.max_strikes']),
         'planar_slides': lambda: planar_slides(out),
         'fig6': lambda: fig6(out, obj, striker),
-        'monte_carlo': lambda: monte_carlo_plot(out, obj, striker, start, goal, model)}
+        'monte_carlo': lambda: monte_carlo_plot(out, obj, striker, start, goal, model),
+        'reachable_sets': lambda: reachable_plot(out, args.reach_step)}
     if obj.cone_limit(striker) is None:   # no one friction cone for every contact (eq. 38)
         del figures['fig6']
-    return [draw() for name, draw in figures.items() if not args.only or name in args.only]
+    wanted = args.only or [name for name in figures if name not in ASKED_FOR]
+    return [draw() for name, draw in figures.items() if name in wanted]
+
+
+def reachable_plot(out_dir, step):
+    """Run the reachable-set study (:mod:`.atlas.reachable`) at ``step`` [m]; draw its figure."""
+    from .atlas import figures, reachable
+    if not step > 0.0:
+        raise ValueError(f'--reach-step must be > 0 m; got {step}')
+    values = reachable.study_values()
+    full = config.make_world(values, config.neighbours_at_start(values))
+    third = replace(full, reach=reachable.third_reach(full.table))
+    start = Pose2D(values['sim.initial_x'], values['sim.initial_y'], values['sim.initial_theta'])
+    rows = reachable.study(values, step=step)
+    return figures.reachable_sets(out_dir, rows, {
+        'full': (full, 'reach: all'), 'third': (third, 'reach: a third')}, start,
+        reachable.MODES)
 
 
 def main(argv=None):

@@ -114,6 +114,20 @@ def test_plot_cli_writes_decodable_pngs(tmp_path):
         assert f'{name} (800×600 px)' in p.stdout
 
 
+def test_plot_cli_draws_the_reachable_sets_only_when_asked(tmp_path):
+    from matplotlib import image
+
+    p = run('impulse_ros.plot', '--out', str(tmp_path), '--only', 'reachable_sets',
+            '--reach-step', '0.6')
+    assert p.returncode == 0, p.stderr
+    img = image.imread(str(tmp_path / 'reachable_sets.png'))
+    assert img.shape[:2] == (600, 800) and img[..., :3].std() > 0.01
+    assert not (tmp_path / 'fig2_rest_maps.png').exists()
+    bad = run('impulse_ros.plot', '--out', str(tmp_path), '--only', 'reachable_sets',
+              '--reach-step', '0')
+    assert bad.returncode == 2 and '--reach-step must be > 0' in bad.stderr
+
+
 @pytest.mark.slow
 def test_plot_cli_draws_the_error_analysis_of_a_barbell(tmp_path):
     """A non-symmetric object gets the Monte Carlo figure (sampled bounds), not the cone."""

@@ -11,7 +11,7 @@ import os
 
 import numpy as np
 
-__all__ = ['draw_all', 'SINGLE', 'MULTI']
+__all__ = ['draw_all', 'reachable_sets', 'SINGLE', 'MULTI']
 
 #: Verdict categories, worst first, with their colours.
 SINGLE = (('no', '#b2182b'), ('maybe (b)', '#ef8a62'), ('maybe (a)', '#fddbc7'),
@@ -155,6 +155,44 @@ def shares(out_dir, columns):
     ax.set_xlabel(f'share of the {n} goals')
     ax.set_title('how much of the table is performable')
     return _save(fig, out_dir, 'shares.png')
+
+
+def reachable_sets(out_dir, rows, worlds, start, modes):
+    """
+    Draw which goals one strike reaches, per mode (rows) and per striker's reach (columns).
+
+    ``rows`` the study's rows (:mod:`.reachable`), ``worlds`` {label: (World, title)} in
+    column order, ``start`` the object's start pose, ``modes`` the row order; a goal is a
+    cell of the grid, green where the mode reaches it, grey where not; the reach shaded.
+    """
+    from matplotlib.colors import ListedColormap
+    from .reachable import reached
+    plt = _plt()
+    xs = sorted({r['x_m'] for r in rows})
+    ys = sorted({r['y_m'] for r in rows})
+    box = _extent((xs[0], xs[-1], ys[0], ys[-1]), _step(xs))
+    fig, axes = plt.subplots(len(modes), len(worlds), figsize=SIZE, squeeze=False,
+                             constrained_layout=True)
+    cmap = ListedColormap(['#d9d9d9', '#1a9850'])
+    for j, (label, (world, title)) in enumerate(worlds.items()):
+        for i, mode in enumerate(modes):
+            ax = axes[i, j]
+            img = np.full((len(ys), len(xs)), np.nan)
+            for r in rows:
+                img[ys.index(r['y_m']), xs.index(r['x_m'])] = float(reached(r, label, mode))
+            ax.imshow(img, origin='lower', cmap=cmap, vmin=0, vmax=1, interpolation='nearest',
+                      extent=box)
+            if world.reach is not None:
+                pts = np.array(list(world.reach) + [world.reach[0]])
+                ax.fill(pts[:, 0], pts[:, 1], color='tab:blue', alpha=0.2, zorder=2)
+            _scene(ax, world)
+            ax.plot(start.x, start.y, 'o', ms=4, color='tab:red', zorder=5)
+            ax.set_title(f'{title}, {mode}: {np.nanmean(img):.0%} of the goals', fontsize=7)
+            ax.tick_params(labelsize=5)
+            ax.set_aspect('equal')
+    fig.suptitle(f"goals one strike reaches ({len(rows)} goals, at the start's yaw); red: "
+                 "the object; blue: the striker's reach", fontsize=8)
+    return _save(fig, out_dir, 'reachable_sets.png')
 
 
 def _save(fig, out_dir, name):

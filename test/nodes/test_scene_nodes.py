@@ -82,12 +82,31 @@ def test_a_moved_neighbour_is_where_the_planner_plans_around(loop):
     world = loop.planner.logic.world
     assert loop.spin_until(
         lambda: abs(loop.planner.logic.world.neighbours['ring'][1].y - 0.3) < 1e-9, 5.0), world
-    out = loop.goal(0.0, 0.45, 0.0)      # the ring now stands on the way: round it
+    out = loop.goal(0.0, 0.45, 0.0)      # the ring now stands on the way: round it, or bank
     assert out['state'] == 'succeeded', out
-    assert loop.sim.puck.contacts == []
+    assert all(c.kind == 'cushion' for _, c in loop.sim.puck.contacts)
+    assert loop.sim.puck.state_of('ring')[0].distance_to(Pose2D(0.0, 0.3, 0.0)) < 1e-9
 
 
 def test_a_neighbour_name_that_is_no_ros_name_is_refused_at_start():
     from impulse_ros.nodes.planner_node import PlannerNode
     with pytest.raises((ValueError, InvalidParameterValueException), match='neighbours.names'):
         PlannerNode(parameter_overrides=[Parameter('neighbours.names', value=['bad name'])])
+
+
+def test_an_object_out_of_the_striker_s_reach_is_moved_by_a_carom():
+    # The striker reaches the left third of the table only: the ring lies in it, the puck not.
+    reach = [-0.98, -0.52, -0.327, -0.52, -0.327, 0.52, -0.98, 0.52]
+    lp = Loop(**{**TABLE, 'neighbours.ring.initial_x': -0.6, 'neighbours.ring.initial_y': 0.05,
+                 'striker.reach': reach, 'planner.learn': False})
+    try:
+        lp.wait_connected()
+        out = lp.goal(0.5, 0.1, 0.3)
+        assert out['state'] == 'succeeded', out
+        assert float(out['position_error']) <= 0.005
+        ring = lp.sim.puck.state_of('ring')[0]
+        assert ring.distance_to(Pose2D(-0.6, 0.05, 0.0)) > 0.1      # the cue moved
+        assert [c.names for _, c in lp.sim.puck.contacts] == [('puck', 'ring')]
+        assert lp.sim.puck.last_struck == 'ring'
+    finally:
+        lp.close()

@@ -154,19 +154,26 @@ def plan_goal_in_world(obj, striker, start: Pose2D, goal: Pose2D, model, world: 
         return plan_goal_for(obj, striker, start, goal, model, max_strikes=max_strikes, **tol)
     _check_ends(obj, start, goal, world)
 
-    def shot(why, caroms):
-        return _shot_plan(obj, striker, start, goal, model, world, tol, why, caroms, name)
+    refusals = []
+
+    def shot(why, kind):
+        found = _shot_plan(obj, striker, start, goal, model, world, tol, why, kind, name)
+        if isinstance(found, str):
+            refusals.append(found)
+            return None
+        return found
     try:
         direct = plan_goal_for(obj, striker, start, goal, model, max_strikes=max_strikes, **tol)
     except InfeasibleStrike as exc:       # the cone or the speed limit: a shot may do
-        found = shot(str(exc), False) or shot(str(exc), True)
+        found = shot(str(exc), 'bank') or shot(str(exc), 'bank twice') \
+            or shot(str(exc), 'carom')
         if found is None:
             raise
         return found
     blocked = _chain_verdict(obj, striker, direct.strikes, model, world)
     if blocked is None:
         return direct
-    bank = shot(blocked.reason, False)
+    bank = shot(blocked.reason, 'bank')
     if bank is not None and bank.verdict.single == 'yes':
         return bank                       # one strike does it: no route can do better
     routes = []
@@ -178,10 +185,11 @@ def plan_goal_in_world(obj, striker, start: Pose2D, goal: Pose2D, model, world: 
                 if len(routes) == ROUTES:
                     break
     if not routes:
-        found = bank or shot(blocked.reason, True)
+        found = bank or shot(blocked.reason, 'bank twice') or shot(blocked.reason, 'carom')
         if found is not None:
             return found
-        why = f'{blocked.reason}; no clear route within {max_strikes} strikes'
+        why = '; '.join([f'{blocked.reason}; no clear route within {max_strikes} strikes',
+                         *refusals])
         found = probe_strike(obj, striker, start, goal, model, world) \
             if probe and max_strikes >= 2 else None
         if found is None:
@@ -198,23 +206,27 @@ def plan_goal_in_world(obj, striker, start: Pose2D, goal: Pose2D, model, world: 
                     verdict, mode='routed')
 
 
-def _shot_plan(obj, striker, start, goal, model, world, tol, why, caroms, name):
+def _shot_plan(obj, striker, start, goal, model, world, tol, why, kind, name):
     """
-    Return the GoalPlan of a clear bank shot (or, with ``caroms``, a carom), or None.
+    Return the GoalPlan of a clear shot of ``kind``, or why there is none.
 
-    ``why`` says what was wrong with the direct strike.  A carom moves a neighbour (the
-    cue), so it is tried only once neither the direct strike, a bank shot nor a route does.
+    ``kind`` 'bank' (off one cushion), 'bank twice' (off two) or 'carom'; ``why`` says what
+    was wrong with the direct strike.  A carom moves a neighbour (the cue), so it is tried
+    only once neither the direct strike, a bank shot nor a route does.
     """
-    plan = plan_caroms if caroms else plan_bank_shots
+    args = (obj, striker, start, goal, model, world)
     try:
-        shot, bounds = plan(obj, striker, start, goal, model, world,
-                            angle_tolerance=tol['angle_tolerance'], name=name)
-    except ShotRefused:
-        return None
+        if kind == 'carom':
+            shot, bounds = plan_caroms(*args, angle_tolerance=tol['angle_tolerance'], name=name)
+        else:
+            shot, bounds = plan_bank_shots(*args, angle_tolerance=tol['angle_tolerance'],
+                                           name=name, cushions=(1,) if kind == 'bank' else (2,))
+    except ShotRefused as exc:
+        return str(exc)
     single = 'yes' if bounds.within(tol['position_tolerance'], tol['angle_tolerance']) \
         else 'maybe'
-    how = (f'a carom: {shot.struck} struck into it' if caroms
-           else f'a bank shot off {"/".join(shot.contacts)}')
+    how = (f'a carom: {shot.struck} struck into it' if kind == 'carom'
+           else f'a bank shot off {"/".join(dict.fromkeys(shot.contacts))}')
     verdict = Performability(single, 'maybe', 0, f'the direct strike: {why}; {how} (error '
                              'bounds sampled through the contacts)',
                              single_case='' if single == 'yes' else 'a')

@@ -33,7 +33,7 @@ import math
 
 import numpy as np
 
-from .clearance import check_approach, path_clearance, Verdict, World
+from .clearance import check_approach, inside_polygon, path_clearance, Verdict, World
 from .scene import Scene
 from .table import Table
 from ..errors import ErrorBounds
@@ -283,36 +283,53 @@ def _inset(body, wall, pose):
     return float(np.max(reach @ o))
 
 
-def _unfolds(start, goal, walls, insets, table):
+def _unfolded_path(start, goal, walls, insets, table):
     """
-    Whether the straight path unfolded in ``walls`` (in order) meets each on the table.
+    Return the straight path unfolded in ``walls`` (in order): its corners, or None.
 
     The goal mirrored in the walls, last first, is the unfolded goal; the path from the
     start toward it must cross each wall's line (where a centre touches it, ``insets`` in)
     ahead of it and between the other cushions, and then turn toward the next image.
+    Returns [start, hit, …, goal] (world points [m]) or None when it cannot.
     """
     images = [np.array([goal.x, goal.y])]
     for wall, inset in zip(reversed(walls), reversed(insets)):
         images.append(_mirror(images[-1], wall, inset))
     p, m = np.array([start.x, start.y]), len(walls)
+    corners = [p]
     for k, (wall, inset) in enumerate(zip(walls, insets)):
         o, d = np.asarray(wall.normal), images[m - k] - p
         if o @ d <= 0.0:
-            return False
+            return None
         t = (wall.offset - inset - o @ p) / (o @ d)
         if not 0.0 < t < 1.0:
-            return False
+            return None
         p = p + t * d
-        for other in table.walls:
-            if other.name != wall.name and float(other.gap([p])[0]) < 0.0:
-                return False
-    return True
+        if any(float(other.gap([p])[0]) < 0.0 for other in table.walls
+               if other.name != wall.name):
+            return None
+        corners.append(p)
+    return corners + [images[0]]
+
+
+def _path_blocked(corners, obj, world):
+    """Whether a neighbour's bounding disc overlaps the unfolded path (no use solving it)."""
+    for body, pose in (world.neighbours or {}).values():
+        room = max(body.radius, obj.radius)
+        c = np.array([pose.x, pose.y])
+        for a, b in zip(corners, corners[1:]):
+            e = b - a
+            t = min(max(float((c - a) @ e / (e @ e)), 0.0), 1.0) if e @ e > 0.0 else 0.0
+            if np.hypot(*(a + t * e - c)) < room:
+                return True
+    return False
 
 
 def _bank_seed(obj, start, goal, walls, table, rotation):
     """Return a seed world twist for a bank off ``walls`` (in order), or None if it cannot be."""
     insets = [_inset(obj, wall, goal) for wall in walls]
-    if not _unfolds(start, goal, walls, insets, table):
+    corners = _unfolded_path(start, goal, walls, insets, table)
+    if corners is None:
         return None
     point = np.array([goal.x, goal.y])
     for wall, inset in zip(reversed(walls), reversed(insets)):
@@ -434,6 +451,12 @@ def bank_shot(obj, striker, start: Pose2D, goal: Pose2D, world: World, cushions,
         raise ShotRefused('a bank shot needs a table with cushions')
     walls = {w.name: w for w in world.table.walls}
     order = [walls[c] for c in cushions]
+    corners = _unfolded_path(start, goal, order, [_inset(obj, w, goal) for w in order],
+                             world.table)
+    if corners is None:
+        raise ShotRefused(f'no path off {"/".join(cushions)} reaches the goal')
+    if _path_blocked(corners, obj, world):
+        raise ShotRefused(f'a neighbour stands on the path off {"/".join(cushions)}')
     scene = _scene(world, {name: (obj, start)})
     rho = math.sqrt(obj.inertia / obj.mass)
     tried = []
@@ -516,9 +539,9 @@ def play_shot(shot: Shot, striker, model, world: World, bodies):
     ``bodies`` {name: (body, pose)} holds the shot's bodies (struck and target) where they
     start; ``world.neighbours`` the rest, which must stay untouched.  Returns
     (:class:`~.clearance.Verdict`, :class:`~..errors.ErrorBounds` of the target's rest): the
-    strike's approach is held to :func:`~.clearance.check_approach`; under every corner the
-    planned contacts must be played and no other, every moving body kept ``margin`` from
-    the neighbours, and a cue come to rest clear of the target's goal.
+    strike's approach is held to :func:`~.clearance.check_approach`; under every corner
+    every moving body must keep ``margin`` from the neighbours (:func:`_corner_verdict`),
+    and a cue come to rest clear of the target's goal.
     """
     others = {n: v for n, v in (world.neighbours or {}).items() if n not in bodies}
     approach = check_approach(_world_with(world, {**others, **{
@@ -548,15 +571,17 @@ def play_shot(shot: Shot, striker, model, world: World, bodies):
 
 
 def _corner_verdict(shot, scene, out, bodies, rest_of_world):
-    """Return whether one corner's play keeps to the plan's contacts and clear of the rest."""
-    planned = shot.plan.contacts
-    met = [set(e.names) for e in out.events]
-    if unplanned(out.events, planned) or any(set(p) not in met for p in planned):
-        touched = sorted({n for e in out.events for n in e.names if n not in bodies}
-                         - {n for p in planned for n in p})
-        what = touched[0] if touched else 'the planned contacts'
-        return _refusal(f'the {shot.mode} meets {what} under the errors' if touched else
-                        f'the {shot.mode} misses {what} under the errors', what)
+    """
+    Return whether one corner's play keeps clear of every body but the shot's own.
+
+    A corner may play other contacts than the plan (the cue stops short, the target meets a
+    cushion): that is an error of the shot, bounded by :func:`shot_bounds`, and the goal is
+    planned again from where things rest; but it may not touch, nor pass within the margin
+    of, a body the shot does not strike.
+    """
+    touched = sorted({n for e in out.events for n in e.names} & set(rest_of_world.neighbours))
+    if touched:
+        return _refusal(f'the {shot.mode} meets {touched[0]} under the errors', touched[0])
     least = math.inf
     for n in bodies:
         if out.poses[n] != scene.poses[n]:
@@ -625,19 +650,22 @@ def _verdict_clear(least):
 
 
 def plan_bank_shots(obj, striker, start: Pose2D, goal: Pose2D, model, world: World, *,
-                    angle_tolerance, name='object', most=2):
+                    angle_tolerance, name='object', cushions=(1, 2)):
     """
     Return (shot, bounds) of the least-energy bank shot that keeps clear of ``world``.
 
-    One cushion, then (only when none of one does) two; each checked by :func:`play_shot`
-    under ``model``.  Raises :class:`ShotRefused` with the reasons when none is clear.
+    Off as many cushions as ``cushions`` says, one then (only when none of one does) two;
+    each checked by :func:`play_shot` under ``model``.  Raises :class:`ShotRefused` with
+    the reasons when none is clear.
     """
     if world.table is None:
         raise ShotRefused('a bank shot needs a table with cushions')
+    if not _within_reach(world, obj, start):
+        raise ShotRefused('no clear bank shot: the object lies out of reach')
     reasons = []
-    for cushions in (1, 2)[:most]:
+    for count in cushions:
         found = []
-        for order in [o for o in cushion_orders(world.table, cushions) if len(o) == cushions]:
+        for order in [o for o in cushion_orders(world.table, count) if len(o) == count]:
             try:
                 shot = bank_shot(obj, striker, start, goal, world, order,
                                  angle_tolerance=angle_tolerance, name=name)
@@ -665,6 +693,9 @@ def plan_caroms(obj, striker, start: Pose2D, goal: Pose2D, model, world: World, 
     """
     found, reasons = [], []
     for cue_name, (cue, cue_pose) in (world.neighbours or {}).items():
+        if not _within_reach(world, cue, cue_pose):
+            reasons.append(f'{cue_name} lies out of reach')
+            continue
         bodies = {cue_name: (cue, cue_pose), name: (obj, start)}
         try:
             shot = carom(cue, cue_pose, obj, start, goal, striker, world,
@@ -680,6 +711,13 @@ def plan_caroms(obj, striker, start: Pose2D, goal: Pose2D, model, world: World, 
     if found:
         return min(found, key=lambda sb: sb[0].energy)
     raise ShotRefused('no clear carom: ' + _summary(reasons or ['no neighbour to strike with']))
+
+
+def _within_reach(world, body, pose):
+    """Whether any point of the body's outline at ``pose`` lies within the striker's reach."""
+    if world.reach is None:
+        return True
+    return any(inside_polygon(world.reach, *pose.apply(p)) for p in body.outline(32))
 
 
 def _summary(reasons, most=3):
