@@ -47,6 +47,16 @@ class GoalOutcome:
     displaced: float = 0.0       #: [m] largest move of any other object during the goal
 
 
+@dataclass(frozen=True)
+class StatusRecord:
+    """One status as the planner sent it."""
+
+    goal_id: str
+    subject: str
+    state: GoalState
+    reason: str
+
+
 class VirtualTable:
     """
     Planner values and sim values (both parameter dicts, see :mod:`impulse_ros.config`).
@@ -66,6 +76,7 @@ class VirtualTable:
         self._next_sample = 0.0
         self._next_tick = 0.0
         self.statuses = []
+        self.status_log = []                   #: every status as sent: StatusRecord
         self.refusals = []
         self._unread_refusals = []             #: refusals the planner has not read yet
         self._strike_stamp = None              #: [ns] of the command the planner sent last
@@ -90,15 +101,20 @@ class VirtualTable:
         """Build a GoalLogic per object the planner knows, the puck's first, one estimator."""
         striker, cfg = config.make_striker(planner), config.make_goal_config(planner)
         first = GoalLogic(config.make_object(planner), striker, cfg, self._on_strike,
-                          self.statuses.append, functools.partial(self._on_model, PUCK),
+                          self._on_status, functools.partial(self._on_model, PUCK),
                           estimator=estimator, clock=self._planner_clock)
         logics = {PUCK: first}
         for n in planner.get('neighbours.names', []):
             logics[n] = GoalLogic(config.make_neighbour(planner, n), striker, cfg,
-                                  self._on_strike, self.statuses.append,
+                                  self._on_strike, self._on_status,
                                   functools.partial(self._on_model, n),
                                   estimator=first.estimator, clock=self._planner_clock, name=n)
         return logics
+
+    def _on_status(self, task):
+        """Keep the task (it changes on) and what this status said (it does not)."""
+        self.statuses.append(task)
+        self.status_log.append(StatusRecord(task.id, task.subject, task.state, task.reason))
 
     def _on_model(self, name, estimate):
         """Refresh the other objects' models: a strike of ``name`` taught the whole table."""

@@ -222,6 +222,12 @@ class GoalLogic:
             self.world = replace(self.world, neighbours=neighbours)
 
     @property
+    def engaged(self):
+        """Whether the current goal has been struck, or a plan for it is being made."""
+        task = self.task
+        return task is not None and (task.strikes > 0 or self._pending is not None)
+
+    @property
     def learning(self):
         """Whether strikes are learnt from."""
         return self.config.learn
@@ -243,12 +249,13 @@ class GoalLogic:
         self.rest.add(t * self.config.time_scale, pose)
         self.step(t)
 
-    def on_goal(self, t, goal_id, x, y, theta):
+    def on_goal(self, t, goal_id, x, y, theta, why=''):
         """
         Take a goal that arrived at ``t``; return its task.  It preempts the current goal.
 
         Malformed (non-finite), out-of-workspace and unwrappable goals are
-        rejected with a reason; the yaw is wrapped to (−π, π].
+        rejected with a reason; the yaw is wrapped to (−π, π].  ``why`` (say, a goal
+        struck again) leads its first status.
         """
         reason = _goal_problem(x, y, theta)
         if reason:
@@ -260,6 +267,8 @@ class GoalLogic:
         previous = self.task
         self.task = GoalTask(goal_id, Pose2D(float(x), float(y), wrap_angle(theta)), t,
                              subject=self.name)
+        if why:                    # said first: the goal may be struck at once
+            self._set(self.task, GoalState.PLANNING, why)
         # Strike first when the puck is ready, report after: keeps goal-to-command latency low.
         self.step(t)
         if previous is not None and not previous.state.terminal:
@@ -273,16 +282,6 @@ class GoalLogic:
     def tick(self, t):
         """Advance timeouts without a new pose (call a few times per second)."""
         self.step(t)
-
-    def preempt(self, reason):
-        """
-        End the current goal, if it runs, as preempted with ``reason`` (a goal elsewhere).
-
-        A strike in flight is still learnt from once its slide ends.
-        """
-        task = self.task
-        if task is not None and not task.state.terminal:
-            self._set(task, GoalState.PREEMPTED, reason)
 
     def on_refusal(self, t, key, text):
         """

@@ -1,23 +1,32 @@
 """
-The goals of every object on one table: one goal at a time, the others kept clear.
+The goals of every object on one table: kept per object, placed one at a time, in an order.
 
 A table holds the first object (``puck``) and its neighbours, each with a
 :class:`GoalLogic` of its own (its rest detector, its tasks) and, typically, one
 shared :class:`TableEstimator` (the surface and the striker are the table's).
 :class:`TableGoals` routes each object's poses to its own logic and, as a
-neighbour's pose, into the world every other logic plans in; a new goal for any
-object preempts the goal of any other (one striker, one goal at a time; the
-status names the object, ``GoalTask.subject``); and no logic plans while another
-object is seen sliding, since the world it would plan in is not yet known.  An
-object whose pose stream is silent for longer than ``pose_timeout`` counts as
-lying where it was last seen (or where it was configured to start).
+neighbour's pose, into the world every other logic plans in.  A goal for an object
+replaces that object's goal (``preempted by goal <id>``) and is kept beside the goals
+of the others: one striker, so one goal has the *turn* at a time, until it ends; the
+others wait (``queued behind goal <id> for <name>``).  The next turn goes by
+:func:`~..mechanics.scene.order.placement_order`: an object whose way to its goal crosses
+another's goal, or whose approach another's goal would block, goes first; one whose way
+crosses an object still to move waits for it.  An object placed at its goal is one no
+later plan may move (``World.placed``: every strike keeps clear of it, no carom strikes
+it); should one be displaced all the same, its goal is struck again (``restoring <name>``).
+No logic plans while another object is seen sliding, since the world it would plan in is
+not yet known.  An object whose pose stream is silent for longer than ``pose_timeout``
+counts as lying where it was last seen (or where it was configured to start).
 """
 from __future__ import annotations
 
+from dataclasses import replace
 import functools
 import math
 
 from .logic import GoalLogic
+from .states import GoalState
+from ..mechanics.scene.order import Placement, placement_order
 
 __all__ = ['TableGoals']
 
@@ -34,8 +43,10 @@ class TableGoals:
         for name, logic in self.logics.items():
             if logic.name != name:
                 raise ValueError(f'the logic of {name!r} is named {logic.name!r}')
-            logic.elsewhere = functools.partial(self.moving_besides, name)
+            logic.elsewhere = functools.partial(self.wait_reason, name)
         self._now = -math.inf   #: [s] latest clock time seen
+        self.turn = None        #: the name of the object whose goal has the turn
+        self._restores = 0
 
     @property
     def first(self) -> GoalLogic:
@@ -65,21 +76,17 @@ class TableGoals:
         """
         Take a goal for object ``name``; return its task.
 
-        A goal that is accepted (it becomes its logic's task) preempts every other
-        object's running goal, naming the new goal and its object.
+        It replaces ``name``'s own goal and is kept beside the other objects' goals, placed
+        in its turn (see the module).
         """
         self._now = max(self._now, t)
-        logic = self.logics[name]
-        task = logic.on_goal(t, goal_id, x, y, theta)
-        if logic.task is task:
-            for other in self.logics.values():
-                if other is not logic:
-                    other.preempt(f'preempted by goal {goal_id} for {name}')
-        return task
+        return self.logics[name].on_goal(t, goal_id, x, y, theta)
 
     def tick(self, t):
-        """Advance every logic's timeouts (call a few times per second)."""
+        """Advance every logic's timeouts, and hand on the turn (call a few times per second)."""
         self._now = max(self._now, t)
+        if not self.moving_besides(None):
+            self._take_turn()          # also when no goal waits: a placed object may be off
         for logic in self.logics.values():
             logic.tick(t)
 
@@ -123,3 +130,75 @@ class TableGoals:
             if not logic.rest.at_rest:
                 return f'waiting for {other} to come to rest'
         return ''
+
+    def wait_reason(self, name):
+        """Return why ``name``'s goal may not be planned now ('' when it may): the turn."""
+        moving = self.moving_besides(name)
+        if moving:
+            return moving
+        turn = self._take_turn()
+        if turn is None or turn == name:
+            return ''
+        return f'queued behind goal {self.logics[turn].task.id} for {turn}'
+
+    def placed(self, besides=None):
+        """Return the names of the objects at the goal they last reached (but ``besides``)."""
+        out = set()
+        for name, logic in self.logics.items():
+            task = logic.task
+            if name != besides and task is not None and task.state is GoalState.SUCCEEDED:
+                out.add(name)
+        return frozenset(out)
+
+    def _open(self, name):
+        task = self.logics[name].task
+        return task is not None and task.goal is not None and not task.state.terminal
+
+    def _take_turn(self):
+        """
+        Return whose goal has the turn, handing it on when the last one has ended.
+
+        A goal that has not been struck nor is being planned yet gives way to one a
+        later goal must follow (a goal arriving a moment after another is ordered too).
+        """
+        if self.turn is not None and self._open(self.turn) and self.logics[self.turn].engaged:
+            return self.turn                 # struck, or planning: it keeps the turn
+        self._restore_displaced()
+        waiting = sorted((self.logics[n].task.arrival, k, n)
+                         for k, n in enumerate(self.logics) if self._open(n))
+        if not waiting:
+            self.turn = None
+            return None
+        order = placement_order([self._placement(n) for _, _, n in waiting],
+                                self.first.world.striker_radius, self.first.world.margin)
+        self.turn = order[0]
+        logic = self.logics[self.turn]
+        logic.world = replace(logic.world, placed=self.placed(besides=self.turn))
+        return self.turn
+
+    def _placement(self, name):
+        logic = self.logics[name]
+        start = logic.latest_pose or logic.task.goal
+        return Placement(name, logic.base_obj.radius, start, logic.task.goal)
+
+    def _restore_displaced(self):
+        """
+        Give an object pushed off the goal it had reached that goal again, saying so.
+
+        Judged by its rest estimate (the tracker's noise averaged), beyond the tolerance by
+        three times that estimate's σ: noise alone never sends an object back.
+        """
+        for name, logic in self.logics.items():
+            task = logic.task
+            if task is None or task.state is not GoalState.SUCCEEDED or not logic.rest.at_rest:
+                continue
+            rest, cfg = logic.rest.estimate(), logic.config
+            off = rest.pose.distance_to(task.goal)
+            turned = rest.pose.angle_error(task.goal)
+            if off > cfg.position_tolerance + 3.0 * rest.position_sigma or \
+                    turned > cfg.angle_tolerance + 3.0 * rest.angle_sigma:
+                self._restores += 1
+                logic.on_goal(self._now, f'{task.id}-restore{self._restores}',
+                              task.goal.x, task.goal.y, task.goal.theta,
+                              why=f'restoring {name}: displaced {off * 1000:.1f} mm from its '
+                                  f'goal {task.id}')

@@ -5,8 +5,8 @@ Subscribes ``puck/pose``, ``goal_pose``, ``diagnostics`` (a striker
 driver's refusal of the strike it sent, by stamp) and, for each name in
 ``neighbours.names`` (the other objects, which every strike keeps clear of, with the
 table's cushions, :mod:`impulse_ros.mechanics.scene`), ``neighbours/<name>/pose`` and
-``neighbours/<name>/goal_pose`` (move that object: one goal at a time over the table, a new
-goal for any object preempts the running one, :class:`impulse_ros.goal.TableGoals`); publishes
+``neighbours/<name>/goal_pose`` (move that object: each object's goal is kept, one struck at a
+time over the table in an order that blocks none, :class:`impulse_ros.goal.TableGoals`); publishes
 ``striker/strike_pose`` and ``striker/cmd_vel`` (equal stamps), one
 ``diagnostics`` status per goal and state change ("impulse_planner: goal", its ``object``
 the name of the object it moves)

@@ -54,22 +54,62 @@ def test_a_neighbour_goal_behind_the_puck_is_reached_touching_nothing(table):
     assert kinds <= {'cushion'}
 
 
-def test_a_goal_for_another_object_preempts_and_waits_for_the_table_to_be_still(table):
+def test_a_goal_for_another_object_is_kept_and_struck_once_the_first_has_ended(table):
     ring = table.goals.on_goal('ring', table.t, 'a', 0.8, -0.3, 0.0)
     while ring.state is not GoalState.SLIDING:
         table.step()
     puck = table.goals.on_goal('puck', table.t, 'b', -0.4, -0.2, 0.0)
-    assert ring.state is GoalState.PREEMPTED and ring.reason == 'preempted by goal b for puck'
-    assert puck.state is GoalState.PLANNING and puck.reason == 'waiting for ring to come to rest'
-    assert table.logic.elsewhere() == 'waiting for ring to come to rest'
+    assert not ring.state.terminal and table.goals.turn == 'ring'
+    assert puck.state is GoalState.PLANNING
+    assert puck.reason in ('waiting for ring to come to rest', 'queued behind goal a for ring')
     while not puck.state.terminal:
         table.step()
-    assert puck.state is GoalState.SUCCEEDED, puck.reason
+    assert ring.state is GoalState.SUCCEEDED and puck.state is GoalState.SUCCEEDED, puck.reason
     assert table.moving_strikes == 0 and table.refusals == []   # it waited for the ring
     assert table.puck.contacts == []
+    assert table.goals.placed() == {'ring', 'puck'}
 
 
-def test_a_malformed_goal_for_another_object_preempts_nothing(table):
+def test_a_goal_for_the_same_object_replaces_its_goal(table):
+    first = table.goals.on_goal('ring', table.t, 'a', 0.8, -0.3, 0.0)
+    second = table.goals.on_goal('ring', table.t, 'b', 0.7, 0.3, 0.0)
+    assert first.state is GoalState.PREEMPTED and first.reason == 'preempted by goal b'
+    assert not second.state.terminal
+
+
+def test_goals_for_every_object_are_placed_in_an_order_that_blocks_none():
+    # The puck's goal lies on the ring's way to its goal: the ring goes first, though its
+    # goal came second; then neither is disturbed by the other.
+    values = scene_values({'ring': (-0.5, 0.0)})
+    vt = VirtualTable(dict(values), dict(values))
+    # Both goals arrive before the first poses (a user sending the whole table's goals).
+    puck = vt.goals.on_goal('puck', vt.t, 'p', 0.2, 0.0, 0.0)
+    ring = vt.goals.on_goal('ring', vt.t, 'r', 0.6, 0.0, 0.0)
+    order = []
+    while not (puck.state.terminal and ring.state.terminal) and vt.t < 60.0:
+        vt.step()
+        if vt.goals.turn and vt.goals.turn not in order:
+            order.append(vt.goals.turn)
+    assert puck.state is GoalState.SUCCEEDED and ring.state is GoalState.SUCCEEDED
+    assert order == ['ring', 'puck']
+    assert vt.unplanned == 0
+    for name, goal in (('puck', Pose2D(0.2, 0.0, 0.0)), ('ring', Pose2D(0.6, 0.0, 0.0))):
+        assert vt.puck.state_of(name)[0].distance_to(goal) <= 0.005
+
+
+def test_a_placed_object_is_never_struck_as_a_cue():
+    reach = [-0.98, -0.52, -0.327, -0.52, -0.327, 0.52, -0.98, 0.52]
+    values = scene_values({'ring': (-0.6, 0.05)}, **{'striker.reach': reach})
+    vt = VirtualTable(dict(values), dict(values))
+    vt.settle(0.5)
+    ring = vt.run_goal(-0.7, -0.2, 0.0, subject='ring')    # the ring is placed …
+    assert ring.state is GoalState.SUCCEEDED
+    out = vt.run_goal(0.5, 0.1, 0.3)                      # … so it is no cue for the puck
+    assert out.state is GoalState.REJECTED and 'ring is at its goal' in out.reason
+    assert vt.puck.state_of('ring')[0].distance_to(Pose2D(-0.7, -0.2, 0.0)) <= 0.005
+
+
+def test_a_malformed_goal_for_another_object_ends_nothing(table):
     ring = table.goals.on_goal('ring', table.t, 'a', 0.8, -0.3, 0.0)
     bad = table.goals.on_goal('post', table.t, 'b', math.nan, 0.0, 0.0)
     assert bad.state is GoalState.REJECTED and bad.subject == 'post'
@@ -134,3 +174,19 @@ def _bare_goals(values):
     names = ['puck', *values['neighbours.names']]
     logics = {n: _logic(values, n) for n in names}
     return TableGoals(logics), config.make_goal_config(values)
+
+
+def test_an_object_pushed_off_its_goal_is_restored_and_the_status_says_so(table):
+    placed = table.run_goal(0.5, 0.3, 0.0, subject='ring')
+    assert placed.state is GoalState.SUCCEEDED
+    table.puck.teleport(Pose2D(0.45, 0.2, 0.0), 'ring')      # a hand bumps it
+    out = table.run_goal(-0.5, -0.2, 0.0)
+    assert out.state is GoalState.SUCCEEDED
+    table.settle(0.2)                 # a tick or two: the turn is handed on, to the ring
+    ring = table.goals.logics['ring']
+    while not ring.task.state.terminal and table.t < 60.0:
+        table.step()
+    assert ring.task.id.endswith('-restore1') and ring.task.state is GoalState.SUCCEEDED
+    assert any(s.subject == 'ring' and s.reason.startswith('restoring ring: displaced')
+               for s in table.status_log)
+    assert table.puck.state_of('ring')[0].distance_to(Pose2D(0.5, 0.3, 0.0)) <= 0.005

@@ -48,7 +48,7 @@ def test_a_neighbour_goal_moves_that_neighbour_and_its_status_names_it(loop):
     assert loop.sim.puck.contacts == []
 
 
-def test_a_goal_for_the_puck_preempts_the_neighbour_s_naming_both(loop):
+def test_goals_for_the_neighbour_and_the_puck_are_both_kept_and_reached(loop):
     loop.wait_connected()
     loop.client.send(0.6, -0.3, 0.0, 'ring')
     assert loop.spin_until(lambda: any(s['object'] == 'ring' for s in loop.client.statuses),
@@ -56,9 +56,11 @@ def test_a_goal_for_the_puck_preempts_the_neighbour_s_naming_both(loop):
     ring_goal = loop.client.statuses[-1]['goal_id']
     out = loop.goal(-0.4, 0.2, 0.0)
     assert out['state'] == 'succeeded' and out['object'] == 'puck', out
-    ends = [s for s in loop.client.statuses if s['goal_id'] == ring_goal
-            and s['state'] == 'preempted']
-    assert ends and ends[0]['reason'] == f"preempted by goal {out['goal_id']} for puck"
+    ends = [s for s in loop.client.statuses if s['goal_id'] == ring_goal and s['state'] in
+            ('succeeded', 'failed', 'rejected', 'preempted')]
+    assert ends and ends[0]['state'] == 'succeeded', ends     # kept, not preempted
+    ring = loop.sim.puck.state_of('ring')[0]
+    assert math.hypot(ring.x - 0.6, ring.y + 0.3) <= 0.005
     assert loop.sim.puck.contacts == []
 
 

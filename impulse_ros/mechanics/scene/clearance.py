@@ -39,7 +39,8 @@ class World:
     the striker's head; ``reach`` a world polygon ((x, y), …) of the contact points the
     striker can reach, or None (everywhere); ``margin`` [m] kept from everything;
     ``restitution`` e ∈ [0, 1] and ``friction`` μ of the contacts between objects (what a
-    carom plays, :mod:`.shots`).
+    carom plays, :mod:`.shots`); ``placed`` the names of the neighbours already at their
+    goals, which no carom may strike as its cue.
     """
 
     table: Table = None
@@ -49,6 +50,7 @@ class World:
     margin: float = 0.005
     restitution: float = 0.9
     friction: float = 0.1
+    placed: frozenset = frozenset()
 
     @property
     def empty(self):

@@ -27,7 +27,7 @@ World frame REP-103, SI units.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import itertools
 import math
 
@@ -46,11 +46,15 @@ __all__ = ['Shot', 'ShotRefused', 'bank_shot', 'carom', 'shot_bounds', 'cushion_
 
 #: [m] position residual at which the Newton iteration stops.
 POSITION_TOL = 1e-10
-#: Newton iterations at most.
+#: Newton iterations at most, and simulations at most per solve (a polygon's slide with a
+#: high spin costs tens of milliseconds to play).
 MAX_ITER = 25
-#: Smallest fraction of a Newton step the line search tries (the rotation a contact gives
-#: can be steep in the spin: a carom's friction saturates at the slightest slip).
+MAX_SIMULATIONS = 120
+#: Smallest fraction of the full Newton step the line search tries (the rotation a contact
+#: gives can be steep in the spin: a carom's friction saturates at the slightest slip), and of
+#: the fall-back steps (position alone; position with the spin held).
 MIN_STEP = 2.0 ** -12
+MIN_FALLBACK_STEP = 2.0 ** -5
 #: Finite-difference steps of the Jacobian: [m/s] in each velocity, and in the spin's share
 #: s ∈ [−1, 1] of its bound (coarser: a slide's spin is tabulated in ω/v, flat on fine scales).
 FD_STEPS = (1e-6, 1e-6, 1e-4)
@@ -65,8 +69,9 @@ class ShotRefused(ValueError):
     """
     No bank shot or carom of the kind asked reaches the goal; the message says why.
 
-    ``turning`` says whether another rotation branch might do: the strike was outside the
-    striker's reach in speed or cone, or the rotation missed, rather than the contacts.
+    ``turning`` says whether another rotation branch might do: the rotation missed, or the
+    striker cannot give the strike (another turn changes how the cushion's friction turns
+    the rebound, so it may need less speed), rather than the contacts.
     """
 
     def __init__(self, message, turning=False):
@@ -205,10 +210,14 @@ def _newton_steps(jac, r):
     return dp - null / norm * (r[2] + float(jac[2] @ dp)) / along, dp, held
 
 
-def _line_search(forward, u, step, better):
-    """Return (u, f) of the longest of the halved, projected steps ``better`` accepts, or None."""
+def _line_search(forward, u, step, better, least):
+    """
+    Return (u, f) of the longest of the halved, projected steps ``better`` accepts, or None.
+
+    Halved down to a fraction ``least`` of the step.
+    """
     lam = 1.0
-    while lam > MIN_STEP:
+    while lam > least:
         trial = u + lam * step
         trial[2] = min(max(trial[2], -1.0), 1.0)
         f = forward(trial)
@@ -227,13 +236,16 @@ def solve_twist(forward, seed, goal_xyt, rho, limit):
     in the merit; ``limit`` [1/m] bounds |ω| ≤ limit |v| (what a strike can give,
     :func:`strikeable`).  The unknowns are (vx, vy, s) with ω = s limit |v|, s ∈ [−1, 1]:
     projected, damped Newton steps (:func:`_newton_steps`) until the residual is below
-    :data:`POSITION_TOL` or no step improves.
+    :data:`POSITION_TOL`, no step improves, or :data:`MAX_SIMULATIONS` are spent.
     """
     def twist(u):
         return np.array([u[0], u[1], u[2] * limit * math.hypot(u[0], u[1])])
 
+    played = [0]
+
     def rest(u):
-        return forward(twist(u))
+        played[0] += 1
+        return forward(twist(u)) if played[0] <= MAX_SIMULATIONS else None
     seed = np.asarray(seed, dtype=float)
     speed = math.hypot(seed[0], seed[1])
     s0 = seed[2] / (limit * speed) if speed > 0.0 else 0.0
@@ -254,10 +266,10 @@ def solve_twist(forward, seed, goal_xyt, rho, limit):
         jac = _jacobian(rest, u, f)
         if jac is None:
             return None
-        tests = (lambda g, m=merit(f): merit(g) < m,) + \
-            (lambda g, p=position(f): position(g) < p,) * 2
+        tests = ((lambda g, m=merit(f): merit(g) < m, MIN_STEP),) + \
+            ((lambda g, p=position(f): position(g) < p, MIN_FALLBACK_STEP),) * 2
         steps = _newton_steps(jac, f - goal)
-        found = next(filter(None, (_line_search(rest, u, st, ok)
+        found = next(filter(None, (_line_search(rest, u, st, *ok)
                                    for st, ok in zip(steps, tests[-len(steps):]))), None)
         if found is None:
             break                                  # no step improves: the best reachable
@@ -637,8 +649,7 @@ def _corners(model):
 
 
 def _world_with(world, neighbours):
-    return World(world.table, neighbours, world.striker_radius, world.reach, world.margin,
-                 world.restitution, world.friction)
+    return replace(world, neighbours=neighbours)
 
 
 def _refusal(reason, blocker):
@@ -687,12 +698,16 @@ def plan_caroms(obj, striker, start: Pose2D, goal: Pose2D, model, world: World, 
     """
     Return (shot, bounds) of the least-energy carom with a neighbour as the cue.
 
-    Every neighbour of ``world`` is tried as the cue; the shot is checked by
+    Every neighbour of ``world`` is tried as the cue (but those ``world.placed`` at their
+    goals, and those out of reach); the shot is checked by
     :func:`play_shot` with the other neighbours.  Raises :class:`ShotRefused` when none is
     clear.
     """
     found, reasons = [], []
     for cue_name, (cue, cue_pose) in (world.neighbours or {}).items():
+        if cue_name in world.placed:
+            reasons.append(f'{cue_name} is at its goal')
+            continue
         if not _within_reach(world, cue, cue_pose):
             reasons.append(f'{cue_name} lies out of reach')
             continue
