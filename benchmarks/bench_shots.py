@@ -4,7 +4,7 @@ Benchmark: bank shots and caroms — how long the inverse takes, how often it la
 Random goals on the air-hockey table (1.96 × 1.04 m, cushions e 0.8 μ 0.2, object contacts
 e 0.9 μ 0.1), 0.1 m or more from the cushions, from a start at random: for a ring puck, a bank
 shot off each single cushion, off two cushions (each ordered pair), and a carom with a second
-ring puck at random as the cue; for a 12 × 4 cm box, a bank shot off each single cushion.  Per
+ring puck as the cue, 0.15–0.5 m behind it at a cut of up to 60°; for a 12 × 4 cm box, a bank shot off each single cushion.  Per
 kind: the share of the asked shots that are solved (a strike the striker can give, landing
 within 1e-6 m), the largest landing residual of the scene's own play of the strike found, and
 the solve time (median, 90th percentile), against ``Scene.simulate`` of one shot in the same
@@ -40,6 +40,16 @@ def _point(rng, inset=0.1):
 
 def _pose(rng):
     return Pose2D(*_point(rng), rng.uniform(-math.pi, math.pi))
+
+
+def _cue(rng, start, goal):
+    """Return a cue pose behind ``start`` (a cut of up to 60° from the goal), or None."""
+    away = math.atan2(start.y - goal.y, start.x - goal.x) + rng.uniform(-1.0, 1.0) * math.pi / 3
+    d = rng.uniform(0.15, 0.5)
+    cue = Pose2D(start.x + d * math.cos(away), start.y + d * math.sin(away), 0.0)
+    x0, y0, x1, y1 = BOUNDS
+    inside = x0 + 0.05 < cue.x < x1 - 0.05 and y0 + 0.05 < cue.y < y1 - 0.05
+    return cue if inside and math.hypot(goal.x - cue.x, goal.y - cue.y) > 0.1 else None
 
 
 def _solve(ask):
@@ -101,8 +111,8 @@ def main(argv=None):
             for w in shots.cushion_orders(WORLD.table) if len(w) == 2], puck_sim),
         kind('puck, carom with a second puck', [lambda s=s, g=g, c=c: shots.carom(
             PUCK, c, PUCK, s, g, STRIKER, WORLD, **tol)
-            for (s, g), c in zip(cases, [_pose(rng) for _ in cases])
-            if math.hypot(c.x - s.x, c.y - s.y) > 0.1], puck_sim),
+            for (s, g), c in zip(cases, [_cue(rng, s, g) for s, g in cases]) if c is not None],
+            puck_sim),
         kind('box, one cushion', [lambda s=s, g=g, w=w: shots.bank_shot(
             BOX, STRIKER, s, g, WORLD, (w,), **tol) for s, g in cases[:args.goals // 2]
             for w in walls], box_sim)]

@@ -186,6 +186,11 @@ def _print(rows, out=None):
                          ('third', 'striker reaches the third nearest the robot')):
         cells = ', '.join(f'{m} {100.0 * s:.1f} %' for m, s in shares[world].items())
         print(f'  {label}: {cells}', file=out)
+        only = {m: sum(reached(r, world, m) and not any(
+            reached(r, world, o) for o in MODES[:-1] if o != m) for r in rows) / len(rows)
+            for m in MODES[:-1]}
+        print('    reached by that mode alone: ' + ', '.join(
+            f'{m} {100.0 * s:.1f} %' for m, s in only.items()), file=out)
     for mode, rs in ratios.items():
         finite = [r for r in rs if math.isfinite(r)]
         if not finite:

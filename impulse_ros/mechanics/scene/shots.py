@@ -42,7 +42,8 @@ from ..striker import InfeasibleStrike
 from ..symmetric.strategy import StrikePlan
 
 __all__ = ['Shot', 'ShotRefused', 'bank_shot', 'carom', 'shot_bounds', 'cushion_orders',
-           'plan_bank_shots', 'plan_caroms', 'play_shot', 'solve_twist', 'unplanned']
+           'plan_bank_shots', 'plan_caroms', 'play_shot', 'solve_twist', 'spin_limit',
+           'strikeable', 'unplanned']
 
 #: [m] position residual at which the Newton iteration stops.
 POSITION_TOL = 1e-10
@@ -677,17 +678,11 @@ def plan_bank_shots(obj, striker, start: Pose2D, goal: Pose2D, model, world: Wor
     for count in cushions:
         found = []
         for order in [o for o in cushion_orders(world.table, count) if len(o) == count]:
-            try:
-                shot = bank_shot(obj, striker, start, goal, world, order,
-                                 angle_tolerance=angle_tolerance, name=name)
-            except ShotRefused as exc:
-                reasons.append(f'off {"/".join(order)}: {exc}')
-                continue
-            verdict, bounds = play_shot(shot, striker, model, world, {name: (obj, start)})
-            if verdict.clear:
-                found.append((shot, bounds))
-            else:
-                reasons.append(f'off {"/".join(order)}: {verdict.reason}')
+            got = _checked(lambda o=order: bank_shot(obj, striker, start, goal, world, o,
+                                                     angle_tolerance=angle_tolerance,
+                                                     name=name),
+                           f'off {"/".join(order)}', striker, model, world, {name: (obj, start)})
+            (found if isinstance(got, tuple) else reasons).append(got)
         if found:
             return min(found, key=lambda sb: sb[0].energy)
     raise ShotRefused('no clear bank shot: ' + _summary(reasons))
@@ -711,21 +706,24 @@ def plan_caroms(obj, striker, start: Pose2D, goal: Pose2D, model, world: World, 
         if not _within_reach(world, cue, cue_pose):
             reasons.append(f'{cue_name} lies out of reach')
             continue
-        bodies = {cue_name: (cue, cue_pose), name: (obj, start)}
-        try:
-            shot = carom(cue, cue_pose, obj, start, goal, striker, world,
-                         angle_tolerance=angle_tolerance, cue_name=cue_name, name=name)
-        except ShotRefused as exc:
-            reasons.append(f'with {cue_name}: {exc}')
-            continue
-        verdict, bounds = play_shot(shot, striker, model, world, bodies)
-        if verdict.clear:
-            found.append((shot, bounds))
-        else:
-            reasons.append(f'with {cue_name}: {verdict.reason}')
+        got = _checked(lambda c=cue, p=cue_pose, n=cue_name: carom(
+            c, p, obj, start, goal, striker, world, angle_tolerance=angle_tolerance,
+            cue_name=n, name=name), f'with {cue_name}', striker, model, world,
+            {cue_name: (cue, cue_pose), name: (obj, start)})
+        (found if isinstance(got, tuple) else reasons).append(got)
     if found:
         return min(found, key=lambda sb: sb[0].energy)
     raise ShotRefused('no clear carom: ' + _summary(reasons or ['no neighbour to strike with']))
+
+
+def _checked(solve, label, striker, model, world, bodies):
+    """Return (shot, bounds) of ``solve()``'s shot if :func:`play_shot` clears it, else why not."""
+    try:
+        shot = solve()
+    except ShotRefused as exc:
+        return f'{label}: {exc}'
+    verdict, bounds = play_shot(shot, striker, model, world, bodies)
+    return (shot, bounds) if verdict.clear else f'{label}: {verdict.reason}'
 
 
 def _within_reach(world, body, pose):
