@@ -4,7 +4,9 @@ Benchmark: bank shots and caroms — how long the inverse takes, how often it la
 Random goals on the air-hockey table (1.96 × 1.04 m, cushions e 0.8 μ 0.2, object contacts
 e 0.9 μ 0.1), 0.1 m or more from the cushions, from a start at random: for a ring puck, a bank
 shot off each single cushion, off two cushions (each ordered pair), and a carom with a second
-ring puck as the cue, 0.15–0.5 m behind it at a cut of up to 60°; for a 12 × 4 cm box, a bank shot off each single cushion.  Per
+ring puck as the cue, 0.15–0.5 m behind it at a cut of up to 60° (with the goal's yaw, and
+with the yaw left free: a carom turns its target only through the contact's friction); for a
+12 × 4 cm box, a bank shot off each single cushion.  Per
 kind: the share of the asked shots that are solved (a strike the striker can give, landing
 within 1e-6 m), the largest landing residual of the scene's own play of the strike found, and
 the solve time (median, 90th percentile), against ``Scene.simulate`` of one shot in the same
@@ -102,6 +104,8 @@ def main(argv=None):
     walls = [w.name for w in WORLD.table.walls]
     cases = [(_pose(rng), _pose(rng)) for _ in range(args.goals)]
     tol = {'angle_tolerance': 1e-6}
+    caroms = [(s, g, c) for (s, g), c in zip(cases, [_cue(rng, s, g) for s, g in cases])
+              if c is not None]
     worst = [
         kind('puck, one cushion', [lambda s=s, g=g, w=w: shots.bank_shot(
             PUCK, STRIKER, s, g, WORLD, (w,), **tol) for s, g in cases for w in walls],
@@ -110,9 +114,10 @@ def main(argv=None):
             PUCK, STRIKER, s, g, WORLD, w, **tol) for s, g in cases[:args.goals // 2]
             for w in shots.cushion_orders(WORLD.table) if len(w) == 2], puck_sim),
         kind('puck, carom with a second puck', [lambda s=s, g=g, c=c: shots.carom(
-            PUCK, c, PUCK, s, g, STRIKER, WORLD, **tol)
-            for (s, g), c in zip(cases, [_cue(rng, s, g) for s, g in cases]) if c is not None],
-            puck_sim),
+            PUCK, c, PUCK, s, g, STRIKER, WORLD, **tol) for s, g, c in caroms], puck_sim),
+        kind('puck, carom, the goal orientation left free', [lambda s=s, g=g, c=c: shots.carom(
+            PUCK, c, PUCK, s, g, STRIKER, WORLD, angle_tolerance=math.pi)
+            for s, g, c in caroms], puck_sim),
         kind('box, one cushion', [lambda s=s, g=g, w=w: shots.bank_shot(
             BOX, STRIKER, s, g, WORLD, (w,), **tol) for s, g in cases[:args.goals // 2]
             for w in walls], box_sim)]

@@ -9,8 +9,9 @@ one) every ``--step`` metres at ``--angles`` yaws, or of a ``--goals`` file, fro
 maybe (b) / yes, several strikes maybe / eventually / yes (with the bound, or the expected
 strikes and their 99th percentile), the plan's strikes, its first striker speed and how it
 gets there (direct, routed, bank, carom, or blocked with the reason), and with ``--mc N``
-the share of N closed-loop runs under the error model that reach the goal.  Runs on Dask: an embedded local
-cluster (one worker process per core) or ``--scheduler tcp://host:8786``.  Writes
+the share of N closed-loop runs under the error model that reach the goal.  Runs on Dask:
+an embedded local cluster (one worker process per core) or ``--scheduler
+tcp://host:8786``.  Writes
 ``DIR/atlas.parquet`` and the figures; a killed run resumes from the chunks written.
 """
 from __future__ import annotations
