@@ -150,11 +150,33 @@ def spin_limit(body):
     return body.mass * body.radius / body.inertia
 
 
-def _forward(scene, struck, target, played, striker):
+class _Planned:
+    """
+    The contacts a shot must play, as a test of what a scene played.
+
+    ``played`` first, in order; after them only a carom's ``cue`` meeting cushions (it does
+    not change where the target rests).
+    """
+
+    def __init__(self, played, cue=None):
+        self.played, self.cue = tuple(played), cue
+
+    def __call__(self, played):
+        n = len(self.played)
+        return tuple(played[:n]) == self.played and all(
+            self.cue is not None and kind == 'cushion' and names[0] == self.cue
+            for kind, names in played[n:])
+
+    def __str__(self):
+        return ', '.join('/'.join(names) for _, names in self.played)
+
+
+def _forward(scene, struck, target, planned, striker):
     """
     Return ξ ↦ (x, y, θ) of the target's rest, or None.
 
-    None when the twist is not :func:`strikeable` or other contacts are played.
+    None when the twist is not :func:`strikeable` or other contacts than ``planned`` (a
+    :class:`_Planned`) are played.
     """
     body = scene.bodies[struck]
 
@@ -165,7 +187,7 @@ def _forward(scene, struck, target, played, striker):
             out = scene.simulate({struck: tuple(float(v) for v in xi)})
         except ValueError:                 # a resting contact that chatters: not this shot
             return None
-        if _played(out) != played:
+        if not planned(_played(out)):
             return None
         p = out.poses[target]
         return np.array([p.x, p.y, p.theta])
@@ -228,7 +250,7 @@ def _line_search(forward, u, step, better, least):
     return None
 
 
-def solve_twist(forward, seed, goal_xyt, rho, limit):
+def solve_twist(forward, seed, goal_xyt, rho, limit, rotation=True):
     """
     Return (ξ, residual (x, y, θ)) solving ``forward(ξ) = goal``, or None.
 
@@ -237,16 +259,17 @@ def solve_twist(forward, seed, goal_xyt, rho, limit):
     in the merit; ``limit`` [1/m] bounds |ω| ≤ limit |v| (what a strike can give,
     :func:`strikeable`).  The unknowns are (vx, vy, s) with ω = s limit |v|, s ∈ [−1, 1]:
     projected, damped Newton steps (:func:`_newton_steps`) until the residual is below
-    :data:`POSITION_TOL`, no step improves, or :data:`MAX_SIMULATIONS` are spent.
+    :data:`POSITION_TOL`, no step improves, or :data:`MAX_SIMULATIONS` are spent.  Without
+    ``rotation`` the orientation is left free (the position steps alone).
     """
     def twist(u):
         return np.array([u[0], u[1], u[2] * limit * math.hypot(u[0], u[1])])
 
-    played = [0]
+    spent = [0]
 
     def rest(u):
-        played[0] += 1
-        return forward(twist(u)) if played[0] <= MAX_SIMULATIONS else None
+        spent[0] += 1
+        return forward(twist(u)) if spent[0] <= MAX_SIMULATIONS else None
     seed = np.asarray(seed, dtype=float)
     speed = math.hypot(seed[0], seed[1])
     s0 = seed[2] / (limit * speed) if speed > 0.0 else 0.0
@@ -260,16 +283,17 @@ def solve_twist(forward, seed, goal_xyt, rho, limit):
         return math.hypot(g[0] - goal[0], g[1] - goal[1])
 
     def merit(g):
-        return position(g) + rho * abs(g[2] - goal[2])
+        return position(g) + (rho * abs(g[2] - goal[2]) if rotation else 0.0)
     for _ in range(MAX_ITER):
-        if position(f) < POSITION_TOL and abs(f[2] - goal[2]) < POSITION_TOL / rho:
+        if position(f) < POSITION_TOL and (abs(f[2] - goal[2]) < POSITION_TOL / rho
+                                           or not rotation):
             break
         jac = _jacobian(rest, u, f)
         if jac is None:
             return None
         tests = ((lambda g, m=merit(f): merit(g) < m, MIN_STEP),) + \
             ((lambda g, p=position(f): position(g) < p, MIN_FALLBACK_STEP),) * 2
-        steps = _newton_steps(jac, f - goal)
+        steps = _newton_steps(jac, f - goal)[0 if rotation else -2:]
         found = next(filter(None, (_line_search(rest, u, st, *ok)
                                    for st, ok in zip(steps, tests[-len(steps):]))), None)
         if found is None:
@@ -406,14 +430,15 @@ def _carom_seed(cue, cue_start, target, start, goal, restitution):
 
 
 # -- from a solved twist to a shot ---------------------------------------------------------------
-def _shot(mode, scene, struck, target, xi, goal, striker, played):
+def _shot(mode, scene, struck, target, xi, goal, striker, planned):
     """Return the :class:`Shot` of world twist ``xi``, or raise InfeasibleStrike."""
     body, start = scene.bodies[struck], scene.poses[struck]
     twist = rotate(xi[:2], -start.theta) + (float(xi[2]),)
     strike = body.strike_for_twist(striker, start, twist)
     # What the strike found gives, played again: the prediction is of the strike struck.
     out = scene.simulate({struck: _world_twist(body, striker, start, strike)})
-    if _played(out) != played:
+    played = _played(out)
+    if not planned(played):
         raise ShotRefused('the strike found plays other contacts')
     moved = {n: p for n, p in out.poses.items() if p != scene.poses[n]}
     rest = out.poses[struck]
@@ -479,9 +504,10 @@ def bank_shot(obj, striker, start: Pose2D, goal: Pose2D, world: World, cushions,
         if played is None:
             tried.append(ShotRefused(f'no path off {"/".join(cushions)} reaches the goal'))
             break
-        forward = _forward(scene, name, name, played, striker)
+        planned = _Planned(played)
+        forward = _forward(scene, name, name, planned, striker)
         tried.append(_solved('bank', scene, name, name, forward, seed,
-                             (goal.x, goal.y, start.theta + rotation), goal, striker, played,
+                             (goal.x, goal.y, start.theta + rotation), goal, striker, planned,
                              rho, angle_tolerance))
         if isinstance(tried[-1], Shot) or not tried[-1].turning:
             break                   # another turn helps only the striker's cone or the angle
@@ -499,8 +525,8 @@ def carom(cue, cue_start: Pose2D, obj, start: Pose2D, goal: Pose2D, striker, wor
     through the contact's friction), or the cue cannot be struck so.
     """
     scene = _scene(world, {cue_name: (cue, cue_start), name: (obj, start)})
-    played = (('object', (cue_name, name)),)
-    forward = _forward(scene, cue_name, name, played, striker)
+    planned = _Planned((('object', (cue_name, name)),), cue=cue_name)
+    forward = _forward(scene, cue_name, name, planned, striker)
     seed = _carom_seed(cue, cue_start, obj, start, goal, world.restitution)
     if seed is None:
         raise ShotRefused(f'{cue_name} cannot reach a contact that sends the object to the goal '
@@ -508,24 +534,30 @@ def carom(cue, cue_start: Pose2D, obj, start: Pose2D, goal: Pose2D, striker, wor
     rho = math.sqrt(obj.inertia / obj.mass)
     target = (goal.x, goal.y, start.theta + wrap_angle(goal.theta - start.theta))
     return _best([_solved('carom', scene, cue_name, name, forward, seed, target, goal, striker,
-                          played, rho, angle_tolerance)])
+                          planned, rho, angle_tolerance)])
 
 
-def _solved(mode, scene, struck, target, forward, seed, goal_xyt, goal, striker, played, rho,
+def _solved(mode, scene, struck, target, forward, seed, goal_xyt, goal, striker, planned, rho,
             angle_tolerance):
-    """Return the :class:`Shot` the Newton solve from ``seed`` finds, or the reason it fails."""
-    sol = solve_twist(forward, seed, goal_xyt, rho, spin_limit(scene.bodies[struck]))
+    """
+    Return the :class:`Shot` the Newton solve from ``seed`` finds, or the reason it fails.
+
+    With an ``angle_tolerance`` of π or more the orientation is free: position alone is
+    solved.
+    """
+    sol = solve_twist(forward, seed, goal_xyt, rho, spin_limit(scene.bodies[struck]),
+                      rotation=angle_tolerance < math.pi)
     if sol is None:
-        return ShotRefused(f'the {mode} plays other contacts than '
-                           f'{", ".join("/".join(n) for _, n in played)}')
+        return ShotRefused(f'the {mode} plays other contacts than {planned}')
     xi, r = sol
+    turned = abs(wrap_angle(r[2]))
     if math.hypot(r[0], r[1]) > 1e-6:
         return ShotRefused(f'the {mode} lands {math.hypot(r[0], r[1]):.3g} m from the goal')
-    if abs(r[2]) > angle_tolerance:
-        return ShotRefused(f'the {mode} turns the object at best to {abs(r[2]):.3g} rad of the '
+    if turned > angle_tolerance:
+        return ShotRefused(f'the {mode} turns the object at best to {turned:.3g} rad of the '
                            f'goal orientation (tolerance {angle_tolerance:g} rad)', True)
     try:
-        shot = _shot(mode, scene, struck, target, xi, goal, striker, played)
+        shot = _shot(mode, scene, struck, target, xi, goal, striker, planned)
     except InfeasibleStrike as exc:
         return ShotRefused(f'the {mode} cannot be struck: {exc}', True)
     except ShotRefused as exc:
