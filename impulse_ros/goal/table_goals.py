@@ -55,7 +55,9 @@ class TableGoals:
 
     @property
     def active(self) -> GoalLogic:
-        """Return the logic whose goal runs, else the one whose goal arrived last."""
+        """Return the logic whose goal has the turn, else the one whose goal arrived last."""
+        if self.turn is not None and self._open(self.turn):
+            return self.logics[self.turn]
         tasks = [(logic.task, logic) for logic in self.logics.values() if logic.task is not None]
         running = [logic for task, logic in tasks if not task.state.terminal]
         if running:

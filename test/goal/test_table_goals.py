@@ -60,6 +60,7 @@ def test_a_goal_for_another_object_is_kept_and_struck_once_the_first_has_ended(t
         table.step()
     puck = table.goals.on_goal('puck', table.t, 'b', -0.4, -0.2, 0.0)
     assert not ring.state.terminal and table.goals.turn == 'ring'
+    assert table.goals.active is table.goals.logics['ring']   # the striker's refusals go there
     assert puck.state is GoalState.PLANNING
     assert puck.reason in ('waiting for ring to come to rest', 'queued behind goal a for ring')
     while not puck.state.terminal:

@@ -36,6 +36,7 @@ import numpy as np
 from .clearance import check_approach, inside_polygon, path_clearance, Verdict, World
 from .scene import Scene
 from .table import Table
+from .. import validate as check
 from ..errors import ErrorBounds
 from ..geometry import Pose2D, rotate, wrap_angle
 from ..striker import InfeasibleStrike
@@ -111,12 +112,14 @@ def cushion_orders(table: Table, most=2):
 
 
 # -- the scenes the inverse is solved in ---------------------------------------------------------
-def _scene(world: World, bodies):
+def _scene(world: World, bodies, others=None):
     """
     Return a :class:`Scene` of ``world``'s table holding ``bodies`` {name: (body, pose)}.
 
     Raises :class:`ShotRefused` when they overlap or lie off the table (a scene cannot
-    play them: tracked poses a hair into each other, or a cushion).
+    play them: tracked poses a hair into each other, or a cushion).  Of ``others`` (the
+    bodies a shot must not touch) those that cannot be placed so are left out: the
+    clearance kept from them (:func:`~.clearance.path_clearance`) still holds the shot.
     """
     scene = Scene(world.table, world.restitution, world.friction)
     try:
@@ -124,6 +127,11 @@ def _scene(world: World, bodies):
             scene.add(name, body, pose)
     except ValueError as exc:
         raise ShotRefused(f'the scene cannot be played: {exc}') from None
+    for name, (body, pose) in (others or {}).items():
+        try:
+            scene.add(name, body, pose)
+        except ValueError:
+            continue
     return scene
 
 
@@ -138,15 +146,25 @@ def strikeable(body, striker, xi):
 
     The object's speed is at most (1 + e) √(1 + μ_s²) times the striker's (its impulse lies
     in the friction cone, its normal part (1 + e) times the approach); the spin at most
-    R |v| / ρ² (the impulse M v acts at most R from the centre of mass).
+    :func:`spin_limit` times it.
     """
     speed = math.hypot(xi[0], xi[1])
     top = (1.0 + striker.restitution) * math.hypot(1.0, striker.friction) * striker.max_speed
-    return speed <= 1.01 * top and abs(xi[2]) <= (1.0 + 1e-9) * spin_limit(body) * speed
+    limit = spin_limit(body, striker)
+    return speed <= 1.01 * top and abs(xi[2]) <= (1.0 + 1e-9) * limit * speed
 
 
-def spin_limit(body):
-    """Return R / ρ² [1/m]: a strike gives at most |ω| ≤ R |v| / ρ² (:func:`strikeable`)."""
+def spin_limit(body, striker):
+    """
+    Return L [1/m] with |ω| ≤ L |v| for every twist a strike gives (:func:`strikeable`).
+
+    The friction cone's limit over R where one holds for every contact (eq. 38,
+    :meth:`~..body.Body.cone_limit`), else R / ρ² (the impulse M v acts at most R from the
+    centre of mass).
+    """
+    cone = body.cone_limit(striker)
+    if cone is not None:
+        return cone / body.radius
     return body.mass * body.radius / body.inertia
 
 
@@ -272,7 +290,7 @@ def solve_twist(forward, seed, goal_xyt, rho, limit, rotation=True):
         return forward(twist(u)) if spent[0] <= MAX_SIMULATIONS else None
     seed = np.asarray(seed, dtype=float)
     speed = math.hypot(seed[0], seed[1])
-    s0 = seed[2] / (limit * speed) if speed > 0.0 else 0.0
+    s0 = seed[2] / (limit * speed) if speed > 0.0 and limit > 0.0 else 0.0
     u = np.array([seed[0], seed[1], min(max(s0, -1.0), 1.0)])
     f = rest(u)
     if f is None:
@@ -381,18 +399,34 @@ def _bank_seed(obj, start, goal, walls, table, rotation):
         return None
     # Each cushion keeps e of the normal speed: aim a little harder than the unfolded slide.
     e = table.restitution
-    boost = (1.0 / math.sqrt(e) if e > 0.0 else 2.0) ** len(walls)
+    boost = min(1.0 / math.sqrt(e), 2.0) ** len(walls) if e > 0.0 else 2.0 ** len(walls)
     wx, wy = rotate((vx, vy), start.theta)
     return np.array([boost * wx, boost * wy, om])
 
 
-def _bank_contacts(scene, name, seed, cushions):
+def _strikeable_seed(body, striker, seed):
+    """Return ``seed`` scaled into what a strike can give (:func:`strikeable`)."""
+    speed = math.hypot(seed[0], seed[1])
+    top = 0.99 * (1.0 + striker.restitution) * math.hypot(1.0, striker.friction) * \
+        striker.max_speed
+    out = np.array(seed, dtype=float)
+    if speed > top:
+        out[:2] *= top / speed
+        speed = top
+    limit = spin_limit(body, striker) * speed
+    out[2] = min(max(out[2], -limit), limit)
+    return out
+
+
+def _bank_contacts(scene, name, seed, cushions, striker):
     """
     Return the contacts the seed plays if they are ``cushions`` in order, else None.
 
     A cushion met several times running counts once: a polygon's corners strike it one
     after another.  The Newton iteration then holds the seed's contacts.
     """
+    if not strikeable(scene.bodies[name], striker, seed):
+        return None
     played = _played(scene.simulate({name: tuple(seed)}))
     if any(kind != 'cushion' for kind, _ in played):
         return None
@@ -485,9 +519,12 @@ def bank_shot(obj, striker, start: Pose2D, goal: Pose2D, world: World, cushions,
     first.  Raises :class:`ShotRefused` when none lands within 1e-6 m and
     ``angle_tolerance`` [rad] of the goal or none can be struck.
     """
+    angle_tolerance = check.nonnegative('angle_tolerance', angle_tolerance, 'rad')
     if world.table is None:
         raise ShotRefused('a bank shot needs a table with cushions')
     walls = {w.name: w for w in world.table.walls}
+    if not cushions or any(c not in walls for c in cushions):
+        raise ValueError(f'cushions must name one or more of {sorted(walls)}; got {cushions!r}')
     order = [walls[c] for c in cushions]
     corners = _unfolded_path(start, goal, order, [_inset(obj, w, goal) for w in order],
                              world.table)
@@ -500,7 +537,10 @@ def bank_shot(obj, striker, start: Pose2D, goal: Pose2D, world: World, cushions,
     tried = []
     for rotation in _branches(start, goal):
         seed = _bank_seed(obj, start, goal, order, world.table, rotation)
-        played = None if seed is None else _bank_contacts(scene, name, seed, cushions)
+        if seed is not None:
+            seed = _strikeable_seed(obj, striker, seed)
+        played = None if seed is None else _bank_contacts(scene, name, seed, cushions,
+                                                          striker)
         if played is None:
             tried.append(ShotRefused(f'no path off {"/".join(cushions)} reaches the goal'))
             break
@@ -524,10 +564,13 @@ def carom(cue, cue_start: Pose2D, obj, start: Pose2D, goal: Pose2D, striker, wor
     within 1e-6 m and ``angle_tolerance`` [rad] of the goal (a carom turns its target only
     through the contact's friction), or the cue cannot be struck so.
     """
+    angle_tolerance = check.nonnegative('angle_tolerance', angle_tolerance, 'rad')
     scene = _scene(world, {cue_name: (cue, cue_start), name: (obj, start)})
     planned = _Planned((('object', (cue_name, name)),), cue=cue_name)
     forward = _forward(scene, cue_name, name, planned, striker)
     seed = _carom_seed(cue, cue_start, obj, start, goal, world.restitution)
+    if seed is not None:
+        seed = _strikeable_seed(cue, striker, seed)
     if seed is None:
         raise ShotRefused(f'{cue_name} cannot reach a contact that sends the object to the goal '
                           f'(cut beyond {math.degrees(MAX_CUT):.0f}°)')
@@ -545,7 +588,7 @@ def _solved(mode, scene, struck, target, forward, seed, goal_xyt, goal, striker,
     With an ``angle_tolerance`` of π or more the orientation is free: position alone is
     solved.
     """
-    sol = solve_twist(forward, seed, goal_xyt, rho, spin_limit(scene.bodies[struck]),
+    sol = solve_twist(forward, seed, goal_xyt, rho, spin_limit(scene.bodies[struck], striker),
                       rotation=angle_tolerance < math.pi)
     if sol is None:
         return ShotRefused(f'the {mode} plays other contacts than {planned}')
@@ -595,10 +638,11 @@ def play_shot(shot: Shot, striker, model, world: World, bodies):
         return approach, None
     rests, least = [], approach.clearance
     for factor, speed, delta in _corners(model):
+        def surface(items):
+            return {n: (b.with_friction(b.friction * factor), p) if factor != 1.0 else (b, p)
+                    for n, (b, p) in items.items()}
         try:
-            scene = _scene(world, {n: (b.with_friction(b.friction * factor), p)
-                                   if factor != 1.0 else (b, p)
-                                   for n, (b, p) in {**bodies, **others}.items()})
+            scene = _scene(world, surface(bodies), surface(others))
         except ShotRefused as exc:
             return _refusal(str(exc), ''), None
         body, start = scene.bodies[shot.struck], scene.poses[shot.struck]
@@ -702,6 +746,7 @@ def plan_bank_shots(obj, striker, start: Pose2D, goal: Pose2D, model, world: Wor
     each checked by :func:`play_shot` under ``model``.  Raises :class:`ShotRefused` with
     the reasons when none is clear.
     """
+    _check_name(name, world)
     if world.table is None:
         raise ShotRefused('a bank shot needs a table with cushions')
     if not _within_reach(world, obj, start):
@@ -730,6 +775,7 @@ def plan_caroms(obj, striker, start: Pose2D, goal: Pose2D, model, world: World, 
     :func:`play_shot` with the other neighbours.  Raises :class:`ShotRefused` when none is
     clear.
     """
+    _check_name(name, world)
     found, reasons = [], []
     for cue_name, (cue, cue_pose) in (world.neighbours or {}).items():
         if cue_name in world.placed:
@@ -746,6 +792,12 @@ def plan_caroms(obj, striker, start: Pose2D, goal: Pose2D, model, world: World, 
     if found:
         return min(found, key=lambda sb: sb[0].energy)
     raise ShotRefused('no clear carom: ' + _summary(reasons or ['no neighbour to strike with']))
+
+
+def _check_name(name, world):
+    """Refuse an object named as one of its neighbours (the scene would hold one of the two)."""
+    if name in (world.neighbours or {}):
+        raise ValueError(f'the object is named {name!r}, as one of its neighbours is')
 
 
 def _checked(solve, label, striker, model, world, bodies):
@@ -785,4 +837,5 @@ def unplanned(events, planned):
             last = left.pop(0)
         elif last is None or pair != set(last):
             count += 1
+            last = None                  # a planned pair met again after this is not a run
     return count

@@ -211,3 +211,46 @@ def test_unplanned_counts_the_contacts_no_plan_asked_for():
     assert shots.unplanned([hit('puck', 'x_max')], ()) == 1
     assert shots.unplanned(twice + [hit('puck', 'ring')], planned) == 1
     assert shots.unplanned([hit('puck', 'ring'), *twice[1:]], planned) == 1
+    # A planned cushion met again after an unplanned contact is no run of the planned one.
+    again = [hit('puck', 'y_max'), hit('puck', 'ring'), hit('puck', 'y_max')]
+    assert shots.unplanned(again, (('puck', 'y_max'),)) == 2
+
+
+def test_a_neighbour_a_hair_beyond_the_cushion_does_not_block_every_shot():
+    # A tracked pose 0.1 mm into the cushion, far from the play: the shot is still checked
+    # against it (its clearance), and found.
+    w = world({'ring': (RING, Pose2D(-0.7, -0.52 + RING.radius - 1e-4, 0.0)),
+               'post': (POST, Pose2D(0.25, 0.05, 0.0))})
+    shot, _ = shots.plan_bank_shots(PUCK, STRIKER, START, GOAL, EXACT, w, angle_tolerance=0.2,
+                                    cushions=(1,))
+    assert shot.residual[0] < 1e-9
+
+
+def test_a_striker_without_friction_banks_with_the_spin_it_can_give():
+    smooth = Striker(friction=0.0)       # no spin at all: the cushion's friction turns it
+    goal = Pose2D(0.5, 0.1, 0.0)
+    slick = World(Table(BOUNDS, 0.8, 0.0), {}, 0.02, None, 0.005, 0.9, 0.1)
+    for w, tolerance in ((slick, 0.2), (slick, 4.0), (world(), 4.0)):
+        shot = shots.bank_shot(PUCK, smooth, START, goal, w, ('y_max',),
+                               angle_tolerance=tolerance)
+        assert shot.residual[0] < 1e-9 and shot.plan.omega0 == pytest.approx(0.0, abs=1e-9)
+    with pytest.raises(shots.ShotRefused, match='turns the object at best to 0.229'):
+        shots.bank_shot(PUCK, smooth, START, goal, world(), ('y_max',), angle_tolerance=0.2)
+
+
+@pytest.mark.parametrize('call, word', [
+    (lambda: shots.bank_shot(PUCK, STRIKER, START, GOAL, world(), ('y_max',),
+                             angle_tolerance=math.nan), 'angle_tolerance'),
+    (lambda: shots.bank_shot(PUCK, STRIKER, START, GOAL, world(), ('nope',),
+                             angle_tolerance=0.1), 'cushions must name'),
+    (lambda: shots.bank_shot(PUCK, STRIKER, START, GOAL, world(), (), angle_tolerance=0.1),
+     'cushions must name'),
+    (lambda: shots.plan_bank_shots(PUCK, STRIKER, START, GOAL, EXACT,
+                                   world({'object': (POST, Pose2D(0.3, 0.3, 0.0))}),
+                                   angle_tolerance=0.1), 'named'),
+    (lambda: shots.carom(RING, Pose2D(-0.3, 0.0, 0.0), PUCK, START, GOAL, STRIKER, world(),
+                         angle_tolerance=-1.0), 'angle_tolerance'),
+])
+def test_bad_arguments_are_refused_naming_them(call, word):
+    with pytest.raises(ValueError, match=word):
+        call()
