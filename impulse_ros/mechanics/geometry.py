@@ -12,7 +12,8 @@ import math
 
 from . import validate as check
 
-__all__ = ['Pose2D', 'wrap_angle', 'wrap', 'rotate', 'pose_after_slide', 'slide_path']
+__all__ = ['Pose2D', 'wrap_angle', 'wrap', 'rotate', 'pose_after_slide', 'segment_distance',
+           'slide_path']
 
 TWO_PI = 2.0 * math.pi
 
@@ -138,3 +139,12 @@ def pose_after_slide(start: Pose2D, heading, distance, rotation) -> Pose2D:
     """Rest pose after sliding ``distance`` [m] straight along ``heading``, turned ``rotation``."""
     x, y, theta = slide_path(start, heading, distance, rotation)
     return Pose2D(float(x), float(y), float(theta))
+
+
+def segment_distance(p, a, b):
+    """Return the distance [m] from point p to the segment a–b."""
+    ax, ay, bx, by = a[0], a[1], b[0], b[1]
+    ex, ey = bx - ax, by - ay
+    ee = ex * ex + ey * ey
+    t = 0.0 if ee == 0.0 else min(max(((p[0] - ax) * ex + (p[1] - ay) * ey) / ee, 0.0), 1.0)
+    return math.hypot(p[0] - ax - t * ex, p[1] - ay - t * ey)

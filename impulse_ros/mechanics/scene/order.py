@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import math
 
+from ..geometry import segment_distance
+
 __all__ = ['Placement', 'placement_order']
 
 
@@ -24,18 +26,10 @@ class Placement:
         self.name, self.radius, self.start, self.goal = name, radius, start, goal
 
 
-def _segment_distance(p, a, b):
-    """Return the distance [m] from point p to the segment a–b."""
-    ex, ey = b[0] - a[0], b[1] - a[1]
-    ee = ex * ex + ey * ey
-    t = 0.0 if ee == 0.0 else min(max(((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / ee, 0.0), 1.0)
-    return math.hypot(p[0] - a[0] - t * ex, p[1] - a[1] - t * ey)
-
-
 def _crosses(mover, point, radius, room):
     """Whether a disc of ``radius`` at ``point`` lies on ``mover``'s corridor or approach."""
     a, b = (mover.start.x, mover.start.y), (mover.goal.x, mover.goal.y)
-    if _segment_distance(point, a, b) < mover.radius + radius + room:
+    if segment_distance(point, a, b) < mover.radius + radius + room:
         return True
     d = math.hypot(b[0] - a[0], b[1] - a[1])
     if d == 0.0:

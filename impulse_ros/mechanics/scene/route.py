@@ -25,7 +25,7 @@ import numpy as np
 from .clearance import check_start, check_strike, World
 from .shots import plan_bank_shots, plan_caroms, ShotRefused
 from ..errors import ErrorModel
-from ..geometry import Pose2D
+from ..geometry import Pose2D, segment_distance
 from ..planning import GoalPlan
 from ..shapes import error_bounds_for, plan_goal_for, single_strike_for
 from ..striker import Infeasibility, InfeasibleStrike
@@ -116,21 +116,12 @@ def waypoints(obj, start, goal, world, blocker=''):
     return [w for _, _, w in sorted(out)][:MAX_WAYPOINTS]
 
 
-def _segment_distance(p, a, b):
-    """Return the distance [m] from point p to the segment a–b."""
-    ax, ay, bx, by = a[0], a[1], b[0], b[1]
-    ex, ey = bx - ax, by - ay
-    ee = ex * ex + ey * ey
-    t = 0.0 if ee == 0.0 else min(max(((p[0] - ax) * ex + (p[1] - ay) * ey) / ee, 0.0), 1.0)
-    return math.hypot(p[0] - ax - t * ex, p[1] - ay - t * ey)
-
-
 def _legs_pass_clear(obj, poses, world):
     """Whether the straight legs through ``poses`` keep the bounding discs apart (a prefilter)."""
     for body, pose in (world.neighbours or {}).values():
         room = body.radius + obj.radius + world.margin
         for a, b in zip(poses, poses[1:]):
-            if _segment_distance((pose.x, pose.y), (a.x, a.y), (b.x, b.y)) < room:
+            if segment_distance((pose.x, pose.y), (a.x, a.y), (b.x, b.y)) < room:
                 return False
     return True
 

@@ -38,7 +38,7 @@ from .scene import Scene
 from .table import Table
 from .. import validate as check
 from ..errors import ErrorBounds
-from ..geometry import Pose2D, rotate, wrap_angle
+from ..geometry import Pose2D, rotate, segment_distance, wrap_angle
 from ..striker import InfeasibleStrike
 from ..symmetric.strategy import StrikePlan
 
@@ -149,9 +149,13 @@ def strikeable(body, striker, xi):
     :func:`spin_limit` times it.
     """
     speed = math.hypot(xi[0], xi[1])
-    top = (1.0 + striker.restitution) * math.hypot(1.0, striker.friction) * striker.max_speed
     limit = spin_limit(body, striker)
-    return speed <= 1.01 * top and abs(xi[2]) <= (1.0 + 1e-9) * limit * speed
+    return speed <= 1.01 * _top_speed(striker) and abs(xi[2]) <= (1.0 + 1e-9) * limit * speed
+
+
+def _top_speed(striker):
+    """Return the most speed [m/s] one strike gives an object: (1 + e) √(1 + μ_s²) V_max."""
+    return (1.0 + striker.restitution) * math.hypot(1.0, striker.friction) * striker.max_speed
 
 
 def spin_limit(body, striker):
@@ -371,11 +375,8 @@ def _path_blocked(corners, obj, world):
     """Whether a neighbour's bounding disc overlaps the unfolded path (no use solving it)."""
     for body, pose in (world.neighbours or {}).values():
         room = max(body.radius, obj.radius)
-        c = np.array([pose.x, pose.y])
         for a, b in zip(corners, corners[1:]):
-            e = b - a
-            t = min(max(float((c - a) @ e / (e @ e)), 0.0), 1.0) if e @ e > 0.0 else 0.0
-            if np.hypot(*(a + t * e - c)) < room:
+            if segment_distance((pose.x, pose.y), a, b) < room:
                 return True
     return False
 
@@ -407,8 +408,7 @@ def _bank_seed(obj, start, goal, walls, table, rotation):
 def _strikeable_seed(body, striker, seed):
     """Return ``seed`` scaled into what a strike can give (:func:`strikeable`)."""
     speed = math.hypot(seed[0], seed[1])
-    top = 0.99 * (1.0 + striker.restitution) * math.hypot(1.0, striker.friction) * \
-        striker.max_speed
+    top = 0.99 * _top_speed(striker)
     out = np.array(seed, dtype=float)
     if speed > top:
         out[:2] *= top / speed
