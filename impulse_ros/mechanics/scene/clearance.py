@@ -11,7 +11,7 @@ contact outline placed along each of them.  World frame REP-103, SI units.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import itertools
 import math
 
@@ -40,7 +40,9 @@ class World:
     striker can reach, or None (everywhere); ``margin`` [m] kept from everything;
     ``restitution`` e ∈ [0, 1] and ``friction`` μ of the contacts between objects (what a
     carom plays, :mod:`.shots`); ``placed`` the names of the neighbours already at their
-    goals, which no carom may strike as its cue.
+    goals, which no carom may strike as its cue; ``contact_errors`` ((Δe, Δμ) of the
+    cushions, (Δe, Δμ) between objects) how far either way the true contact parameters may
+    lie (a learnt table's, at the planner's confidence): a shot's bounds are played there too.
     """
 
     table: Table = None
@@ -51,6 +53,18 @@ class World:
     restitution: float = 0.9
     friction: float = 0.1
     placed: frozenset = frozenset()
+    contact_errors: tuple = ((0.0, 0.0), (0.0, 0.0))
+
+    def with_contacts(self, cushion, objects, errors=((0.0, 0.0), (0.0, 0.0))):
+        """
+        Return this world with other contact parameters: (e, μ) of ``cushion`` and ``objects``.
+
+        ``errors`` becomes :attr:`contact_errors`.  Without a table the cushions' are moot.
+        """
+        table = self.table if self.table is None else replace(
+            self.table, restitution=cushion[0], friction=cushion[1])
+        return replace(self, table=table, restitution=objects[0], friction=objects[1],
+                       contact_errors=tuple(tuple(float(v) for v in pair) for pair in errors))
 
     @property
     def empty(self):

@@ -22,7 +22,8 @@ the contact, so not every orientation is reachable.  Of the solutions the strike
 (:meth:`~..body.Body.strike_for_twist`), the least kinetic energy is kept.
 
 Error bounds are carried through the chain by playing the corners of the error model's box
-(surface μ, striker speed and direction) through the same simulation: sampled, not proved.
+(surface μ, striker speed and direction), and of what is not known of the contacts' e and μ
+(:attr:`~.clearance.World.contact_errors`), through the same simulation: sampled, not proved.
 World frame REP-103, SI units.
 """
 from __future__ import annotations
@@ -43,8 +44,8 @@ from ..striker import InfeasibleStrike
 from ..symmetric.strategy import StrikePlan
 
 __all__ = ['Shot', 'ShotRefused', 'bank_shot', 'carom', 'shot_bounds', 'cushion_orders',
-           'plan_bank_shots', 'plan_caroms', 'play_shot', 'solve_twist', 'spin_limit',
-           'strikeable', 'unplanned']
+           'plan_bank_shots', 'plan_caroms', 'play_shot', 'play_strike', 'solve_twist',
+           'spin_limit', 'strikeable', 'unplanned']
 
 #: [m] position residual at which the Newton iteration stops.
 POSITION_TOL = 1e-10
@@ -629,7 +630,9 @@ def play_shot(shot: Shot, striker, model, world: World, bodies):
     (:class:`~.clearance.Verdict`, :class:`~..errors.ErrorBounds` of the target's rest): the
     strike's approach is held to :func:`~.clearance.check_approach`; under every corner
     every moving body must keep ``margin`` from the neighbours (:func:`_corner_verdict`),
-    and a cue come to rest clear of the target's goal.
+    and a cue come to rest clear of the target's goal.  The corners of
+    ``world.contact_errors`` for the contacts the shot plays are played too (the nominal
+    strike where a cushion's or the objects' e and μ may lie).
     """
     others = {n: v for n, v in (world.neighbours or {}).items() if n not in bodies}
     approach = check_approach(_world_with(world, {**others, **{
@@ -637,12 +640,14 @@ def play_shot(shot: Shot, striker, model, world: World, bodies):
     if not approach.clear:
         return approach, None
     rests, least = [], approach.clearance
-    for factor, speed, delta in _corners(model):
+    corners = [(world, c) for c in _corners(model)]
+    corners += [(w, (1.0, 1.0, 0.0)) for w in _contact_corners(shot, world)]
+    for where, (factor, speed, delta) in corners:
         def surface(items):
             return {n: (b.with_friction(b.friction * factor), p) if factor != 1.0 else (b, p)
                     for n, (b, p) in items.items()}
         try:
-            scene = _scene(world, surface(bodies), surface(others))
+            scene = _scene(where, surface(bodies), surface(others))
         except ShotRefused as exc:
             return _refusal(str(exc), ''), None
         body, start = scene.bodies[shot.struck], scene.poses[shot.struck]
@@ -657,6 +662,49 @@ def play_shot(shot: Shot, striker, model, world: World, bodies):
         least = min(least, verdict.clearance)
         rests.append(out.poses[shot.target])
     return _clear_rest(shot, world, bodies, rests, least)
+
+
+def _contact_corners(shot, world):
+    """
+    Return the worlds at the corners of ``world.contact_errors`` the shot's contacts play.
+
+    For the cushions when the shot meets one, for the objects when it strikes one with
+    another: (e ± Δe) × (μ ± Δμ), e held to [0, 1] and μ ≥ 0.
+    """
+    walls = {w.name for w in world.table.walls} if world.table is not None else set()
+    (de_c, dmu_c), (de_o, dmu_o) = world.contact_errors
+    cushion = (world.table.restitution, world.table.friction) if walls else (0.0, 0.0)
+    objects = (world.restitution, world.friction)
+    out = []
+    for kind, (e, mu), (de, dmu) in (('cushion', cushion, (de_c, dmu_c)),
+                                     ('object', objects, (de_o, dmu_o))):
+        played = any((c in walls) == (kind == 'cushion') for c in shot.contacts)
+        if not played or de == dmu == 0.0:
+            continue
+        for se, smu in itertools.product((-1.0, 1.0), repeat=2):
+            pair = (min(max(e + se * de, 0.0), 1.0), max(mu + smu * dmu, 0.0))
+            out.append(world.with_contacts(pair, objects, world.contact_errors)
+                       if kind == 'cushion' else
+                       world.with_contacts(cushion, pair, world.contact_errors))
+    return out
+
+
+def play_strike(world: World, bodies, struck, striker, strike, speed_factor=1.0, delta=0.0):
+    """
+    Return the :class:`~.scene.SceneOutcome` of ``strike`` on ``struck`` among ``bodies``.
+
+    The scene holds ``world``'s table and contact parameters and ``bodies`` {name: (body,
+    pose)} only, in their order (a carom's cue first, as :func:`carom` names them);
+    ``strike`` (a :class:`~..striker.Strike`) is played through the struck body's impact
+    (:meth:`~..body.Body.strike`), its velocity scaled by ``speed_factor`` and turned by
+    ``delta`` [rad].  The forward model of a shot played again.  Raises
+    :class:`ShotRefused` when the bodies cannot be placed so, ValueError when the contact
+    lies off the struck body.
+    """
+    scene = _scene(world, bodies)
+    body, start = scene.bodies[struck], scene.poses[struck]
+    return scene.simulate({struck: _world_twist(body, striker, start, strike, speed_factor,
+                                                delta)})
 
 
 def _corner_verdict(shot, scene, out, bodies, rest_of_world):

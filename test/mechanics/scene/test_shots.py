@@ -153,6 +153,22 @@ def test_the_error_bounds_grow_through_the_cushion_and_bound_the_draws():
     assert not noisy.proved
 
 
+def test_what_is_not_known_of_the_cushion_widens_a_bank_shot_s_bounds_and_not_a_carom_s():
+    shot = shots.bank_shot(PUCK, STRIKER, START, GOAL, world(), ('y_max',), angle_tolerance=1e-6)
+    bodies = {'object': (PUCK, START)}
+    cushion = world().with_contacts((0.8, 0.2), (0.9, 0.1), ((0.05, 0.05), (0.0, 0.0)))
+    objects = world().with_contacts((0.8, 0.2), (0.9, 0.1), ((0.0, 0.0), (0.05, 0.05)))
+    unsure = shots.play_shot(shot, STRIKER, EXACT, cushion, bodies)[1]
+    assert unsure.position > 1e-3                   # e ± 0.05 moves the rest by millimetres
+    assert shots.play_shot(shot, STRIKER, EXACT, objects, bodies)[1].position < 1e-9
+    # Played alone, the cushion's e at its corners: the bounds hold each of them.
+    for e in (0.75, 0.85):
+        out = shots.play_strike(world().with_contacts((e, 0.2), (0.9, 0.1)), bodies, 'object',
+                                STRIKER, shot.plan.strike)
+        rest = out.poses['object']
+        assert math.hypot(rest.x - GOAL.x, rest.y - GOAL.y) <= unsure.position + 1e-12
+
+
 def test_the_newton_solve_is_exact_in_position_and_least_squares_in_rotation():
     a = np.array([[1.0, 0.2, 0.0], [0.1, 1.0, 0.3], [0.0, 0.0, 0.0]])
 
