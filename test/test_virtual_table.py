@@ -154,3 +154,25 @@ def test_the_sim_plays_a_contact_the_planner_was_not_told_of():
     vt = VirtualTable(believed, truth)
     out = vt.run_goal(0.6, 0.0, 0.0)
     assert out.contacts >= 1 and out.displaced > 0.05    # the sim shows it
+
+
+def test_on_an_unknown_table_bank_shots_teach_the_cushions():
+    """The real tracker, an unknown surface, striker and cushions: learning converges."""
+    tracker = {'sim.pose_noise.position': 5e-4, 'sim.pose_noise.angle': 5e-3,
+               'sim.pose_dropout': 0.05, 'sim.publish_rate': 50.0}
+    planner = dict(_scene_values({'ring': (0.3, 0.0)}), **tracker, **{'planner.learn': True})
+    truth = dict(planner, **{'surface.friction': 0.32, 'striker.restitution': 0.35,
+                             'striker.friction': 0.42, 'table.restitution': 0.65,
+                             'table.friction': 0.3})
+    vt = VirtualTable(dict(planner), truth)
+    # Behind the ring and back: the first strikes teach the surface, then a bank shot.
+    for goal in ((0.6, 0.0, 0.5), (-0.1, 0.05, 0.0)):
+        out = vt.run_goal(*goal)
+        assert out.state is GoalState.SUCCEEDED and out.contacts == 0, out.reason
+    estimate = vt.logic.estimator.estimate()
+    contacts = estimate.contacts
+    assert contacts.updates >= 1
+    e_c, sigma = contacts.values[0], contacts.sigmas[0]
+    assert abs(e_c - 0.65) <= 3.0 * sigma + 0.005 and sigma < 0.03   # the prior σ is 0.18
+    assert abs(estimate.friction - 0.32) < 0.02
+    assert vt.puck.neighbours['ring'][1] == Pose2D(0.3, 0.0, 0.0)

@@ -27,13 +27,14 @@ from __future__ import annotations
 
 from collections import Counter
 from dataclasses import dataclass, replace
-import enum
 import math
 
 import numpy as np
 from scipy.optimize import brentq
 from scipy.stats import chi2, norm
 
+from .contacts import ContactEstimate, ContactEstimator, ShotNoise
+from .learning import Rejection, same_outcome, stick_threshold, truncated_normal
 from ..mechanics import ErrorModel, Pose2D, Striker, wrap_angle
 from ..mechanics.shapes import strike_outcome
 
@@ -46,7 +47,6 @@ RANGES = ((1e-3, 5.0), (0.0, 1.0), (0.0, 5.0))
 GATE_PROBABILITY = 0.999   #: χ² quantile of the innovation gate
 MIN_LOG_SIGMA = 1e-3       #: smallest σ of ln μ, ln(1 + e) a calibration file may claim
 MAX_UPDATES = 10 ** 9      #: largest update count a calibration file may claim
-STICK_RTOL = 1e-9          #: outcomes this close are the same regime (stuck at either μ_s)
 DECISIVE = 100.0           #: Bayes factor of a stick over a slip that sets the μ_s floor
 TRUST = 5.0                #: prior σ an iterate may move: beyond, the gate refuses anyway
 #: the declared ranges as bounds of (ln μ, ln(1 + e), ln μ_s)
@@ -60,34 +60,8 @@ MAX_YAW_STEP = 0.25 * math.pi  #: [rad] largest yaw change between samples that 
 #: relative error of a slide's duration read off unstamped poses timed on arrival (a busy
 #: process, transport jitter): 2 % of 0.5 s, a few samples at 200 Hz
 TIMING_FLOOR = 0.02
-
-
-class Rejection(enum.Enum):
-    """Why an observation was not learnt from (the value is the key counted)."""
-
-    UNINFORMATIVE = 'uninformative'
-    MOVED_NOTHING = 'moved_nothing'
-    BUMP = 'bump'
-    INNOVATION = 'innovation'
-    INCONSISTENT = 'inconsistent'
-    RANGE = 'out_of_range'
-    MODEL = 'model_failed'
-
-    @property
-    def description(self):
-        """One line for people."""
-        return _WHY[self]
-
-
-_WHY = {
-    Rejection.UNINFORMATIVE: 'nothing observed depends on the parameters',
-    Rejection.MOVED_NOTHING: 'the object came to rest where it started',
-    Rejection.BUMP: 'the track stopped and moved again: not one slide',
-    Rejection.INNOVATION: 'beyond the innovation gate; σ widened, the next strikes decide',
-    Rejection.INCONSISTENT: 'no change of μ, e or μ_s explains it (an outlier)',
-    Rejection.RANGE: 'the update would leave the declared parameter ranges',
-    Rejection.MODEL: 'the forward model failed on it',
-}
+KNOWN_GAIN = 0.02          #: σ of ln((1 + e)²/μ) below which the surface and striker are known
+KNOWN_RESTITUTION = 0.02   #: σ of the cushions' e below which they are known
 
 
 @dataclass(frozen=True)
@@ -118,9 +92,15 @@ class ModelEstimate:
     striker_friction_sigma: float
     updates: int
     rejected: tuple = ()      #: (reason, count) pairs of observations not learnt from
+    #: the contacts' estimate (:mod:`.contacts`), once the table has cushions or neighbours
+    contacts: ContactEstimate = None
 
     def as_values(self):
-        """Diagnostic key → value, with ``_sigma`` twins and ``rejected_<reason>`` counts."""
+        """
+        Diagnostic key → value, with ``_sigma`` twins and ``rejected_<reason>`` counts.
+
+        With the contacts', named as their parameters (``table.restitution``, …).
+        """
         values = (self.friction, self.restitution, self.striker_friction)
         sigmas = (self.friction_sigma, self.restitution_sigma, self.striker_friction_sigma)
         out = {}
@@ -129,6 +109,8 @@ class ModelEstimate:
         out['updates'] = self.updates
         out['rejected'] = sum(n for _, n in self.rejected)
         out.update((f'rejected_{reason}', n) for reason, n in self.rejected)
+        if self.contacts is not None:
+            out.update(self.contacts.as_values())
         return out
 
 
@@ -255,6 +237,8 @@ class TableEstimator:
         self.stick_floor = 0.0          #: μ_s is at least this (the largest r* that stuck)
         self.rejected = Counter()       #: Rejection.value → observations refused
         self.suspect = False            #: the last observation was beyond the gate
+        #: the cushions' and the objects' e and μ (:meth:`know_contacts`), None in free space
+        self.contacts = None
 
     # -- state -----------------------------------------------------------------
     def values(self, mean=None):
@@ -280,13 +264,17 @@ class TableEstimator:
         return ModelEstimate(mu, e, mu_s, mu * sd[0], (1.0 + e) * sd[1],
                              mu_s * self._striker_friction_log()[1]
                              if self.learn_striker_friction else 0.0,
-                             self.updates, tuple(sorted(self.rejected.items())))
+                             self.updates, tuple(sorted(self.rejected.items())),
+                             None if self.contacts is None else self.contacts.estimate())
 
     def to_dict(self):
         """JSON-ready state (for the calibration file)."""
-        return {'mean': self.mean.tolist(), 'covariance': self.cov.tolist(),
+        data = {'mean': self.mean.tolist(), 'covariance': self.cov.tolist(),
                 'updates': self.updates, 'names': list(NAMES),
                 'striker_friction_floor': self.stick_floor}
+        if self.contacts is not None:
+            data['contacts'] = self.contacts.to_dict()
+        return data
 
     def load_dict(self, data):
         """
@@ -313,8 +301,16 @@ class TableEstimator:
         if not isinstance(floor, (int, float)) or not 0.0 <= floor <= RANGES[2][1]:
             raise ValueError(f'calibration striker_friction_floor must be in [0, '
                              f'{RANGES[2][1]:g}]; got {floor!r}')
+        contacts = None
+        if 'contacts' in data:
+            contacts = ContactEstimator()
+            contacts.load_dict(data['contacts'])
         self.mean, self.cov = mean, cov
         self.updates, self.stick_floor = int(updates), float(floor)
+        if contacts is not None:
+            if self.contacts is not None:
+                contacts.configured = self.contacts.configured
+            self.contacts = contacts
 
     # -- what the planner uses ---------------------------------------------------
     def surface_friction(self):
@@ -352,7 +348,69 @@ class TableEstimator:
         direction = min(math.hypot(base.direction_error, sigmas * sigma_dir), 1.0)
         return replace(base, friction_spread=spread, direction_error=direction)
 
+    def know_contacts(self, world):
+        """
+        Take the configured contacts of ``world`` as the prior (kept once shots taught them).
+
+        Free space (no table, no neighbours) has none to learn.
+        """
+        if world.table is None and not world.neighbours:
+            return
+        cushion = ((world.table.restitution, world.table.friction) if world.table is not None
+                   else (0.8, 0.2))
+        objects = (world.restitution, world.friction)
+        if self.contacts is None:
+            self.contacts = ContactEstimator(cushion, objects)
+        else:
+            self.contacts.prior(cushion, objects)
+
+    def explores_cushions(self):
+        """
+        Whether bank shots should be preferred, to learn the cushions from them.
+
+        Once the surface and the striker are known (σ of the gain's log at most
+        ``KNOWN_GAIN``: a shot's rest then says what its cushion did) while the cushions'
+        restitution is not (σ above ``KNOWN_RESTITUTION``).  Before, free slides teach more.
+        """
+        if self.contacts is None:
+            return False
+        sigma_gain = math.sqrt(max(float(GAIN_SENSITIVITY @ self.cov @ GAIN_SENSITIVITY), 0.0))
+        return sigma_gain <= KNOWN_GAIN and self.contacts.sigmas()[0] > KNOWN_RESTITUTION
+
+    def planning_world(self, world, sigmas=2.0):
+        """Return ``world`` with the learnt contacts, ± ``sigmas`` σ as its contact errors."""
+        if self.contacts is None or (world.table is None and not world.neighbours):
+            return world
+        return self.contacts.world(world, sigmas)
+
     # -- learning ------------------------------------------------------------------
+    def shot_noise(self, base: ErrorModel, start, rest) -> ShotNoise:
+        """
+        Return what moves a shot's rest besides its contacts: tracker, table, per-strike.
+
+        ``start``, ``rest`` the :class:`RestEstimate` of the struck body before and of the
+        target after; the surface μ, striker e and μ_s by the estimate's σ with the
+        configured per-strike errors (uniform half-widths over √3, or σ under ``normal``).
+        """
+        scale = 1.0 if base.distribution == 'normal' else 1.0 / math.sqrt(3.0)
+        friction = math.hypot(math.sqrt(max(float(self.cov[0, 0]), 0.0)),
+                              scale * base.friction_spread)
+        mu_s = self._striker_friction_log()[1] if self.learn_striker_friction else 0.0
+        return ShotNoise(start.position_sigma, start.angle_sigma, rest.position_sigma,
+                         rest.angle_sigma, friction, math.sqrt(max(float(self.cov[1, 1]), 0.0)),
+                         mu_s, scale * base.speed_error, scale * base.direction_error)
+
+    def learn_shot(self, shot, start, rest, base: ErrorModel = ErrorModel()):
+        """
+        Fold a completed bank shot or carom into the contacts; None when learnt, else why not.
+
+        ``shot`` a :class:`~.contacts.ShotRecord`; ``start`` and ``rest`` as
+        :meth:`shot_noise` takes them.
+        """
+        if self.contacts is None:
+            return Rejection.UNINFORMATIVE
+        return self.contacts.update(shot, rest.pose, self.shot_noise(base, start, rest))
+
     def predict(self, obj, mean, start, strike, max_speed):
         """
         h(θ): (x_f, θ_f, heading, t_f) of ``strike`` from ``start`` for parameters ``mean``.
@@ -497,9 +555,9 @@ class TableEstimator:
         low = max(m - 3.0 * s, log_floor)
         top = math.log(RANGES[2][1])
         stuck = model(top)(self.mean)
-        if low >= top or _same(model(low)(self.mean), stuck):
+        if low >= top or same_outcome(model(low)(self.mean), stuck):
             return [_Regime((0, 1), top, 0.0, None)]
-        threshold = _stick_threshold(lambda lg: _same(model(lg)(self.mean), stuck), low, top)
+        threshold = stick_threshold(lambda lg: same_outcome(model(lg)(self.mean), stuck), low, top)
         # P(μ_s ≥ r* | μ_s ≥ floor) under the Gaussian state
         log_tail = norm.logsf(threshold, m, s) - norm.logsf(log_floor, m, s)
         regimes = [_Regime((0, 1, 2), None, math.log(-math.expm1(log_tail)) if log_tail < 0.0
@@ -658,30 +716,6 @@ class _Problem:
         if regime.mu_s_log is None and regime.threshold is not None:
             mean[2] = min(mean[2], regime.threshold - SLIP_MARGIN)
         return mean
-
-
-def _same(h, ref):
-    return bool(np.allclose(h, ref, rtol=STICK_RTOL, atol=1e-12))
-
-
-def _stick_threshold(sticks, low, high, tol=1e-3):
-    """Bisect for ln r* between ``low`` (slips) and ``high`` (sticks, if anything does)."""
-    if not sticks(high):
-        return high
-    while high - low > tol:
-        mid = 0.5 * (low + high)
-        low, high = (low, mid) if sticks(mid) else (mid, high)
-    return high
-
-
-def truncated_normal(m, s, low):
-    """Mean and σ of N(m, s²) truncated to [low, ∞) (moments of the truncated normal)."""
-    a = (low - m) / s
-    if a < -8.0:
-        return m, s
-    lam = math.exp(norm.logpdf(a) - norm.logsf(a))
-    var = s * s * max(1.0 + a * lam - lam * lam, 1e-12)
-    return m + s * lam, math.sqrt(var)
 
 
 def _state_arrays(data):

@@ -42,6 +42,7 @@ from dataclasses import dataclass, field, replace
 import math
 import traceback
 
+from .contacts import ShotRecord
 from .estimator import observe_slide, Rejection, TableEstimator
 from .rest import RestDetector
 from .states import GoalState
@@ -128,12 +129,13 @@ class _PlanRequest:
     tolerances: dict
     probe: bool
     name: str                       #: the object's, in the plan's contacts
+    explore: bool = False           #: prefer a bank shot to a route (to learn the cushions)
 
     def solve(self):
         """Plan (in whichever thread): the GoalPlan, or the planner's exception."""
         return plan_goal_in_world(self.obj, self.striker, self.start, self.goal, self.model,
-                                  self.world, probe=self.probe, name=self.name,
-                                  **self.tolerances)
+                                  self.world, probe=self.probe, explore=self.explore,
+                                  name=self.name, **self.tolerances)
 
 
 @dataclass
@@ -145,6 +147,7 @@ class _Pending:
     rest: object
     request: _PlanRequest
     future: object
+    learnt: int                     #: shots learnt from when it was asked for
 
 
 @dataclass
@@ -153,7 +156,9 @@ class _Experiment:
 
     start: object                   #: RestEstimate before the strike
     plan: object
-    predicted: object               #: Trajectory of the planned slide
+    predicted: object               #: Trajectory of the planned slide (None for a shot)
+    shot: ShotRecord = None         #: a bank shot or carom, played again to learn contacts
+    goal: Pose2D = None             #: where a shot sends the object
 
 
 class GoalLogic:
@@ -209,6 +214,7 @@ class GoalLogic:
     def set_world(self, world: World):
         """Take the table, neighbours, striker radius and reach the next plans keep clear of."""
         self.world = world
+        self.estimator.know_contacts(world)
 
     def on_neighbour(self, name, pose: Pose2D, body=None):
         """
@@ -431,18 +437,20 @@ class GoalLogic:
     def _plan_and_strike(self, t, task, rest, remaining):
         tolerances = {'position_tolerance': self.config.position_tolerance,
                       'angle_tolerance': self.config.angle_tolerance, 'max_strikes': remaining}
+        world = (self.estimator.planning_world(self.world, self.config.confidence)
+                 if self.learning else self.world)
         request = _PlanRequest(self.obj, self.striker, rest.pose, task.goal,
-                               self._planning_model(rest), self.world, tolerances, self.learning,
-                               self.name)
+                               self._planning_model(rest), world, tolerances, self.learning,
+                               self.name, self.learning and self.estimator.explores_cushions())
         if self.planner is None:
-            self._take_plan(t, task, rest, request.solve)
+            self._take_plan(t, task, rest, request, request.solve)
             return
         future = self.planner.submit(request.solve)
         futures.wait([future], timeout=PLAN_WAIT)   # a quick plan is struck in this step
         if future.done():
-            self._take_plan(t, task, rest, future.result)
+            self._take_plan(t, task, rest, request, future.result)
             return
-        self._pending = _Pending(task, task.strikes, rest, request, future)
+        self._pending = _Pending(task, task.strikes, rest, request, future, self._shots_learnt())
         future.add_done_callback(lambda _: self._wake())
 
     def _collect_plan(self, t):
@@ -462,10 +470,16 @@ class GoalLogic:
         if task is not pending.task or task.state is not GoalState.PLANNING \
                 or task.strikes != pending.strikes or self.obj is not request.obj \
                 or self.striker is not request.striker or self.elsewhere() \
-                or self._moved_since(request.start) or _world_moved(request.world, self.world):
+                or self._moved_since(request.start) or _world_moved(request.world, self.world) \
+                or pending.learnt != self._shots_learnt():
             pending.future.exception()   # retrieved: a stale plan's failure is no fault
             return
-        self._take_plan(t, task, pending.rest, pending.future.result)
+        self._take_plan(t, task, pending.rest, request, pending.future.result)
+
+    def _shots_learnt(self):
+        """Return how many shots the contacts were learnt from (a plan made before is stale)."""
+        contacts = self.estimator.contacts
+        return 0 if contacts is None else contacts.updates
 
     def _moved_since(self, start):
         """Whether the object is no longer at rest at ``start`` (beyond its estimate's noise)."""
@@ -476,7 +490,7 @@ class GoalLogic:
         turn = max(3.0 * now.angle_sigma, 0.1 * self.config.angle_tolerance)
         return now.pose.distance_to(start) > near or now.pose.angle_error(start) > turn
 
-    def _take_plan(self, t, task, rest, solve):
+    def _take_plan(self, t, task, rest, request, solve):
         """Strike the first strike of the plan ``solve()`` gives, or end the goal with why not."""
         first = GoalState.REJECTED if task.strikes == 0 else GoalState.FAILED
         try:
@@ -509,14 +523,29 @@ class GoalLogic:
         scale = self.config.time_scale
         task.deadline = sent + (SLIDE_BOUND_FACTOR * plan.duration) / scale \
             + SLIDE_BOUND_MARGIN + self.config.strike_timeout
-        # The normalised path maps the slide's progress to its duration; a bank shot or a
-        # carom is no free slide of the object struck, so the estimator cannot learn from it.
-        if self.learning and goal_plan.slides_free:
-            self._experiment = _Experiment(rest, plan, progress_trajectory(self.obj, plan))
+        # The normalised path maps a free slide's progress to its duration; a bank shot or a
+        # carom is played again to learn what its contacts are.
+        if self.learning:
+            self._experiment = (_Experiment(rest, plan, progress_trajectory(self.obj, plan))
+                                if goal_plan.slides_free else self._shot_experiment(
+                                    rest, plan, request, task.goal))
         self.rest.reset(sent * scale, reference=rest.pose)
         self._strike_cb(StrikeCommand(task.id, plan))
         self._set(task, GoalState.STRIKING,
                   f'strike {task.strikes} of {task.planned_strikes} planned')
+
+    def _shot_experiment(self, rest, plan, request, goal):
+        """Return the experiment of a shot (None if its cue is no longer known)."""
+        struck = plan.contacts[0][0]
+        own = {self.name: (request.obj, request.start)}
+        if struck != self.name:
+            cue = (request.world.neighbours or {}).get(struck)
+            if cue is None:
+                return None
+            own = {struck: cue, **own}   # the cue first, as the carom was solved
+        shot = ShotRecord(request.world, own, struck, self.name, request.striker, plan.strike,
+                          plan.contacts)
+        return _Experiment(rest, plan, None, shot, goal)
 
     def _finish_experiment(self, t):
         """Learn from a strike whose slide has ended (whichever goal it served)."""
@@ -529,7 +558,10 @@ class GoalLogic:
         self._experiment = None
         rejection = _track_problem(exp, rest, self.rest.restarts)
         if rejection is not None:
-            self.estimator.reject(rejection)
+            (self.estimator if exp.shot is None else self.estimator.contacts).reject(rejection)
+        elif exp.shot is not None:
+            rejection = self.estimator.learn_shot(exp.shot, exp.start, rest,
+                                                  self.config.error_model)
         else:
             obs = observe_slide(list(self.rest.track), exp.start, rest, exp.predicted)
             rejection = self.estimator.update(self.base_obj, exp.start.pose, exp.plan.strike,
@@ -578,8 +610,12 @@ def _track_problem(exp, rest, restarts):
     start, pose = exp.start, rest.pose
     near = STILL_SIGMAS * math.hypot(start.position_sigma, rest.position_sigma) + 5e-4
     turn = STILL_SIGMAS * math.hypot(start.angle_sigma, rest.angle_sigma) + 5e-3
-    planned = (float(exp.predicted.x[-1]) > 3.0 * near
-               or abs(float(exp.predicted.theta[-1])) > 3.0 * turn)
+    if exp.predicted is None:      # a shot: it sends the object to its goal
+        planned = (start.pose.distance_to(exp.goal) > 3.0 * near
+                   or start.pose.angle_error(exp.goal) > 3.0 * turn)
+    else:
+        planned = (float(exp.predicted.x[-1]) > 3.0 * near
+                   or abs(float(exp.predicted.theta[-1])) > 3.0 * turn)
     still = start.pose.distance_to(pose) <= near and start.pose.angle_error(pose) <= turn
     if planned and still:
         return Rejection.MOVED_NOTHING

@@ -112,3 +112,34 @@ def test_an_object_out_of_the_striker_s_reach_is_moved_by_a_carom():
         assert lp.sim.puck.last_struck == 'ring'
     finally:
         lp.close()
+
+
+def learnt(models):
+    """Return the model statuses that say a shot taught the contacts."""
+    return [m for m in models if int(m.get('contact_updates', 0)) > 0]
+
+
+def test_learning_on_an_unknown_table_reaches_the_cushions_over_dds():
+    """The real tracker, an unknown surface, striker and cushions: the model names them all."""
+    truth = {'sim.pose_noise.position': 5e-4, 'sim.pose_noise.angle': 5e-3,
+             'sim.pose_dropout': 0.05, 'surface.friction': 0.32, 'striker.restitution': 0.35,
+             'striker.friction': 0.42, 'table.restitution': 0.65, 'table.friction': 0.3}
+    lp = Loop(sim_params=truth, **TABLE, **{'sim.time_scale': 5.0, 'sim.publish_rate': 100.0})
+    try:
+        lp.wait_connected()
+        # Behind the ring and back: the first strikes teach the surface, then bank shots.
+        for goal in ((0.6, 0.0, 0.5), (-0.1, 0.05, 0.0), (0.65, -0.05, 1.0)):
+            out = lp.goal(*goal, timeout=60)
+            assert out['state'] == 'succeeded', out
+            if lp.spin_until(lambda: learnt(lp.client.models), 2.0):
+                break
+        assert learnt(lp.client.models), 'no shot was learnt from'
+        last = learnt(lp.client.models)[-1]
+        for key in ('table.restitution', 'table.friction', 'scene.restitution',
+                    'scene.friction'):
+            assert float(last[key + '_sigma']) > 0.0
+        e_c, sigma = float(last['table.restitution']), float(last['table.restitution_sigma'])
+        assert abs(e_c - 0.65) <= 3.0 * sigma + 0.005 and sigma < 0.03
+        assert abs(float(last['surface.friction']) - 0.32) < 0.02
+    finally:
+        lp.close()

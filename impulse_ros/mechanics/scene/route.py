@@ -128,7 +128,7 @@ def _legs_pass_clear(obj, poses, world):
 
 def plan_goal_in_world(obj, striker, start: Pose2D, goal: Pose2D, model, world: World, *,
                        position_tolerance, angle_tolerance, max_strikes,
-                       probe=False, name='object') -> GoalPlan:
+                       probe=False, explore=False, name='object') -> GoalPlan:
     """
     Return a :class:`~..planning.GoalPlan` whose strikes keep clear of ``world``.
 
@@ -136,7 +136,8 @@ def plan_goal_in_world(obj, striker, start: Pose2D, goal: Pose2D, model, world: 
     ``max_strikes`` (``blocked by ring``, ``out of reach``, ``against the cushion``, …), and
     :class:`~..striker.InfeasibleStrike` when the goal cannot be planned at all.  With
     ``probe`` (the caller learns from every strike) a blocked goal gets a clear probe
-    strike instead where one exists (:func:`probe_strike`).  An empty world (no table, no
+    strike instead where one exists (:func:`probe_strike`); with ``explore`` (it learns the
+    cushions) a clear bank shot is preferred to a route.  An empty world (no table, no
     neighbours, no reach) has nothing to keep clear of: the plan is :func:`plan_goal_for`'s.
     ``name`` is the object's in the plans' contacts (:attr:`StrikePlan.contacts`).
     """
@@ -165,8 +166,10 @@ def plan_goal_in_world(obj, striker, start: Pose2D, goal: Pose2D, model, world: 
     if blocked is None:
         return direct
     bank = shot(blocked.reason, 'bank')
-    if bank is not None and bank.verdict.single == 'yes':
-        return bank                       # one strike does it: no route can do better
+    if bank is not None and (bank.verdict.single == 'yes' or explore):
+        # One strike does it, and no route can do better; or the caller learns the cushions,
+        # and a strike nearer the goal than a route's first teaches them.
+        return bank
     routes = []
     if max_strikes >= 2:
         for w in waypoints(obj, start, goal, world, blocked.blocker):
