@@ -338,7 +338,7 @@ class TableEstimator:
         quadrature.  Under a ``normal`` base the values are standard deviations,
         and so are the widenings.
         """
-        sigma_gain = math.sqrt(max(float(GAIN_SENSITIVITY @ self.cov @ GAIN_SENSITIVITY), 0.0))
+        sigma_gain = self._gain_sigma()
         _, _, mu_s = self.values()
         slope = mu_s / (1.0 + mu_s * mu_s)
         sigma_dir = slope * math.sqrt(self.cov[1, 1])
@@ -374,8 +374,11 @@ class TableEstimator:
         """
         if self.contacts is None:
             return False
-        sigma_gain = math.sqrt(max(float(GAIN_SENSITIVITY @ self.cov @ GAIN_SENSITIVITY), 0.0))
-        return sigma_gain <= KNOWN_GAIN and self.contacts.sigmas()[0] > KNOWN_RESTITUTION
+        return self._gain_sigma() <= KNOWN_GAIN and self.contacts.sigmas()[0] > KNOWN_RESTITUTION
+
+    def _gain_sigma(self):
+        """Return σ of ln((1 + e)²/μ), the gain of a sticking strike, under the estimate."""
+        return math.sqrt(max(float(GAIN_SENSITIVITY @ self.cov @ GAIN_SENSITIVITY), 0.0))
 
     def planning_world(self, world, sigmas=2.0):
         """Return ``world`` with the learnt contacts, ± ``sigmas`` σ as its contact errors."""

@@ -558,7 +558,9 @@ class GoalLogic:
         self._experiment = None
         rejection = _track_problem(exp, rest, self.rest.restarts)
         if rejection is not None:
-            (self.estimator if exp.shot is None else self.estimator.contacts).reject(rejection)
+            learner = self.estimator if exp.shot is None else self.estimator.contacts
+            if learner is not None:
+                learner.reject(rejection)
         elif exp.shot is not None:
             rejection = self.estimator.learn_shot(exp.shot, exp.start, rest,
                                                   self.config.error_model)
