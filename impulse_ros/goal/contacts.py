@@ -293,8 +293,9 @@ class ContactEstimator:
         top = LOG_RANGES[1][j]
         m, s = self._friction_log(j)
 
-        def sticks(lg):
-            return same_outcome(_predict(shot, _pinned(self.mean, j, lg)), stuck)
+        def sticks(lg):        # another contact played at this μ is no stick of this one
+            h = _predict(shot, _pinned(self.mean, j, lg))
+            return h is not None and same_outcome(h, stuck)
         stuck = _predict(shot, _pinned(self.mean, j, top))
         low = max(m - 3.0 * s, self.floors[j], LOG_RANGES[0][j])
         others = tuple(k for k in free if k != j)

@@ -109,6 +109,25 @@ def test_a_misread_rest_moves_nothing():
     assert sum(n for _, n in est.estimate().rejected) == 1
 
 
+def test_a_shot_that_plays_other_contacts_at_a_smaller_mu_is_still_learnt_from():
+    # Off y_min into the corner: on a cushion more slippery still the puck meets x_max too,
+    # within the 3σ of μ that the stick threshold is looked for in.
+    start, goal = Pose2D(0.2077, -0.1047, 0.0), Pose2D(0.895, 0.4328, 0.0)
+    believed = PRIOR.with_contacts((0.8, 0.05), (0.9, 0.1))
+    est = ContactEstimator((0.8, 0.05), (0.9, 0.1))
+    shot, _ = shots.plan_bank_shots(PUCK, STRIKER, start, goal, ErrorModel(), believed,
+                                    angle_tolerance=math.pi, name='puck', cushions=(1,))
+    record = ShotRecord(believed, {'puck': (PUCK, start)}, 'puck', 'puck', STRIKER,
+                        shot.plan.strike, shot.plan.contacts)
+    slippery = PRIOR.with_contacts((0.8, 0.025), (0.9, 0.1))
+    played = shots.play_strike(slippery, record.bodies, 'puck', STRIKER, record.strike)
+    assert shots.unplanned(played.events, record.contacts) > 0
+    truth = PRIOR.with_contacts((0.7, 0.05), (0.9, 0.1))
+    rest = observed(truth, record, np.random.default_rng(2))
+    assert est.update(record, rest, NOISE) is None
+    assert abs(est.values()[0] - 0.7) <= 3.0 * est.sigmas()[0]
+
+
 def test_a_strike_without_contacts_teaches_nothing():
     est = ContactEstimator()
     record = ShotRecord(PRIOR, {'puck': (PUCK, Pose2D(0.0, 0.0, 0.0))}, 'puck', 'puck',
