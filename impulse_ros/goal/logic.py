@@ -423,12 +423,17 @@ class GoalLogic:
                 or (rest.position_sigma <= cfg.position_tolerance / REST_PRECISION
                     and rest.angle_sigma <= cfg.angle_tolerance / REST_PRECISION))
 
-    def _planning_model(self, rest):
-        """Return the error model to plan from ``rest`` with (its pose error turns the impulse)."""
+    def _planning_model(self, rest, position_sigma=None):
+        """
+        Return the error model to plan from ``rest`` with (its pose error turns the impulse).
+
+        ``position_sigma`` [m] in place of the rest's own σ (see :meth:`_finish_experiment`).
+        """
         # The start pose's error moves the contact on the real rim: the impulse turns by ~σ/R.
         model = self.model
         sigmas = 1.0 if model.distribution == 'normal' else self.config.confidence
-        turn = sigmas * rest.position_sigma / self.obj.radius
+        sigma = rest.position_sigma if position_sigma is None else position_sigma
+        turn = sigmas * sigma / self.obj.radius
         if turn > NEGLIGIBLE_TURN:
             direction = _round_up(math.hypot(model.direction_error, turn))
             model = replace(model, direction_error=min(direction, 1.0))
@@ -573,8 +578,11 @@ class GoalLogic:
             self.refresh_models()
             self._model_cb(self.estimator.estimate())
             # Prepare the new model's planning now, while the object lies still: the next
-            # goal's first strike then need not wait for it.
-            prepare_plans(self.obj, self.striker, self._planning_model(rest))
+            # goal's first strike then need not wait for it.  Its rest is planned from once
+            # it is precise (:meth:`_precise`): under the model of that σ, not of this one's.
+            precise = self.config.position_tolerance / REST_PRECISION
+            prepare_plans(self.obj, self.striker,
+                          self._planning_model(rest, min(rest.position_sigma, precise)))
         else:
             self._log('warn', f'strike outcome not learnt from ({rejection.value}): '
                               f'{rejection.description}; model estimate unchanged')

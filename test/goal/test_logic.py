@@ -3,6 +3,7 @@ import math
 
 from impulse_ros import config
 from impulse_ros.goal import GoalConfig, GoalLogic, GoalState
+from impulse_ros.goal import logic as logic_module
 from impulse_ros.mechanics import Pose2D, SlidingObject, Striker
 from impulse_ros.virtual_table import VirtualTable
 import pytest
@@ -389,3 +390,26 @@ def test_a_plan_that_fails_elsewhere_ends_the_goal_with_its_reason():
     held.finish()
     r.logic.tick(t + 0.05)
     assert task.state is GoalState.REJECTED and task.reason.startswith('unreachable'), task
+
+
+def test_after_learning_the_next_plan_s_model_is_the_one_prepared(monkeypatch):
+    """A noisy tracker: the model prepared while the object lies still is the one planned with."""
+    prepared, planned = [], []
+    real_prepare, real_plan = logic_module.prepare_plans, logic_module.plan_goal_in_world
+
+    def prepare(obj, striker, model):
+        prepared.append((obj, striker, model))
+        return real_prepare(obj, striker, model)
+
+    def plan(obj, striker, start, goal, model, world, **kwargs):
+        planned.append((obj, striker, model))
+        return real_plan(obj, striker, start, goal, model, world, **kwargs)
+    monkeypatch.setattr(logic_module, 'prepare_plans', prepare)
+    monkeypatch.setattr(logic_module, 'plan_goal_in_world', plan)
+    vt = VirtualTable(dict(DEFAULTS), dict(DEFAULTS, **TABLE, **NOISY))
+    for goal in ((0.3, 0.1, 1.0), (0.0, -0.2, -1.0), (-0.3, 0.1, 2.0)):
+        assert vt.run_goal(*goal).state is GoalState.SUCCEEDED
+    assert len(prepared) >= 3
+    # Every plan after an update is made under the model prepared at that update.
+    after = [p for p in planned if any(q[0] is p[0] for q in prepared)]
+    assert after and sum(p in prepared for p in after) >= len(after) - 1
