@@ -4,7 +4,8 @@ Benchmark: goal-to-strike-command latency across processes, and faster-than-real
 Starts ``sim_puck_node`` and ``planner_node`` as separate processes on loopback
 DDS and, from this process, publishes goals and times the arrival of the
 planner's ``striker/cmd_vel``, with learning off (the configured, exact model)
-and on (whose uncertain model makes every plan run the error analysis).  Then
+and on (whose uncertain model makes every plan run the error analysis), and on with the real
+table's tracker (whose rest poses are known to their σ, which widens the model).  Then
 runs the same slides at ``sim.time_scale`` 1 and 500 (learning off, so that the
 plans are the same) and compares wall time and rest pose.
     python benchmarks/bench_loop.py [--goals N]
@@ -41,11 +42,16 @@ def _spin_until(ex, pred, timeout):
     return pred()
 
 
-def run(time_scale, goals, rate=200.0, learn=False):
+#: the real table's tracker (the sim's pose noise, dropouts): a rest pose known only to its σ
+TRACKER = ('sim.pose_noise.position:=0.0005', 'sim.pose_noise.angle:=0.005',
+           'sim.pose_dropout:=0.05')
+
+
+def run(time_scale, goals, rate=200.0, learn=False, extra=()):
     procs = start_nodes(
         default_config(),
         [f'sim.time_scale:={time_scale}', f'sim.publish_rate:={rate}', f'sim.rate:={rate}',
-         f'planner.learn:={str(learn).lower()}'],
+         f'planner.learn:={str(learn).lower()}', *extra],
     )
     client = GoalClient('bench_client')
     arrivals, stamps, odoms = [], [], []
@@ -107,11 +113,13 @@ def main(argv=None):
     ]
     rclpy.init()
     try:
-        for learn in (False, True):
-            lat, _, _ = run(1.0, goals, learn=learn)
-            print(f'goal → strike command latency across processes, learning '
-                  f'{"on " if learn else "off"}: median {statistics.median(lat) * 1e3:.2f} ms, '
-                  f'max {max(lat) * 1e3:.2f} ms over {len(lat)} goals (target median ≤ 5 ms)')
+        for label, learn, extra in (('learning off', False, ()), ('learning on', True, ()),
+                                    ('learning on, real-table tracker', True, TRACKER)):
+            lat = sorted(run(1.0, goals, learn=learn, extra=extra)[0])
+            p99 = lat[min(len(lat) - 1, math.ceil(0.99 * len(lat)) - 1)]
+            print(f'goal → strike command latency across processes, {label}: median '
+                  f'{statistics.median(lat) * 1e3:.2f} ms, p99 {p99 * 1e3:.2f} ms, max '
+                  f'{max(lat) * 1e3:.2f} ms over {len(lat)} goals (target p99 ≤ 5 ms)')
         some = goals[:8]
         _, wall_rt, rest_rt = run(1.0, some, rate=1000.0)
         _, wall_fast, rest_fast = run(500.0, some, rate=1000.0)

@@ -13,7 +13,9 @@ others wait (``queued behind goal <id> for <name>``).  The next turn goes by
 another's goal, or whose approach another's goal would block, goes first; one whose way
 crosses an object still to move waits for it.  An object placed at its goal is one no
 later plan may move (``World.placed``: every strike keeps clear of it, no carom strikes
-it); should one be displaced all the same, its goal is struck again (``restoring <name>``).
+it); should one be displaced all the same while a strike is in flight, its goal is struck
+again (``restoring <name>``).  One moved while nothing is struck was moved by a hand: it is
+left where it was put (a striker that struck back at a hand would be a hazard).
 No logic plans while another object is seen sliding, since the world it would plan in is
 not yet known.  An object whose pose stream is silent for longer than ``pose_timeout``
 counts as lying where it was last seen (or where it was configured to start).
@@ -47,6 +49,8 @@ class TableGoals:
         self._now = -math.inf   #: [s] latest clock time seen
         self.turn = None        #: the name of the object whose goal has the turn
         self._restores = 0
+        #: placed objects seen moving while a strike was in flight: ours to restore
+        self._displaced = set()
 
     @property
     def first(self) -> GoalLogic:
@@ -73,6 +77,16 @@ class TableGoals:
             if other != name:
                 logic.on_neighbour(name, pose, own.base_obj)
         own.on_pose(t, pose)
+        task = own.task
+        if task is not None and task.state is GoalState.SUCCEEDED and own.rest.motion_seen \
+                and not own.rest.at_rest and self._striking():
+            self._displaced.add(name)
+
+    def _striking(self):
+        """Whether a strike of ours is in flight (sent, or its object still sliding)."""
+        return any(logic.task is not None and logic.task.state in (GoalState.STRIKING,
+                                                                   GoalState.SLIDING)
+                   for logic in self.logics.values())
 
     def on_goal(self, name, t, goal_id, x, y, theta):
         """
@@ -185,15 +199,19 @@ class TableGoals:
 
     def _restore_displaced(self):
         """
-        Give an object pushed off the goal it had reached that goal again, saying so.
+        Give an object a strike pushed off the goal it had reached that goal again, saying so.
 
         Judged by its rest estimate (the tracker's noise averaged), beyond the tolerance by
-        three times that estimate's σ: noise alone never sends an object back.
+        three times that estimate's σ: noise alone never sends an object back.  Only an
+        object seen moving while a strike was in flight is ours to restore (``on_pose``).
         """
         for name, logic in self.logics.items():
             task = logic.task
             if task is None or task.state is not GoalState.SUCCEEDED or not logic.rest.at_rest:
                 continue
+            if name not in self._displaced:
+                continue
+            self._displaced.discard(name)
             rest, cfg = logic.rest.estimate(), logic.config
             off = rest.pose.distance_to(task.goal)
             turned = rest.pose.angle_error(task.goal)

@@ -25,7 +25,7 @@ import numpy as np
 from scipy import optimize
 
 from . import validate as check
-from .geometry import pose_after_slide, rotate
+from .geometry import pose_after_slide
 from .striker import Striker
 from .symmetric.impact import routh_impact
 from .symmetric.sliding import SlidingObject
@@ -171,7 +171,10 @@ def _outcome(obj, striker, plan: StrikePlan, delta):
 
 def _perturbed_impact(obj, striker, plan, delta, scale):
     """Impact of the plan's strike turned by δ and scaled; None for a miss (no approach)."""
-    vx, vy = rotate(plan.strike.velocity, delta)
+    # geometry.rotate written out: its checks cost much of the analysis, on values checked
+    c, s = math.cos(delta), math.sin(delta)
+    x, y = plan.strike.velocity
+    vx, vy = c * x - s * y, s * x + c * y
     try:
         return routh_impact(obj, striker, (plan.start.x, plan.start.y), plan.strike.contact,
                             (scale * vx, scale * vy), 1e-6 * obj.radius + 1e-9)
@@ -179,9 +182,9 @@ def _perturbed_impact(obj, striker, plan, delta, scale):
         return None
 
 
-def _pose_errors(obj, striker, plan, delta, ks):
+def _pose_errors(outcome, plan, delta, ks):
     """Return the errors at one offset δ over the k range: pos, ang, dists, rots, along, across."""
-    dx, dy, th, _ = _outcome(obj, striker, plan, delta)
+    dx, dy, th, _ = outcome(delta)
     c, s = math.cos(plan.heading), math.sin(plan.heading)
     gx, gy = plan.distance * c, plan.distance * s
     pos = max(math.hypot(k * dx - gx, k * dy - gy) for k in ks)
@@ -215,22 +218,28 @@ def error_bounds(obj, striker, plan: StrikePlan, model: ErrorModel, samples=81) 
         if dmax > 0
         else np.zeros(1)
     )
-    sticks = [_outcome(obj, striker, plan, float(x))[3] for x in deltas]
+    played = {}
+
+    def outcome(delta):              # each offset is struck once, however often it is asked
+        if delta not in played:
+            played[delta] = _outcome(obj, striker, plan, delta)
+        return played[delta]
+    sticks = [outcome(float(x))[3] for x in deltas]
     extra = []
     for i in range(len(deltas) - 1):  # the stick/slip switch is a kink: locate it
         if sticks[i] != sticks[i + 1]:
             lo, hi = float(deltas[i]), float(deltas[i + 1])
             for _ in range(50):
                 mid = 0.5 * (lo + hi)
-                if _outcome(obj, striker, plan, mid)[3] == sticks[i]:
+                if outcome(mid)[3] == sticks[i]:
                     lo = mid
                 else:
                     hi = mid
             extra += [lo, hi]
     grid = np.sort(np.concatenate([deltas, extra]))
-    rows = [_pose_errors(obj, striker, plan, float(x), ks) for x in grid]
+    rows = [_pose_errors(outcome, plan, float(x), ks) for x in grid]
     if dmax > 0:
-        rows += _refine_extremes(obj, striker, plan, ks, grid, rows)
+        rows += _refine_extremes(outcome, plan, ks, grid, rows)
     dists = [v for r in rows for v in r[2]]
     rots = [v for r in rows for v in r[3]]
     return ErrorBounds(
@@ -258,7 +267,7 @@ def _padded_range(rows, index, n_grid):
     return float(np.min(values)) - pad, float(np.max(values)) + pad
 
 
-def _refine_extremes(obj, striker, plan, ks, grid, rows):
+def _refine_extremes(outcome, plan, ks, grid, rows):
     """Polish the largest position and angle errors between their grid neighbours (Brent)."""
     measures = [lambda r: r[0], lambda r: r[1]]
     refined = []
@@ -267,9 +276,9 @@ def _refine_extremes(obj, striker, plan, ks, grid, rows):
         lo, hi = float(grid[max(i - 1, 0)]), float(grid[min(i + 1, len(grid) - 1)])
         if hi > lo:
             res = optimize.minimize_scalar(
-                lambda x: -measure(_pose_errors(obj, striker, plan, x, ks)),
+                lambda x: -measure(_pose_errors(outcome, plan, x, ks)),
                 bounds=(lo, hi), method='bounded', options={'xatol': 1e-12})
-            refined.append(_pose_errors(obj, striker, plan, float(res.x), ks))
+            refined.append(_pose_errors(outcome, plan, float(res.x), ks))
     return refined
 
 

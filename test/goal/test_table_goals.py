@@ -177,12 +177,17 @@ def _bare_goals(values):
     return TableGoals(logics), config.make_goal_config(values)
 
 
-def test_an_object_pushed_off_its_goal_is_restored_and_the_status_says_so(table):
+def test_an_object_pushed_off_its_goal_by_a_strike_is_restored_and_the_status_says_so(table):
     placed = table.run_goal(0.5, 0.3, 0.0, subject='ring')
     assert placed.state is GoalState.SUCCEEDED
-    table.puck.teleport(Pose2D(0.45, 0.2, 0.0), 'ring')      # a hand bumps it
-    out = table.run_goal(-0.5, -0.2, 0.0)
-    assert out.state is GoalState.SUCCEEDED
+    task = table.goals.on_goal('puck', table.t, 'p', -0.5, -0.2, 0.0)
+    puck = table.goals.logics['puck']
+    while puck.task.state is not GoalState.SLIDING and table.t < 30.0:
+        table.step()
+    table.puck.teleport(Pose2D(0.45, 0.2, 0.0), 'ring')      # pushed while the puck slides
+    while not task.state.terminal and table.t < 60.0:
+        table.step()
+    assert task.state is GoalState.SUCCEEDED
     table.settle(0.2)                 # a tick or two: the turn is handed on, to the ring
     ring = table.goals.logics['ring']
     while not ring.task.state.terminal and table.t < 60.0:
@@ -191,3 +196,13 @@ def test_an_object_pushed_off_its_goal_is_restored_and_the_status_says_so(table)
     assert any(s.subject == 'ring' and s.reason.startswith('restoring ring: displaced')
                for s in table.status_log)
     assert table.puck.state_of('ring')[0].distance_to(Pose2D(0.5, 0.3, 0.0)) <= 0.005
+
+
+def test_an_object_a_hand_moves_while_nothing_is_struck_is_left_where_it_was_put(table):
+    assert table.run_goal(0.5, 0.3, 0.0, subject='ring').state is GoalState.SUCCEEDED
+    strikes = table.puck.strikes
+    table.puck.teleport(Pose2D(0.45, 0.2, 0.0), 'ring')      # a hand puts it elsewhere
+    table.settle(3.0)
+    ring = table.goals.logics['ring']
+    assert table.puck.strikes == strikes and not ring.task.id.endswith('-restore1')
+    assert table.puck.state_of('ring')[0].distance_to(Pose2D(0.45, 0.2, 0.0)) < 1e-9
