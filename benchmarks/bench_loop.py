@@ -81,7 +81,10 @@ def run(time_scale, goals, rate=200.0, learn=False, extra=()):
         for i, goal in enumerate(goals):
             set_pose.publish(Pose2DMsg(x=0.0, y=0.0, theta=0.0))
             _spin_until(ex, lambda: client.pose is not None and abs(client.pose.x) < 1e-12, 5)
-            time.sleep(0.5)  # let the planner see the puck at rest (0.2 s window + settle)
+            # Let the planner see the puck at rest (0.2 s window + settle); with the tracker's
+            # noise, long enough for its rest pose to be precise (~40 samples): a planner plans
+            # from nothing less, so that wait is no part of the plan's latency.
+            time.sleep(1.0 if extra else 0.5)
             _spin_until(ex, lambda: False, 0.05)
             n0 = len(arrivals)
             t0 = time.perf_counter()
