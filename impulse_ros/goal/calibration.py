@@ -3,7 +3,8 @@ The calibration file: what was learnt about the table, kept across runs.
 
 JSON with the estimator's state (:meth:`TableEstimator.to_dict`), the values
 and sigmas for people, and what it calibrates (``calibrates``: the object's
-parameters and the nominal surface and striker it was learnt against).  Written
+parameters and the nominal surface and striker it was learnt against, and the configured
+contacts its learnt contacts started from: a file for other contacts loads without them).  Written
 atomically (a temporary file in the same directory, then ``os.replace``), so a
 crash mid-write leaves the old file.  Loading checks every value (finite, in
 range, σ above a floor: :meth:`TableEstimator.load_dict`) and that the file is
@@ -19,6 +20,8 @@ import tempfile
 __all__ = ['load_calibration', 'save_calibration']
 
 SAME_VALUE = 1e-9   #: relative difference below which two calibrated-for values agree
+#: what the learnt contacts were learnt against: a file for other ones keeps its table
+CONTACT_KEYS = ('table.restitution', 'table.friction', 'scene.restitution', 'scene.friction')
 
 
 def load_calibration(path, estimator, subject=None):
@@ -33,12 +36,19 @@ def load_calibration(path, estimator, subject=None):
     try:
         with open(path, encoding='utf-8') as fh:
             data = json.load(fh, parse_constant=_no_constant)
+        state, note = data['state'], ''
         if subject is not None:
-            other = _difference(data.get('calibrates'), subject)
+            table = {k: v for k, v in subject.items() if k not in CONTACT_KEYS}
+            other = _difference(data.get('calibrates'), table)
             if other:
                 return (f'calibration file {path} is for another setup ({other}); '
                         'using the configured values')
-        estimator.load_dict(data['state'])
+            contacts = {k: v for k, v in subject.items() if k in CONTACT_KEYS}
+            other = _difference(data.get('calibrates'), contacts)
+            if isinstance(state, dict) and 'contacts' in state and other:
+                state = {k: v for k, v in state.items() if k != 'contacts'}
+                note = f'; its contacts were learnt for others ({other}), not loaded'
+        estimator.load_dict(state)
     except FileNotFoundError:
         return f'no calibration file {path} yet; starting from the configured values'
     except OSError as exc:
@@ -49,7 +59,7 @@ def load_calibration(path, estimator, subject=None):
     return (f'loaded calibration {path}: μ {est.friction:.4g} ± {est.friction_sigma:.2g}, '
             f'e {est.restitution:.4g} ± {est.restitution_sigma:.2g}, '
             f'μ_s {est.striker_friction:.4g} ± {est.striker_friction_sigma:.2g} '
-            f'({est.updates} strikes)')
+            f'({est.updates} strikes){note}')
 
 
 def save_calibration(path, estimator, subject=None):

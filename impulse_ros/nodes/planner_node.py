@@ -49,7 +49,8 @@ _LEVEL = {GoalState.SUCCEEDED: DiagnosticStatus.OK, GoalState.PLANNING: Diagnost
           GoalState.REJECTED: DiagnosticStatus.ERROR}
 _PRIOR_KEYS = ('object.', 'surface.', 'striker.', 'planner.prior_sigma')
 #: what a calibration file calibrates: the object, and the nominal surface and striker
-_CALIBRATES = ('object.', 'surface.', 'striker.friction', 'striker.restitution')
+_CALIBRATES = ('object.', 'surface.', 'striker.friction', 'striker.restitution',
+               'table.restitution', 'table.friction', 'scene.restitution', 'scene.friction')
 
 
 @dataclass(frozen=True)

@@ -3,6 +3,7 @@ import json
 import math
 
 from impulse_ros.goal import load_calibration, save_calibration, TableEstimator
+from impulse_ros.mechanics.scene import Table, World
 import pytest
 
 SUBJECT = {'object.mass': 0.17, 'object.radius': 0.038, 'object.support': 'ring',
@@ -98,3 +99,25 @@ def test_a_file_for_something_else_is_ignored_with_one_line(tmp_path, other):
 def test_a_missing_file_starts_from_the_configured_values(tmp_path):
     fresh = TableEstimator(0.25, 0.5, 0.3)
     assert 'no calibration file' in load_calibration(str(tmp_path / 'none.json'), fresh)
+
+
+def test_contacts_learnt_for_other_cushions_are_not_loaded_and_the_table_is(tmp_path):
+    path = tmp_path / 'table.json'
+    est = learnt()
+    est.know_contacts(World(Table((-1.0, -0.5, 1.0, 0.5), 0.8, 0.2)))
+    est.contacts.mean = est.contacts.mean + [-0.05, 0.0, 0.0, 0.0]
+    est.contacts.updates = 3
+    cushions = dict(SUBJECT, **{'table.restitution': 0.8, 'table.friction': 0.2,
+                                'scene.restitution': 0.9, 'scene.friction': 0.1})
+    save_calibration(str(path), est, cushions)
+    same = TableEstimator(0.25, 0.5, 0.3)
+    assert 'not loaded' not in load_calibration(str(path), same, cushions)
+    assert same.contacts.updates == 3
+    other = TableEstimator(0.25, 0.5, 0.3)
+    line = load_calibration(str(path), other, dict(cushions, **{'table.restitution': 0.6}))
+    assert 'contacts were learnt for others (table.restitution' in line and '\n' not in line
+    assert other.contacts is None and other.estimate().friction == pytest.approx(0.32)
+    older = TableEstimator(0.25, 0.5, 0.3)      # a file from before the contacts were learnt
+    save_calibration(str(path), learnt(), SUBJECT)
+    assert 'loaded' in load_calibration(str(path), older, cushions)
+    assert older.estimate().friction == pytest.approx(0.32)
