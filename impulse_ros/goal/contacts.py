@@ -26,10 +26,10 @@ from dataclasses import dataclass
 import math
 
 import numpy as np
-from scipy.optimize import brentq
 from scipy.stats import chi2, norm
 
-from .learning import Rejection, same_outcome, stick_threshold, truncated_normal
+from .learning import (GATE_PROBABILITY, Rejection, same_outcome, stick_threshold,
+                       truncated_normal, widen_covariance)
 from ..mechanics import Pose2D, Strike, Striker, wrap_angle
 from ..mechanics.scene.shots import play_strike, ShotRefused, unplanned
 
@@ -44,7 +44,6 @@ LOG_RANGES = (np.array([0.0, math.log(MU_FLOOR)] * 2), np.full(4, math.log(2.0))
 #: prior σ of ln(1 + e) and of ln μ: a configured e is known far better than ±30 % of 1 + e
 PRIOR_SIGMA = (0.1, 0.3)
 MIN_LOG_SIGMA = 1e-3                #: smallest σ a calibration file may claim
-GATE_PROBABILITY = 0.999            #: χ² quantile of the innovation gate
 TRUST = 5.0                         #: prior σ an iterate may move: beyond, it is an outlier
 FD_STEP = 1e-4                      #: step in φ of the finite-difference Jacobian
 SLIP_MARGIN = 0.02                  #: a slip's ln μ is linearised this far below its r*
@@ -313,20 +312,11 @@ class ContactEstimator:
 
     def _widen(self, prior_cov, r, fit):
         """Widen σ of the free parameters as :meth:`TableEstimator._widen` does; the Rejection."""
-        jac, nu = fit.jac, fit.innovation
-        gate = chi2.ppf(GATE_PROBABILITY, len(nu))
-        lift = np.diag([1.0 if j in fit.regime.free else 0.0 for j in range(4)])
-
-        def d2(q):
-            s = jac @ (prior_cov + q * lift) @ jac.T + r
-            return float(nu @ np.linalg.solve(s, nu))
-        if d2(1.0) > gate:
+        widened = widen_covariance(fit.jac, fit.innovation, prior_cov, r, fit.regime.free,
+                                   self.suspect)
+        if widened is None:
             return Rejection.INCONSISTENT
-        target = len(nu) if self.suspect else gate
-        self.suspect = True
-        q = 1.0 if d2(1.0) >= target else brentq(lambda q: d2(q) - target, 0.0, 1.0,
-                                                 xtol=1e-9)
-        self.cov = prior_cov + q * lift
+        self.suspect, self.cov = True, widened
         return Rejection.INNOVATION
 
 

@@ -30,11 +30,11 @@ from dataclasses import dataclass, replace
 import math
 
 import numpy as np
-from scipy.optimize import brentq
 from scipy.stats import chi2, norm
 
 from .contacts import ContactEstimate, ContactEstimator, ShotNoise
-from .learning import Rejection, same_outcome, stick_threshold, truncated_normal
+from .learning import (GATE_PROBABILITY, Rejection, same_outcome, stick_threshold,
+                       truncated_normal, widen_covariance)
 from ..mechanics import ErrorModel, Pose2D, Striker, wrap_angle
 from ..mechanics.shapes import strike_outcome
 
@@ -44,7 +44,6 @@ __all__ = ['ModelEstimate', 'Observation', 'Rejection', 'TableEstimator', 'obser
 NAMES = ('surface.friction', 'striker.restitution', 'striker.friction')
 #: the declared ranges of (μ, e, μ_s): no estimate leaves them
 RANGES = ((1e-3, 5.0), (0.0, 1.0), (0.0, 5.0))
-GATE_PROBABILITY = 0.999   #: χ² quantile of the innovation gate
 MIN_LOG_SIGMA = 1e-3       #: smallest σ of ln μ, ln(1 + e) a calibration file may claim
 MAX_UPDATES = 10 ** 9      #: largest update count a calibration file may claim
 DECISIVE = 100.0           #: Bayes factor of a stick over a slip that sets the μ_s floor
@@ -382,9 +381,7 @@ class TableEstimator:
 
     def planning_world(self, world, sigmas=2.0):
         """Return ``world`` with the learnt contacts, ± ``sigmas`` σ as its contact errors."""
-        if self.contacts is None or (world.table is None and not world.neighbours):
-            return world
-        return self.contacts.world(world, sigmas)
+        return world if self.contacts is None else self.contacts.world(world, sigmas)
 
     # -- learning ------------------------------------------------------------------
     def shot_noise(self, base: ErrorModel, start, rest) -> ShotNoise:
@@ -601,28 +598,16 @@ class TableEstimator:
         """
         Widen the covariance so that ``fit``'s innovation is plausible; the Rejection.
 
-        P + q D (D: the regime's free parameters, q ≤ 1: at most an e-fold change in
-        one strike).  A first observation beyond the gate may be an outlier: q makes
-        d² equal the gate, so σ grows only as far as that observation needs to be
-        possible.  A second in a row says the table changed: q makes d² equal its
-        expectation, the number of rows (covariance matching), and the next strike
-        moves the estimate.  Where even q = 1 cannot bring d² inside the gate, no
-        change of the table explains the observation: it is an outlier, and σ stays.
+        By :func:`~.learning.widen_covariance`: the first observation beyond the gate
+        widens σ only as far as it needs to be possible, a second in a row as far as the
+        table has changed (the next strike moves the estimate); one no change of the table
+        explains is an outlier, and σ stays.
         """
-        rows = len(fit.innovation)
-        gate = chi2.ppf(GATE_PROBABILITY, rows)
-        lift = np.diag([1.0 if j in fit.regime.free else 0.0 for j in range(3)])
-
-        def d2(q):
-            s = fit.jac @ (problem.cov + q * lift) @ fit.jac.T + problem.noise
-            return float(fit.innovation @ np.linalg.solve(s, fit.innovation))
-        if d2(1.0) > gate:
+        widened = widen_covariance(fit.jac, fit.innovation, problem.cov, problem.noise,
+                                   fit.regime.free, self.suspect)
+        if widened is None:
             return Rejection.INCONSISTENT
-        target = rows if self.suspect else gate
-        self.suspect = True
-        q = 1.0 if d2(1.0) >= target else brentq(lambda q: d2(q) - target, 0.0, 1.0,
-                                                 xtol=1e-9)
-        self.cov = problem.cov + q * lift
+        self.suspect, self.cov = True, widened
         return Rejection.INNOVATION
 
     def _new_floor(self, fit, fits):
