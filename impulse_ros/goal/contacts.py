@@ -70,12 +70,18 @@ class ShotRecord:
     contacts: tuple
 
     def free(self):
-        """Return the indices of φ the shot's planned contacts depend on."""
+        """
+        Return the indices of φ the target's rest depends on.
+
+        Those of the planned contacts the target takes part in, as :func:`_predict` holds
+        it to them: a carom's cue meeting a cushion after it has struck moves no target.
+        """
         walls = {w.name for w in self.world.table.walls} if self.world.table else set()
+        own = [pair for pair in self.contacts if self.target in pair]
         out = []
-        if any(pair[1] in walls for pair in self.contacts):
+        if any(pair[1] in walls for pair in own):
             out += CUSHION
-        if any(pair[1] not in walls for pair in self.contacts):
+        if any(pair[1] not in walls for pair in own):
             out += OBJECT
         return tuple(out)
 

@@ -128,6 +128,16 @@ def test_a_shot_that_plays_other_contacts_at_a_smaller_mu_is_still_learnt_from()
     assert abs(est.values()[0] - 0.7) <= 3.0 * est.sigmas()[0]
 
 
+def test_a_carom_s_cue_meeting_a_cushion_after_it_struck_teaches_nothing_of_the_cushions():
+    record = ShotRecord(PRIOR, {'cue': (PUCK, Pose2D(-0.3, 0.0, 0.0)),
+                                'puck': (PUCK, Pose2D(0.0, 0.0, 0.0))}, 'cue', 'puck',
+                        STRIKER, None, (('cue', 'puck'), ('cue', 'y_max')))
+    assert record.free() == (2, 3)
+    bank = ShotRecord(PRIOR, {'puck': (PUCK, Pose2D(0.0, 0.0, 0.0))}, 'puck', 'puck',
+                      STRIKER, None, (('puck', 'y_max'), ('puck', 'x_max')))
+    assert bank.free() == (0, 1)
+
+
 def test_a_strike_without_contacts_teaches_nothing():
     est = ContactEstimator()
     record = ShotRecord(PRIOR, {'puck': (PUCK, Pose2D(0.0, 0.0, 0.0))}, 'puck', 'puck',
