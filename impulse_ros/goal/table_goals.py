@@ -15,7 +15,9 @@ crosses an object still to move waits for it.  An object placed at its goal is o
 later plan may move (``World.placed``: every strike keeps clear of it, no carom strikes
 it); should one be displaced all the same while a strike is in flight, its goal is struck
 again (``restoring <name>``).  One moved while nothing is struck was moved by a hand: it is
-left where it was put (a striker that struck back at a hand would be a hazard).
+left where it was put (a striker that struck back at a hand would be a hazard).  The goals
+still to be reached are part of the world too (``World.goals``): a carom's cue may not come
+to rest on another object's goal, and a cue with a goal of its own must rest within reach.
 No logic plans while another object is seen sliding, since the world it would plan in is
 not yet known.  An object whose pose stream is silent for longer than ``pose_timeout``
 counts as lying where it was last seen (or where it was configured to start).
@@ -166,6 +168,11 @@ class TableGoals:
                 out.add(name)
         return frozenset(out)
 
+    def asked(self, besides=None):
+        """Return {name: goal pose} of the objects whose goals are still to be reached."""
+        return {name: self.logics[name].task.goal for name in self.logics
+                if name != besides and self._open(name)}
+
     def _open(self, name):
         task = self.logics[name].task
         return task is not None and task.goal is not None and not task.state.terminal
@@ -189,7 +196,8 @@ class TableGoals:
                                 self.first.world.striker_radius, self.first.world.margin)
         self.turn = order[0]
         logic = self.logics[self.turn]
-        logic.world = replace(logic.world, placed=self.placed(besides=self.turn))
+        logic.world = replace(logic.world, placed=self.placed(besides=self.turn),
+                              goals=self.asked(besides=self.turn))
         return self.turn
 
     def _placement(self, name):

@@ -110,6 +110,44 @@ def test_a_placed_object_is_never_struck_as_a_cue():
     assert vt.puck.state_of('ring')[0].distance_to(Pose2D(-0.7, -0.2, 0.0)) <= 0.005
 
 
+#: The striker reaches all the table but a notch at the top cushion, where the puck lies.
+NOTCH = [-0.98, -0.52, 0.98, -0.52, 0.98, 0.52, 0.65, 0.52, 0.65, 0.25, 0.35, 0.25, 0.35, 0.52,
+         -0.98, 0.52]
+
+
+def run_together(vt, goals):
+    """Send ``goals`` {name: (x, y, θ)} at once; run until all end; return {name: task}."""
+    tasks = {n: vt.goals.on_goal(n, vt.t, n, *g) for n, g in goals.items()}
+    while not all(t.state.terminal for t in tasks.values()) and vt.t < 120.0:
+        vt.step()
+    return tasks
+
+
+def test_a_carom_leaves_its_cue_where_the_cue_s_own_goal_is_still_reached():
+    values = scene_values({'ring': (0.2, 0.0)}, **{'striker.reach': NOTCH,
+                                                   'sim.initial_x': 0.5, 'sim.initial_y': 0.38})
+    vt = VirtualTable(dict(values), dict(values))
+    goals = {'ring': (-0.3, -0.2, 0.0), 'puck': (0.75, 0.42, -1.58)}
+    tasks = run_together(vt, goals)
+    for name, goal in goals.items():
+        assert tasks[name].state is GoalState.SUCCEEDED, (name, tasks[name].reason)
+        assert vt.puck.state_of(name)[0].distance_to(Pose2D(*goal)) <= 0.005
+    assert [c.names for _, c in vt.puck.contacts][0] == ('puck', 'ring')   # the carom
+
+
+def test_a_carom_that_would_strand_its_cue_away_from_the_cue_s_own_goal_is_refused():
+    # Only the left third is reached: a carom would leave the ring beyond it, and the ring's own
+    # goal (sent first) with it.  The puck's goal is refused saying so; the ring's is reached.
+    reach = [-0.98, -0.52, -0.327, -0.52, -0.327, 0.52, -0.98, 0.52]
+    values = scene_values({'ring': (-0.6, 0.05)}, **{'striker.reach': reach})
+    vt = VirtualTable(dict(values), dict(values))
+    tasks = run_together(vt, {'ring': (-0.7, -0.2, 0.0), 'puck': (0.5, 0.1, 0.3)})
+    assert tasks['ring'].state is GoalState.SUCCEEDED, tasks['ring'].reason
+    assert tasks['puck'].state is GoalState.REJECTED
+    assert 'ring would come to rest out of reach' in tasks['puck'].reason
+    assert vt.puck.contacts == [] or all('puck' not in c.names for _, c in vt.puck.contacts)
+
+
 def test_a_malformed_goal_for_another_object_ends_nothing(table):
     ring = table.goals.on_goal('ring', table.t, 'a', 0.8, -0.3, 0.0)
     bad = table.goals.on_goal('post', table.t, 'b', math.nan, 0.0, 0.0)

@@ -42,7 +42,10 @@ class World:
     carom plays, :mod:`.shots`); ``placed`` the names of the neighbours already at their
     goals, which no carom may strike as its cue; ``contact_errors`` ((Δe, Δμ) of the
     cushions, (Δe, Δμ) between objects) how far either way the true contact parameters may
-    lie (a learnt table's, at the planner's confidence): a shot's bounds are played there too.
+    lie (a learnt table's, at the planner's confidence): a shot's bounds are played there too;
+    ``goals`` maps the names of neighbours whose own goals are still to be reached to those
+    goal poses (what the user asked for them): a carom's cue may not come to rest on another's,
+    and one with a goal of its own must rest where the striker can reach it again.
     """
 
     table: Table = None
@@ -54,6 +57,7 @@ class World:
     friction: float = 0.1
     placed: frozenset = frozenset()
     contact_errors: tuple = ((0.0, 0.0), (0.0, 0.0))
+    goals: dict = None
 
     def with_contacts(self, cushion, objects, errors=((0.0, 0.0), (0.0, 0.0))):
         """

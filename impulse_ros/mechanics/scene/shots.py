@@ -732,13 +732,34 @@ def _corner_verdict(shot, scene, out, bodies, rest_of_world):
 def _clear_rest(shot, world, bodies, rests, least):
     """Return the verdict and bounds once the corners are played: a cue must rest clear."""
     if shot.struck != shot.target:
-        cue, _ = bodies[shot.struck]
-        target, _ = bodies[shot.target]
-        placed = World(None, {shot.target: (target, shot.goal)})
-        g, _ = path_clearance(cue, [tuple(shot.rests[shot.struck])], placed)
-        if g < world.margin:
-            return _refusal(f'the cue comes to rest {g:.3g} m from the goal', shot.struck), None
+        why = _cue_rest_problem(shot, world, bodies)
+        if why:
+            return _refusal(why, shot.struck), None
     return _verdict_clear(least), shot_bounds(shot, bodies[shot.target][1], rests)
+
+
+def _cue_rest_problem(shot, world, bodies):
+    """
+    Return why a carom's cue may not come to rest where it does, or ''.
+
+    Clear of the target's goal and of every goal asked for another object
+    (``world.goals``); a cue with a goal of its own rests where the striker reaches it, so
+    that its goal can still be reached (a cue left out of reach would end it).
+    """
+    name = shot.struck
+    cue, _ = bodies[name]
+    rest = shot.rests[name]
+    asked = {shot.target: (bodies[shot.target][0], shot.goal)}
+    for other, pose in (world.goals or {}).items():
+        if other != name and other in (world.neighbours or {}):
+            asked[other] = (world.neighbours[other][0], pose)
+    g, near = path_clearance(cue, [tuple(rest)], World(None, asked))
+    if g < world.margin:
+        whose = 'the goal' if near == shot.target else f"{near}'s goal"
+        return f'the cue comes to rest {g:.3g} m from {whose}'
+    if name in (world.goals or {}) and not _within_reach(world, cue, rest):
+        return f'{name} would come to rest out of reach, where its own goal cannot be struck for'
+    return ''
 
 
 def shot_bounds(shot: Shot, start: Pose2D, rests):

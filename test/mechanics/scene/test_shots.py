@@ -6,6 +6,7 @@ through the body's own impact model) and played by the independent small-step re
 (``test/scene_brute_force.py``): the target must rest on its goal within 1e-6 m, playing the
 planned contacts and nothing else.
 """
+from dataclasses import replace
 import math
 
 from impulse_ros.mechanics import ErrorModel, PlanarObject, Pose2D, SlidingObject, Striker
@@ -216,6 +217,28 @@ def test_an_object_out_of_reach_is_moved_by_a_carom():
                                  plan.energy), bodies)
     x, y, _ = ref.poses['object']
     assert math.hypot(x - GOAL.x, y - GOAL.y) < LAND
+
+
+def test_a_carom_s_cue_rests_off_the_goals_asked_for_and_within_reach_of_its_own():
+    reach = ((-0.98, -0.52), (-0.3, -0.52), (-0.3, 0.52), (-0.98, 0.52))
+    cue = Pose2D(-0.4, 0.05, 0.0)
+    w = world({'ring': (RING, cue)}, reach=reach)
+    shot, _ = shots.plan_caroms(PUCK, STRIKER, START, GOAL, EXACT, w, angle_tolerance=0.5)
+    rest = shot.rests['ring']
+    assert rest.x - RING.radius > -0.3                  # the cue ends beyond the reach
+    # Had the user asked a pose of the ring, it could not be struck for: the carom is refused.
+    with pytest.raises(shots.ShotRefused, match='ring would come to rest out of reach'):
+        shots.plan_caroms(PUCK, STRIKER, START, GOAL, EXACT,
+                          replace(w, goals={'ring': Pose2D(-0.7, -0.2, 0.0)}), angle_tolerance=0.5)
+    # A third object's goal where the cue would rest refuses it too; one elsewhere does not.
+    post = {'ring': (RING, cue), 'post': (POST, Pose2D(-0.8, 0.4, 0.0))}
+    on_rest = replace(world(post), goals={'post': rest})
+    with pytest.raises(shots.ShotRefused, match="from post's goal"):
+        shots.plan_caroms(PUCK, STRIKER, START, GOAL, EXACT, on_rest, angle_tolerance=0.5)
+    elsewhere = replace(world(post), goals={'post': Pose2D(-0.8, -0.4, 0.0)})
+    other, _ = shots.plan_caroms(PUCK, STRIKER, START, GOAL, EXACT, elsewhere,
+                                 angle_tolerance=0.5)
+    assert other.energy == pytest.approx(shot.energy, rel=1e-9)
 
 
 def test_unplanned_counts_the_contacts_no_plan_asked_for():
