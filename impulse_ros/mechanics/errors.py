@@ -22,7 +22,6 @@ from dataclasses import dataclass
 import math
 
 import numpy as np
-from scipy import optimize
 
 from . import validate as check
 from .geometry import pose_after_slide
@@ -159,14 +158,76 @@ class ErrorBounds:
         return self.position <= position_tolerance and self.angle <= angle_tolerance
 
 
-def _outcome(obj, striker, plan: StrikePlan, delta):
-    """Displacement vector and rotation of one strike with its velocity turned by δ (k = 1)."""
-    hit = _perturbed_impact(obj, striker, plan, delta, 1.0)
-    if hit is None:
-        return 0.0, 0.0, 0.0, None
-    d, th = obj.slide(hit.speed, hit.omega)
-    h = hit.heading
-    return d * math.cos(h), d * math.sin(h), th, hit.sticking
+def _outcomes(obj, striker, plan: StrikePlan, deltas):
+    """
+    Play the plan's strike turned by each δ of ``deltas`` [rad] (k = 1): arrays dx, dy, θ.
+
+    (dx, dy) [m] is the displacement, θ [rad] the rotation; a miss (the striker does not
+    approach) moves nothing.  Routh's impact (:func:`~.symmetric.impact.routh_impact`),
+    sticking or slipping, and the slide, vectorised.
+    """
+    deltas = np.asarray(deltas, dtype=float)
+    n, t, c_stick = _impact_frame(obj, striker, plan)
+    if n is None:                      # the contact is off the rim: every strike misses
+        zero = np.zeros_like(deltas)
+        return zero, zero, zero
+    x, y = plan.strike.velocity
+    c, s = np.cos(deltas), np.sin(deltas)
+    vx, vy = c * x - s * y, s * x + c * y
+    un = vx * n[0] + vy * n[1]
+    ut = vx * t[0] + vy * t[1]
+    hits = un > 0.0
+    m, inertia, r = obj.mass, obj.inertia, obj.radius
+    pn = np.where(hits, m * (1.0 + striker.restitution) * un, 0.0)
+    pt_stick = ut / (1.0 / m + r * r / inertia)
+    sticks = np.abs(ut) <= c_stick * un
+    pt = np.where(sticks, pt_stick, np.copysign(striker.friction * pn, ut))
+    pt = np.where(hits, pt, 0.0)
+    px, py = pn * n[0] + pt * t[0], pn * n[1] + pt * t[1]
+    omega = -r * pt / inertia
+    speed = np.hypot(px, py) / m
+    d, th = obj.slide_array_unchecked(speed, omega)
+    heading = np.arctan2(py, px)
+    return d * np.cos(heading), d * np.sin(heading), th
+
+
+def _impact_frame(obj, striker, plan):
+    """
+    Return the contact's (normal, tangent) and the stick limit c of |V·t| ≤ c V·n.
+
+    The impact sticks while |P_t| = |V·t| / (1/M + R²/I) ≤ μ_s P_n = μ_s M (1 + e) V·n.
+    None for the frame when the contact lies off the rim.
+    """
+    r = obj.radius
+    cx, cy = plan.start.x, plan.start.y
+    dx, dy = plan.strike.contact[0] - cx, plan.strike.contact[1] - cy
+    dist = math.hypot(dx, dy)
+    if not (math.isfinite(dist) and abs(dist - r) <= 1e-6 * r + 1e-9):
+        return None, None, 0.0
+    n = (-dx / dist, -dy / dist)
+    t = (-n[1], n[0])
+    m, inertia = obj.mass, obj.inertia
+    return n, t, striker.friction * m * (1.0 + striker.restitution) * (1.0 / m + r * r / inertia)
+
+
+def _regime_edges(obj, striker, plan, dmax):
+    """
+    Return the offsets δ ∈ [−dmax, dmax] [rad] where the impact changes regime.
+
+    Closed-form: with ψ the angle from the contact normal to the striker velocity, the
+    striker stops approaching at ψ + δ = ±π/2 and the impact starts to slip at
+    |tan(ψ + δ)| = c (:func:`_impact_frame`).  Both are kinks of a continuous outcome,
+    so the sweep holds them.
+    """
+    n, _, c_stick = _impact_frame(obj, striker, plan)
+    if n is None:
+        return np.zeros(0)
+    x, y = plan.strike.velocity
+    psi = math.atan2(y, x) - math.atan2(n[1], n[0])
+    edges = np.array([math.atan(c_stick), -math.atan(c_stick), 0.5 * math.pi, -0.5 * math.pi])
+    offsets = edges - psi
+    offsets -= 2.0 * math.pi * np.round(offsets / (2.0 * math.pi))     # into (−π, π]
+    return offsets[np.abs(offsets) <= dmax]
 
 
 def _perturbed_impact(obj, striker, plan, delta, scale):
@@ -182,16 +243,23 @@ def _perturbed_impact(obj, striker, plan, delta, scale):
         return None
 
 
-def _pose_errors(outcome, plan, delta, ks):
-    """Return the errors at one offset δ over the k range: pos, ang, dists, rots, along, across."""
-    dx, dy, th, _ = outcome(delta)
+def _pose_errors(played, plan, ks):
+    """
+    Return the errors over the k range at each offset of ``played`` (:func:`_outcomes`).
+
+    Rows: position and angle error, the distances and rotations at each k, and the
+    deviations along and across the planned path at each k ((n,) and (n, len(ks)) arrays).
+    """
+    dx, dy, th = played
+    k = np.asarray(ks, dtype=float)[None, :]
     c, s = math.cos(plan.heading), math.sin(plan.heading)
     gx, gy = plan.distance * c, plan.distance * s
-    pos = max(math.hypot(k * dx - gx, k * dy - gy) for k in ks)
-    ang = max(abs(k * th - plan.rotation) for k in ks)
-    along = [(k * dx - gx) * c + (k * dy - gy) * s for k in ks]
-    across = [(k * dy - gy) * c - (k * dx - gx) * s for k in ks]
-    return pos, ang, [k * math.hypot(dx, dy) for k in ks], [k * th for k in ks], along, across
+    ex, ey = k * dx[:, None] - gx, k * dy[:, None] - gy
+    pos = np.hypot(ex, ey).max(axis=1)
+    ang = np.abs(k * th[:, None] - plan.rotation).max(axis=1)
+    along = ex * c + ey * s
+    across = ey * c - ex * s
+    return pos, ang, k * np.hypot(dx, dy)[:, None], k * th[:, None], along, across
 
 
 def _check_common(obj, striker, plan, model):
@@ -218,68 +286,68 @@ def error_bounds(obj, striker, plan: StrikePlan, model: ErrorModel, samples=81) 
         if dmax > 0
         else np.zeros(1)
     )
-    played = {}
-
-    def outcome(delta):              # each offset is struck once, however often it is asked
-        if delta not in played:
-            played[delta] = _outcome(obj, striker, plan, delta)
-        return played[delta]
-    sticks = [outcome(float(x))[3] for x in deltas]
-    extra = []
-    for i in range(len(deltas) - 1):  # the stick/slip switch is a kink: locate it
-        if sticks[i] != sticks[i + 1]:
-            lo, hi = float(deltas[i]), float(deltas[i + 1])
-            for _ in range(50):
-                mid = 0.5 * (lo + hi)
-                if outcome(mid)[3] == sticks[i]:
-                    lo = mid
-                else:
-                    hi = mid
-            extra += [lo, hi]
-    grid = np.sort(np.concatenate([deltas, extra]))
-    rows = [_pose_errors(outcome, plan, float(x), ks) for x in grid]
+    grid = np.unique(np.concatenate([deltas, _regime_edges(obj, striker, plan, dmax)]))
+    rows = _pose_errors(_outcomes(obj, striker, plan, grid), plan, ks)
     if dmax > 0:
-        rows += _refine_extremes(outcome, plan, ks, grid, rows)
-    dists = [v for r in rows for v in r[2]]
-    rots = [v for r in rows for v in r[3]]
+        rows = _with_extremes(obj, striker, plan, ks, grid, rows)
     return ErrorBounds(
-        max(r[0] for r in rows),
-        max(r[1] for r in rows),
-        (min(dists), max(dists)),
-        (min(rots), max(rots)),
-        along=_padded_range(rows, 4, len(grid)),
-        across=_padded_range(rows, 5, len(grid)),
+        float(rows[0].max()),
+        float(rows[1].max()),
+        (float(rows[2].min()), float(rows[2].max())),
+        (float(rows[3].min()), float(rows[3].max())),
+        along=_padded_range(rows[4], len(grid)),
+        across=_padded_range(rows[5], len(grid)),
     )
 
 
-def _padded_range(rows, index, n_grid):
+def _padded_range(values, n_grid):
     """
     Return the (min, max) of a projection over the sweep, widened by half its largest step.
 
     Along the direction grid the rest point moves smoothly (it is linear in k), so an
     extreme between two grid points exceeds them by at most about half the step between
     them: a pad of half the largest step holds it (the Monte Carlo tests say so) without the
-    local searches the radius and the angle need to be tight.
+    local searches the radius and the angle need to be tight.  ``values`` holds the grid's
+    rows first, then the refined ones.
     """
-    values = np.array([r[index] for r in rows])           # (grid and refined) × k ends
     steps = np.abs(np.diff(values[:n_grid], axis=0))
     pad = 0.5 * float(np.max(steps)) if len(steps) else 0.0
     return float(np.min(values)) - pad, float(np.max(values)) + pad
 
 
-def _refine_extremes(outcome, plan, ks, grid, rows):
-    """Polish the largest position and angle errors between their grid neighbours (Brent)."""
-    measures = [lambda r: r[0], lambda r: r[1]]
-    refined = []
-    for measure in measures:
-        i = int(np.argmax([measure(r) for r in rows]))
-        lo, hi = float(grid[max(i - 1, 0)]), float(grid[min(i + 1, len(grid) - 1)])
-        if hi > lo:
-            res = optimize.minimize_scalar(
-                lambda x: -measure(_pose_errors(outcome, plan, x, ks)),
-                bounds=(lo, hi), method='bounded', options={'xatol': 1e-12})
-            refined.append(_pose_errors(outcome, plan, float(res.x), ks))
-    return refined
+#: Points of each zoom of :func:`_with_extremes`, and the bracket it stops at (relative to
+#: the sweep's width; Brent's method polished the same maxima to about the same).
+_ZOOM_POINTS = 65
+_ZOOM_RTOL = 1e-9
+
+
+def _with_extremes(obj, striker, plan, ks, grid, rows):
+    """
+    Return ``rows`` with the largest position and angle errors polished between grid points.
+
+    Each maximum is bracketed by its grid neighbours, which are sampled again at
+    ``_ZOOM_POINTS`` and narrowed to the best point's neighbours until the bracket is
+    ``_ZOOM_RTOL`` of the sweep wide (both maxima at once: one vectorised play per zoom).
+    """
+    last = len(grid) - 1
+    brackets = []
+    for measure in (0, 1):
+        i = int(np.argmax(rows[measure]))
+        brackets.append((float(grid[max(i - 1, 0)]), float(grid[min(i + 1, last)])))
+    width = _ZOOM_RTOL * float(grid[-1] - grid[0])
+    best, found = [], rows
+    while max(hi - lo for lo, hi in brackets) > width:
+        points = np.concatenate([np.linspace(lo, hi, _ZOOM_POINTS) for lo, hi in brackets])
+        found = _pose_errors(_outcomes(obj, striker, plan, points), plan, ks)
+        best = []
+        for measure, (lo, hi) in enumerate(brackets):
+            first = measure * _ZOOM_POINTS
+            k = int(np.argmax(found[measure][first:first + _ZOOM_POINTS]))
+            best.append(first + k)
+            step = (hi - lo) / (_ZOOM_POINTS - 1)
+            brackets[measure] = (lo + max(k - 1, 0) * step,
+                                 lo + min(k + 1, _ZOOM_POINTS - 1) * step)
+    return tuple(np.concatenate([r, f[best]]) for r, f in zip(rows, found))
 
 
 def monte_carlo(obj, striker, plan: StrikePlan, model: ErrorModel, n=1000, seed=0):

@@ -392,7 +392,10 @@ class SlideTable:
     # -- evaluation --------------------------------------------------------
     def evaluate(self, beta):
         """X, Θ, T at β (array, [0, π/2] rad) as an (..., 3) array."""
-        beta = check.real_array('beta', beta, 0.0, HALF_PI, 'rad')
+        return self.evaluate_unchecked(check.real_array('beta', beta, 0.0, HALF_PI, 'rad'))
+
+    def evaluate_unchecked(self, beta):
+        """:meth:`evaluate` of a float array already in [0, π/2] (internal callers)."""
         i = np.clip(np.searchsorted(self.x, beta, side='right') - 1, 0, self.c.shape[1] - 1)
         s = (beta - self.x[i])[..., None]
         c = self.c[:, i, :]

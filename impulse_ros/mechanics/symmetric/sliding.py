@@ -198,7 +198,17 @@ class SlidingObject(Body):
             raise ValueError('v0 or omega0 overflows the slide (λ² beyond the float range)')
         if np.any((lam2 < check.FLOAT_MIN) & ((v0 != 0.0) | (w != 0.0))):
             raise ValueError('v0 or omega0 underflows the slide (λ² below 2.2e-308)')
-        vals = self.table.evaluate(np.clip(np.arctan2(w, v0), 0.0, HALF_PI))
+        return self.slide_array_unchecked(v0, omega0)
+
+    def slide_array_unchecked(self, v0, omega0):
+        """
+        :meth:`slide_array` of float arrays of one shape already checked (internal callers).
+
+        The error analysis plays hundreds of strikes a plan, of speeds its impact bounds.
+        """
+        w = self.radius * np.abs(omega0)
+        lam2 = v0 * v0 + w * w
+        vals = self.table.evaluate_unchecked(np.clip(np.arctan2(w, v0), 0.0, HALF_PI))
         x = np.where(omega0 == 0.0, lam2 / (2.0 * self.mu_g), lam2 * vals[..., 0] / self.mu_g)
         x = np.where(v0 == 0.0, 0.0, x)
         th = np.sign(omega0) * lam2 * vals[..., 1] / (self.mu_g * self.radius)

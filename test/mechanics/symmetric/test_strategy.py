@@ -4,6 +4,7 @@ from impulse_ros.mechanics import (
     error_bounds,
     ErrorModel,
     execute_strikes,
+    impact,
     InfeasibleStrike,
     monte_carlo,
     performability,
@@ -113,6 +114,49 @@ def test_error_bounds_contain_monte_carlo(obj, striker, model):
     assert b.along[0] - 1e-12 <= along.min() and along.max() <= b.along[1] + 1e-12
     assert b.across[0] - 1e-12 <= across.min() and across.max() <= b.across[1] + 1e-12
     assert np.ptp(along) >= 0.6 * np.ptp(b.along) and np.ptp(across) >= 0.6 * np.ptp(b.across)
+
+
+def dense_sweep(obj, striker, p, model, n=20001):
+    """Return (position, angle) errors' maxima over n direction offsets, strike by strike."""
+    box = model.box()
+    ks = box.scale_range
+    goal = (p.distance * math.cos(p.heading), p.distance * math.sin(p.heading))
+    pos = ang = 0.0
+    regimes = set()
+    for delta in np.linspace(-box.direction_error, box.direction_error, n):
+        v = (math.cos(delta) * p.strike.velocity[0] - math.sin(delta) * p.strike.velocity[1],
+             math.sin(delta) * p.strike.velocity[0] + math.cos(delta) * p.strike.velocity[1])
+        try:
+            hit = impact(obj, striker, (p.start.x, p.start.y), p.strike.contact, v, 1e-6)
+        except ValueError:            # the striker misses: nothing moves
+            dx = dy = th = 0.0
+            regimes.add('miss')
+        else:
+            d, th = obj.slide(hit.speed, hit.omega)
+            dx, dy = d * math.cos(hit.heading), d * math.sin(hit.heading)
+            regimes.add(hit.sticking)
+        for k in ks:
+            pos = max(pos, math.hypot(k * dx - goal[0], k * dy - goal[1]))
+            ang = max(ang, abs(k * th - p.rotation))
+    return pos, ang, regimes
+
+
+@pytest.mark.parametrize('goal, model, regimes', [
+    (Pose2D(0.4, 0.2, 1.2), ErrorModel(0.08, 0.03, 0.04), {True}),
+    (Pose2D(0.3, -0.1, 3.0), ErrorModel(0.0, 0.02, 0.3), {True, False}),    # near the cone's edge
+    (Pose2D(0.3, -0.1, 2.5), ErrorModel(0.02, 0.0, 1.0), {True, False, 'miss'}),
+    (Pose2D(0.3, 0.0, 0.0), ErrorModel(0.0, 0.0, 1.0), {True, False}),   # the angle's: inside
+], ids=['inside', 'stick-slip', 'miss', 'interior'])
+def test_error_bounds_are_the_maxima_of_a_dense_sweep(puck, striker, goal, model, regimes):
+    # An independent sweep of 20001 offsets, each struck through the checked impact: the
+    # bounds lie on its maxima (the sweep's resolution aside), across the regime switches,
+    # and where a maximum lies between the analysis's own 81 offsets.
+    p = plan_strike(puck, striker, Pose2D(0, 0, 0), goal)
+    b = error_bounds(puck, striker, p, model)
+    pos, ang, seen = dense_sweep(puck, striker, p, model)
+    assert seen == regimes
+    assert pos * (1 - 1e-12) <= b.position <= pos * (1 + 1e-6)
+    assert ang * (1 - 1e-12) <= b.angle <= ang * (1 + 1e-6)
 
 
 def test_friction_bound_is_exact_scaling(puck, striker):
