@@ -4,10 +4,10 @@ Benchmark: the error analysis of a symmetric object's strike, on a spread of str
 Random strikes (three objects, three strikers, goals 0.05–0.8 m away in any direction with any
 turn up to ±3 rad) under five error models (a learnt table's, wide and narrow boxes, a normal
 model, a direction error of 0.3 rad): ``error_bounds`` per strike (median, 90th percentile),
-against the same strikes played one at a time through the checked ``impact`` and ``slide``
-(as many as the analysis plays, in the same run); then the §5.4 policy constants of one model
-from nothing (``policy_constants``, the cache emptied), and a whole plan under a learnt model
-(``plan_goal``) once its constants are known.
+against its 81 direction offsets played one at a time through the checked ``impact`` and
+``slide`` (in the same run: the least a strike-by-strike sweep costs); then the §5.4 policy
+constants of models not met before (``policy_constants``), and a whole plan under a learnt
+model (``plan_goal``) once its constants are known.
 
     python benchmarks/bench_errors.py [--strikes N] [--seed S]
 """
@@ -27,8 +27,8 @@ import numpy as np
 MODELS = (ErrorModel(0.0029, 0.0, 0.0027), ErrorModel(0.1, 0.05, 0.02),
           ErrorModel(0.05, 0.02, 0.01, 'normal'), ErrorModel(0.0, 0.0, 0.3),
           ErrorModel(0.02, 0.01, 0.005))
-#: Strikes the analysis plays per call (81 offsets, the regime edges, 4 zooms of 2 × 65).
-PLAYED = 600
+#: The direction offsets of the analysis's sweep (``error_bounds(samples=81)``).
+PLAYED = 81
 
 
 def _bodies():
@@ -88,7 +88,7 @@ def main(argv=None):
     base = sorted(_timed(_one_by_one, *c) for c in cases)
     med, p90 = statistics.median(ours), ours[int(0.9 * len(ours))]
     print(f'error_bounds over {len(cases)} random strikes: median {med * 1e3:.2f} ms, 90th '
-          f'percentile {p90 * 1e3:.2f} ms; the same {PLAYED} strikes played one at a time: '
+          f'percentile {p90 * 1e3:.2f} ms; its {PLAYED} offsets played one at a time: '
           f'median {statistics.median(base) * 1e3:.2f} ms ({statistics.median(base) / med:.1f}x)')
     obj, striker = cases[0][0], cases[0][1]
     times = []

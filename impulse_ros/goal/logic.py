@@ -39,6 +39,7 @@ from __future__ import annotations
 
 from concurrent import futures
 from dataclasses import dataclass, field, replace
+import functools
 import math
 import traceback
 
@@ -247,6 +248,39 @@ class GoalLogic:
             self.model = self.estimator.error_model(cfg.error_model, cfg.confidence)
         else:
             self.obj, self.striker, self.model = self.base_obj, self.base_striker, cfg.error_model
+        self._prepare()
+
+    def _prepare(self):
+        """
+        Prepare the planning of every model the next plan may take, off the callback path.
+
+        Done while the object lies still, so that the next goal's first strike need not wait
+        for it (with a planner thread, there; without, at once).  Failures are left to the
+        plan, which reports them.
+        """
+        job = functools.partial(_prepare_models, self.obj, self.striker, self._models_ahead())
+        if self.planner is None:
+            job()
+        else:
+            self.planner.submit(job)
+
+    def _models_ahead(self):
+        """
+        Return the error models a plan from this object's next rest may take, likeliest first.
+
+        A plan widens the direction error by its start pose's σ (:meth:`_planning_model`),
+        which shrinks the longer the object rests: from the present rest's σ (or the precision
+        plans wait for, :meth:`_precise`) down to none, then up to the most a plan waits with.
+        """
+        precise = self.config.position_tolerance / REST_PRECISION
+        rest = self.rest.estimate() if self.rest.at_rest else None
+        top = precise if rest is None else max(
+            precise, rest.position_noise / math.sqrt(MAX_REST_SAMPLES))
+        now = top if rest is None else min(rest.position_sigma, top)
+        below = [now * 0.5 ** (i / 4) for i in range(64)]      # to 1/65536 of it: no turn
+        above = [now * 2.0 ** (i / 4) for i in range(1, 64) if now * 2.0 ** (i / 4) < top]
+        return list(dict.fromkeys(self._planning_model(rest, sigma)
+                                  for sigma in below + above + [top]))
 
     # -- inputs ------------------------------------------------------------------
     def on_pose(self, t, pose: Pose2D):
@@ -427,7 +461,7 @@ class GoalLogic:
         """
         Return the error model to plan from ``rest`` with (its pose error turns the impulse).
 
-        ``position_sigma`` [m] in place of the rest's own σ (see :meth:`_finish_experiment`).
+        ``position_sigma`` [m] in place of the rest's own σ (see :meth:`_models_ahead`).
         """
         # The start pose's error moves the contact on the real rim: the impulse turns by ~σ/R.
         model = self.model
@@ -528,6 +562,9 @@ class GoalLogic:
         scale = self.config.time_scale
         task.deadline = sent + (SLIDE_BOUND_FACTOR * plan.duration) / scale \
             + SLIDE_BOUND_MARGIN + self.config.strike_timeout
+        # Struck first: what follows takes time, and is needed only once poses arrive (this
+        # step ends before the next pose is taken).
+        self._strike_cb(StrikeCommand(task.id, plan))
         # The normalised path maps a free slide's progress to its duration; a bank shot or a
         # carom is played again to learn what its contacts are.
         if self.learning:
@@ -535,7 +572,6 @@ class GoalLogic:
                                 if goal_plan.slides_free else self._shot_experiment(
                                     rest, plan, request, task.goal))
         self.rest.reset(sent * scale, reference=rest.pose)
-        self._strike_cb(StrikeCommand(task.id, plan))
         self._set(task, GoalState.STRIKING,
                   f'strike {task.strikes} of {task.planned_strikes} planned')
 
@@ -577,12 +613,6 @@ class GoalLogic:
         if rejection is None:
             self.refresh_models()
             self._model_cb(self.estimator.estimate())
-            # Prepare the new model's planning now, while the object lies still: the next
-            # goal's first strike then need not wait for it.  Its rest is planned from once
-            # it is precise (:meth:`_precise`): under the model of that σ, not of this one's.
-            precise = self.config.position_tolerance / REST_PRECISION
-            prepare_plans(self.obj, self.striker,
-                          self._planning_model(rest, min(rest.position_sigma, precise)))
         else:
             self._log('warn', f'strike outcome not learnt from ({rejection.value}): '
                               f'{rejection.description}; model estimate unchanged')
@@ -595,6 +625,15 @@ class GoalLogic:
 
 def _nothing_moves():
     return ''
+
+
+def _prepare_models(obj, striker, models):
+    """Prepare the planning of ``obj`` under each of ``models`` (see ``GoalLogic._prepare``)."""
+    for model in models:
+        try:
+            prepare_plans(obj, striker, model)
+        except (ValueError, ArithmeticError):   # the plan under it will say why
+            continue
 
 
 def _world_moved(planned: World, now: World):

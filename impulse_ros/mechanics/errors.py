@@ -12,7 +12,8 @@ displacement and the rotation by ``k = (1 + s)² μ̂/μ`` exactly.  A striker
 direction error ``δ`` changes the split of the impulse (and may switch
 sticking to slipping), so it is swept: the pose error is convex in ``k``, so
 its maximum is attained at the ends of the k-interval, and along δ the sweep
-is refined around its maximum and at the stick/slip switch.  The verdicts built on the
+(vectorised) holds the regime edges in closed form (the stick/slip switch, the
+miss) and is refined around an inner maximum.  The verdicts built on the
 bounds (§5.4) are in :mod:`.verdict`.
 """
 
@@ -333,7 +334,10 @@ def _with_extremes(obj, striker, plan, ks, grid, rows):
     brackets = []
     for measure in (0, 1):
         i = int(np.argmax(rows[measure]))
-        brackets.append((float(grid[max(i - 1, 0)]), float(grid[min(i + 1, last)])))
+        if i in (0, last) and _peaks_at_end(grid, rows[measure], i):
+            brackets.append((float(grid[i]), float(grid[i])))     # nothing to polish
+        else:
+            brackets.append((float(grid[max(i - 1, 0)]), float(grid[min(i + 1, last)])))
     width = _ZOOM_RTOL * float(grid[-1] - grid[0])
     best, found = [], rows
     while max(hi - lo for lo, hi in brackets) > width:
@@ -348,6 +352,28 @@ def _with_extremes(obj, striker, plan, ks, grid, rows):
             brackets[measure] = (lo + max(k - 1, 0) * step,
                                  lo + min(k + 1, _ZOOM_POINTS - 1) * step)
     return tuple(np.concatenate([r, f[best]]) for r, f in zip(rows, found))
+
+
+def _peaks_at_end(grid, values, i):
+    """
+    Whether a maximum found at the sweep's end ``i`` is the maximum of its last interval.
+
+    The parabola through the end and its two neighbours (the sweep is smooth there, and far
+    finer than its curvature) peaks inside that interval only when it is concave with its
+    vertex there; otherwise the end is the maximum, and a zoom would only confirm it.
+    """
+    j = [i, i + 1, i + 2] if i == 0 else [i, i - 1, i - 2]
+    if len(grid) < 3:
+        return True
+    x, y = grid[j] - grid[i], values[j]
+    # y = a x² + b x + c through the three points (c = y0 at x0 = 0)
+    d1, d2 = (y[1] - y[0]) / x[1], (y[2] - y[0]) / x[2]
+    a = (d2 - d1) / (x[2] - x[1])
+    b = d1 - a * x[1]
+    if a >= 0.0:
+        return True                              # convex: the larger end is the maximum
+    vertex = -b / (2.0 * a)
+    return not (min(0.0, x[1]) < vertex < max(0.0, x[1]))
 
 
 def monte_carlo(obj, striker, plan: StrikePlan, model: ErrorModel, n=1000, seed=0):

@@ -155,13 +155,14 @@ def policy_constants(obj, striker, model: ErrorModel) -> PolicyConstants:
     """Constants of :class:`PolicyConstants` (cached per object shape, striker and model)."""
     key = (_key(obj), striker, model)
     if key not in _CACHE:
-        if len(_CACHE) >= 64:
-            _CACHE.clear()
+        while len(_CACHE) >= _CACHE_SIZE:
+            del _CACHE[next(iter(_CACHE))]       # the oldest: those prepared last are kept
         _CACHE[key] = _compute(obj, striker, model)
     return _CACHE[key]
 
 
 _CACHE = {}
+_CACHE_SIZE = 256
 
 
 def _levels(model):
@@ -359,7 +360,11 @@ def _recurse(out, moves, can_direct, can_approach, j0, start, lost):
         new_f = np.minimum(
             np.where(can_direct, direct, np.inf), np.where(can_approach, approach, np.inf)
         )
-        pf, pi = np.where(np.isfinite(new_f), new_f, 0.0), leg
+        new_f = np.where(np.isfinite(new_f), new_f, 0.0)
+        if np.array_equal(new_f, pf) and np.array_equal(leg, pi):
+            out[n:] = out[n - 1]       # a fixed point of the recursion: nothing changes more
+            break
+        pf, pi = new_f, leg
         out[n] = {'F': pf[j0], 'I': pi[j0]}.get(start, min(pf[j0], pi[j0]))
         if out[n] >= 1.0 - 1e-15 and lost == 0.0:
             out[n:] = 1.0

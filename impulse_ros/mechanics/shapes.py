@@ -17,6 +17,7 @@ import numpy as np
 from .body import Body, Trajectory
 from .errors import error_bounds, monte_carlo
 from .geometry import Pose2D, rotate
+from .planar.chain import strike_table
 from .planar.errors import planar_error_bounds, planar_monte_carlo, planar_performability
 from .planar.object import PlanarObject
 from .planar.plan import plan_planar_strike, plan_planar_strikes
@@ -86,10 +87,14 @@ def prepare_plans(obj, striker, model):
     """
     Build now what planning under ``model`` will need, so the next goal need not wait for it.
 
-    That is the §5.4 policy constants of a symmetric object under an inexact model (returned);
-    None when there is nothing to prepare.
+    For a symmetric object, the §5.4 policy constants under an inexact model (returned; None
+    for an exact one); for a planar one, the chain planner's strike table for the striker's
+    μ_s (0.2–0.5 s, once per μ_s; None returned).
     """
-    if isinstance(obj, PlanarObject) or model.is_exact:
+    if isinstance(obj, PlanarObject):
+        strike_table(obj, striker.friction)
+        return None
+    if model.is_exact:
         return None
     return policy_constants(obj, striker, model)
 

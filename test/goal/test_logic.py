@@ -334,6 +334,8 @@ def held_recorder():
     held = Held()
     r.logic = GoalLogic(SlidingObject(0.17, 0.038, support='ring'), Striker(), GoalConfig(),
                         r.strikes.append, r._status, planner=held, wake=held.wake)
+    while held.jobs:   # the models ahead, prepared on the planner's thread from the start
+        held.finish()
     return r, held
 
 
@@ -393,23 +395,25 @@ def test_a_plan_that_fails_elsewhere_ends_the_goal_with_its_reason():
 
 
 def test_after_learning_the_next_plan_s_model_is_the_one_prepared(monkeypatch):
-    """A noisy tracker: the model prepared while the object lies still is the one planned with."""
-    prepared, planned = [], []
+    """A noisy tracker: every plan is made under a model prepared before it."""
+    events = []
     real_prepare, real_plan = logic_module.prepare_plans, logic_module.plan_goal_in_world
 
     def prepare(obj, striker, model):
-        prepared.append((obj, striker, model))
+        events.append(('prepared', obj, striker, model))
         return real_prepare(obj, striker, model)
 
     def plan(obj, striker, start, goal, model, world, **kwargs):
-        planned.append((obj, striker, model))
+        events.append(('planned', obj, striker, model))
         return real_plan(obj, striker, start, goal, model, world, **kwargs)
     monkeypatch.setattr(logic_module, 'prepare_plans', prepare)
     monkeypatch.setattr(logic_module, 'plan_goal_in_world', plan)
     vt = VirtualTable(dict(DEFAULTS), dict(DEFAULTS, **TABLE, **NOISY))
     for goal in ((0.3, 0.1, 1.0), (0.0, -0.2, -1.0), (-0.3, 0.1, 2.0)):
         assert vt.run_goal(*goal).state is GoalState.SUCCEEDED
-    assert len(prepared) >= 3
-    # Every plan after an update is made under the model prepared at that update.
-    after = [p for p in planned if any(q[0] is p[0] for q in prepared)]
-    assert after and sum(p in prepared for p in after) >= len(after) - 1
+    # The first plan included, and however long the object lay still before it (a longer
+    # rest has a smaller σ, and so another model).
+    plans = [i for i, e in enumerate(events) if e[0] == 'planned']
+    assert len(plans) >= 3
+    for i in plans:
+        assert ('prepared', *events[i][1:]) in events[:i], events[i]

@@ -159,6 +159,23 @@ def test_error_bounds_are_the_maxima_of_a_dense_sweep(puck, striker, goal, model
     assert ang * (1 - 1e-12) <= b.angle <= ang * (1 + 1e-6)
 
 
+def test_error_bounds_are_the_maxima_of_a_dense_sweep_on_random_strikes(obj, striker):
+    # Random strikes and models (each object's own draw): the same, at 4001 offsets.
+    rng = np.random.default_rng(7)
+    for _ in range(4):
+        d, h, turn = rng.uniform(0.05, 0.6), rng.uniform(-math.pi, math.pi), rng.uniform(-2, 2)
+        model = ErrorModel(rng.uniform(0, 0.1), rng.uniform(0, 0.05), 10 ** rng.uniform(-3, 0))
+        try:
+            p = plan_strike(obj, striker, Pose2D(0, 0, 0),
+                            Pose2D(d * math.cos(h), d * math.sin(h), turn))
+        except InfeasibleStrike:
+            continue
+        b = error_bounds(obj, striker, p, model)
+        pos, ang, _ = dense_sweep(obj, striker, p, model, n=4001)
+        assert pos * (1 - 1e-12) <= b.position <= pos * (1 + 1e-5), model
+        assert ang * (1 - 1e-12) <= b.angle <= ang * (1 + 1e-5), model
+
+
 def test_friction_bound_is_exact_scaling(puck, striker):
     p = plan_strike(puck, striker, Pose2D(0, 0, 0), Pose2D(0.5, 0, 0.5))
     b = error_bounds(puck, striker, p, ErrorModel(friction_spread=0.2))
