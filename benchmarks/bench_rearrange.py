@@ -27,7 +27,7 @@ import time
 
 from impulse_ros import config
 from impulse_ros.goal import GoalState
-from impulse_ros.virtual_table import VirtualTable
+from impulse_ros.virtual_table import AT_ONCE, VirtualTable
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -68,8 +68,8 @@ def layout(rng):
 class _Timed(VirtualTable):
     """The virtual table, timing the planner's steps that sent a strike."""
 
-    def __init__(self, *args):
-        super().__init__(*args)
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
         self.strike_times, self._sent = [], False
 
     def _on_strike(self, command):
@@ -89,7 +89,7 @@ def trial(values, goals, noisy):
     planner = dict(DEFAULTS, **values, **{'planner.learn': noisy})
     sim = dict(DEFAULTS, **values, **(TRACKER if noisy else {}),
                **(UNKNOWN_TABLE if noisy else {}))
-    vt = _Timed(planner, sim)
+    vt = _Timed(planner, sim, preparer=AT_ONCE)    # as the node's own thread prepares
     for name, goal in goals.items():
         vt.goals.on_goal(name, vt.t, f'{name}-goal', *goal)
     while vt.t < TRIAL_TIME:

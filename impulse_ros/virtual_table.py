@@ -17,6 +17,7 @@ the node's ``diagnostics`` do.  :meth:`VirtualTable.bump` and
 """
 from __future__ import annotations
 
+from concurrent import futures
 from dataclasses import dataclass, replace
 import functools
 import math
@@ -57,6 +58,22 @@ class StatusRecord:
     reason: str
 
 
+class _AtOnce:
+    """An executor that runs each job as it is submitted (``submit`` returns its future)."""
+
+    def submit(self, fn):
+        future = futures.Future()
+        try:
+            future.set_result(fn())
+        except Exception as exc:  # noqa: B902 - handed over, as a thread pool would
+            future.set_exception(exc)
+        return future
+
+
+#: Run what a logic prepares in the step that asks for it (``VirtualTable(preparer=AT_ONCE)``).
+AT_ONCE = _AtOnce()
+
+
 class VirtualTable:
     """
     Planner values and sim values (both parameter dicts, see :mod:`impulse_ros.config`).
@@ -66,8 +83,12 @@ class VirtualTable:
     """
 
     def __init__(self, planner, sim, estimator: TableEstimator = None,
-                 command_delay=0.0, plan_latency=0.0):
+                 command_delay=0.0, plan_latency=0.0, preparer=None):
         self.t = 0.0
+        #: where each logic prepares the models ahead (``GoalLogic.preparer``): None, not at
+        #: all (a plan computes what it needs); :data:`AT_ONCE`, in the step, as the node's
+        #: own thread would before the next goal
+        self.preparer = preparer
         self.command_delay = command_delay     #: [s] from the planner's send to the striker
         self.plan_latency = plan_latency       #: [s] of clock time each plan takes
         self._in_flight = []
@@ -102,13 +123,15 @@ class VirtualTable:
         striker, cfg = config.make_striker(planner), config.make_goal_config(planner)
         first = GoalLogic(config.make_object(planner), striker, cfg, self._on_strike,
                           self._on_status, functools.partial(self._on_model, PUCK),
-                          estimator=estimator, clock=self._planner_clock)
+                          estimator=estimator, clock=self._planner_clock,
+                          preparer=self.preparer)
         logics = {PUCK: first}
         for n in planner.get('neighbours.names', []):
             logics[n] = GoalLogic(config.make_neighbour(planner, n), striker, cfg,
                                   self._on_strike, self._on_status,
                                   functools.partial(self._on_model, n),
-                                  estimator=first.estimator, clock=self._planner_clock, name=n)
+                                  estimator=first.estimator, clock=self._planner_clock, name=n,
+                                  preparer=self.preparer)
         return logics
 
     def _on_status(self, task):

@@ -173,11 +173,15 @@ class GoalLogic:
 
     def __init__(self, obj, striker, config: GoalConfig, strike, status, model=None, log=None,
                  estimator: TableEstimator = None, clock=None, name='puck',
-                 pose_source='puck/pose', planner=None, wake=None):
+                 pose_source='puck/pose', planner=None, wake=None, preparer=None):
         self.name, self.pose_source = name, pose_source
         #: where plans are computed: None here, at once; else an executor (``submit``), and
         #: ``wake()`` is called from its thread when a plan is done (the caller then steps)
         self.planner, self._wake = planner, wake or (lambda: None)
+        #: where the models ahead are prepared (:meth:`_prepare`): None, nowhere (each plan
+        #: computes what it needs); else an executor of its own, so that no plan queues
+        #: behind a preparation
+        self.preparer = preparer
         self._pending = None     #: _Pending plan in the planner's hands
         self._strike_cb, self._status_cb = strike, status
         #: reads the clock [s] when a strike is sent: a plan takes time, and the strike's
@@ -254,15 +258,13 @@ class GoalLogic:
         """
         Prepare the planning of every model the next plan may take, off the callback path.
 
-        Done while the object lies still, so that the next goal's first strike need not wait
-        for it (with a planner thread, there; without, at once).  Failures are left to the
-        plan, which reports them.
+        Done while the object lies still, on :attr:`preparer`, so that the next goal's first
+        strike need not wait for it; it changes no plan, only when its work is done.  Failures
+        are left to the plan, which reports them.
         """
-        job = functools.partial(_prepare_models, self.obj, self.striker, self._models_ahead())
-        if self.planner is None:
-            job()
-        else:
-            self.planner.submit(job)
+        if self.preparer is not None:
+            self.preparer.submit(functools.partial(_prepare_models, self.obj, self.striker,
+                                                   self._models_ahead()))
 
     def _models_ahead(self):
         """

@@ -79,6 +79,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 import math
+import threading
 
 import numpy as np
 
@@ -154,15 +155,19 @@ def _key(obj):
 def policy_constants(obj, striker, model: ErrorModel) -> PolicyConstants:
     """Constants of :class:`PolicyConstants` (cached per object shape, striker and model)."""
     key = (_key(obj), striker, model)
-    if key not in _CACHE:
-        while len(_CACHE) >= _CACHE_SIZE:
-            del _CACHE[next(iter(_CACHE))]       # the oldest: those prepared last are kept
-        _CACHE[key] = _compute(obj, striker, model)
-    return _CACHE[key]
+    consts = _CACHE.get(key)
+    if consts is None:
+        consts = _compute(obj, striker, model)   # outside the lock: a thread may prepare
+        with _CACHE_LOCK:
+            while len(_CACHE) >= _CACHE_SIZE:
+                del _CACHE[next(iter(_CACHE))]   # the oldest: those prepared last are kept
+            _CACHE[key] = consts
+    return consts
 
 
 _CACHE = {}
 _CACHE_SIZE = 256
+_CACHE_LOCK = threading.Lock()
 
 
 def _levels(model):

@@ -78,6 +78,9 @@ class PlannerNode(Node):
         # Plans are made off the executor's thread, so that no plan delays a pose, a timer or
         # a status; a finished plan wakes the executor (a guard condition) to be taken at once.
         self._planner = ThreadPoolExecutor(max_workers=1, thread_name_prefix='impulse_plan')
+        # What the next plans will need is prepared on a thread of its own: no plan waits
+        # behind it (each object's models are prepared after every update of the table).
+        self._preparer = ThreadPoolExecutor(max_workers=1, thread_name_prefix='impulse_prepare')
         self._plan_done = self.create_guard_condition(self._tick)
         self._strike_stamp = None            #: [ns] stamp of the last strike sent
         self._refusals_seen = {}             #: driver status name → its refused count
@@ -149,6 +152,7 @@ class PlannerNode(Node):
                              self._publish_status, functools.partial(self._on_model, name),
                              self._log, estimator, clock=self._now, name=name,
                              pose_source=source, planner=self._planner,
+                             preparer=self._preparer,
                              wake=self._plan_done.trigger)
         logics = {FIRST_OBJECT: logic(FIRST_OBJECT, setup.obj, 'puck/pose')}
         for name, body in setup.neighbours.items():
@@ -299,6 +303,7 @@ class PlannerNode(Node):
     def destroy_node(self):
         """Drop the plans not started, let the one under way end, then destroy the node."""
         self._planner.shutdown(wait=True, cancel_futures=True)
+        self._preparer.shutdown(wait=True, cancel_futures=True)
         super().destroy_node()
 
     def _publish_statuses(self, statuses):

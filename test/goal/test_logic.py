@@ -5,7 +5,7 @@ from impulse_ros import config
 from impulse_ros.goal import GoalConfig, GoalLogic, GoalState
 from impulse_ros.goal import logic as logic_module
 from impulse_ros.mechanics import Pose2D, SlidingObject, Striker
-from impulse_ros.virtual_table import VirtualTable
+from impulse_ros.virtual_table import AT_ONCE, VirtualTable
 import pytest
 
 DEFAULTS = {s.name: s.default for s in config.OBJECT + config.PLANNER + config.SIM}
@@ -184,7 +184,7 @@ def test_a_new_model_prepares_its_policy_constants_before_the_next_goal(monkeypa
     # still after the update, the next goal's first strike does not wait for them.
     from impulse_ros.goal import logic
     from impulse_ros.mechanics import policy
-    vt = VirtualTable(dict(DEFAULTS), dict(DEFAULTS, **TABLE))
+    vt = VirtualTable(dict(DEFAULTS), dict(DEFAULTS, **TABLE), preparer=AT_ONCE)
     vt.settle(0.5)
     assert vt.run_goal(0.4, 0.1, 1.0).state is GoalState.SUCCEEDED
     assert vt.logic.estimator.updates >= 1
@@ -334,8 +334,6 @@ def held_recorder():
     held = Held()
     r.logic = GoalLogic(SlidingObject(0.17, 0.038, support='ring'), Striker(), GoalConfig(),
                         r.strikes.append, r._status, planner=held, wake=held.wake)
-    while held.jobs:   # the models ahead, prepared on the planner's thread from the start
-        held.finish()
     return r, held
 
 
@@ -408,7 +406,7 @@ def test_after_learning_the_next_plan_s_model_is_the_one_prepared(monkeypatch):
         return real_plan(obj, striker, start, goal, model, world, **kwargs)
     monkeypatch.setattr(logic_module, 'prepare_plans', prepare)
     monkeypatch.setattr(logic_module, 'plan_goal_in_world', plan)
-    vt = VirtualTable(dict(DEFAULTS), dict(DEFAULTS, **TABLE, **NOISY))
+    vt = VirtualTable(dict(DEFAULTS), dict(DEFAULTS, **TABLE, **NOISY), preparer=AT_ONCE)
     for goal in ((0.3, 0.1, 1.0), (0.0, -0.2, -1.0), (-0.3, 0.1, 2.0)):
         assert vt.run_goal(*goal).state is GoalState.SUCCEEDED
     # The first plan included, and however long the object lay still before it (a longer
