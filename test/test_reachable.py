@@ -7,6 +7,8 @@ from impulse_ros.mechanics import Pose2D
 from impulse_ros.mechanics.scene import Table
 import pytest
 
+#: The study plans bank shots and caroms over a grid of goals (about 40 s in all).
+pytestmark = pytest.mark.slow
 STEP = 0.45
 
 

@@ -114,6 +114,7 @@ def test_plot_cli_writes_decodable_pngs(tmp_path):
         assert f'{name} (800×600 px)' in p.stdout
 
 
+@pytest.mark.slow
 def test_plot_cli_draws_the_reachable_sets_only_when_asked(tmp_path):
     from matplotlib import image
 
