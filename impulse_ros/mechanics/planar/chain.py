@@ -48,6 +48,7 @@ energy wins.
 from __future__ import annotations
 
 import math
+import threading
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -247,9 +248,13 @@ def strike_table(obj, friction):
     """
     cache = obj.strike_tables
     key = float(friction)
-    if key not in cache:
-        cache[key] = StrikeTable(obj, key)
-    return cache[key]
+    with _TABLE_LOCK:   # built once, also when a preparing thread and a planning one ask at once
+        if key not in cache:
+            cache[key] = StrikeTable(obj, key)
+        return cache[key]
+
+
+_TABLE_LOCK = threading.RLock()
 
 
 def _energy(obj, twists):
