@@ -27,7 +27,7 @@ import numpy as np
 from . import validate as check
 from .geometry import pose_after_slide
 from .striker import Striker
-from .symmetric.impact import routh_impact
+from .symmetric.impact import rim_frame, routh_impact
 from .symmetric.sliding import SlidingObject
 from .symmetric.strategy import StrikePlan
 
@@ -200,13 +200,11 @@ def _impact_frame(obj, striker, plan):
     None for the frame when the contact lies off the rim.
     """
     r = obj.radius
-    cx, cy = plan.start.x, plan.start.y
-    dx, dy = plan.strike.contact[0] - cx, plan.strike.contact[1] - cy
-    dist = math.hypot(dx, dy)
-    if not (math.isfinite(dist) and abs(dist - r) <= 1e-6 * r + 1e-9):
+    try:
+        n, t = rim_frame((plan.start.x, plan.start.y), plan.strike.contact, r,
+                         1e-6 * r + 1e-9)
+    except ValueError:
         return None, None, 0.0
-    n = (-dx / dist, -dy / dist)
-    t = (-n[1], n[0])
     m, inertia = obj.mass, obj.inertia
     return n, t, striker.friction * m * (1.0 + striker.restitution) * (1.0 / m + r * r / inertia)
 

@@ -39,7 +39,13 @@ __all__ = [
 ]
 
 
-def _rim_frame(center, contact, radius, tol):
+def rim_frame(center, contact, radius, tol):
+    """
+    Return the contact's inward normal n and tangent t = ẑ × n (unit pairs, world frame).
+
+    Raises ValueError when ``contact`` lies farther than ``tol`` [m] off the rim of
+    ``radius`` [m] about ``center`` (internal callers: arguments already checked).
+    """
     dx, dy = contact[0] - center[0], contact[1] - center[1]
     dist = math.hypot(dx, dy)
     if not (math.isfinite(dist) and abs(dist - radius) <= tol):
@@ -77,7 +83,7 @@ def routh_impact(obj, striker: Striker, center, contact, velocity, tol):
     """
     vx, vy = velocity
     m, inertia, r = obj.mass, obj.inertia, obj.radius
-    n, t = _rim_frame(center, contact, r, tol)
+    n, t = rim_frame(center, contact, r, tol)
     un = vx * n[0] + vy * n[1]
     ut = vx * t[0] + vy * t[1]
     if un <= 0.0:
