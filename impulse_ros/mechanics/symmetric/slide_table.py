@@ -40,7 +40,7 @@ import functools
 import math
 
 import numpy as np
-from scipy import integrate, interpolate, optimize
+from scipy import interpolate, optimize
 
 from .support import SupportDistribution
 from .. import validate as check
@@ -48,6 +48,11 @@ from .. import validate as check
 __all__ = ['SlideTable', 'HALF_PI']
 
 HALF_PI = 0.5 * math.pi
+FLOW_RATIO = 1.003  #: growth of the flow grid's steps away from a special point
+FLOW_LOG = math.log(FLOW_RATIO)
+# Four-point Gauss–Lobatto on [0, 1] (exact to degree 5): the ends are the grid's own nodes.
+_LOBATTO_X = np.array([0.5 - 0.5 / math.sqrt(5.0), 0.5 + 0.5 / math.sqrt(5.0)])
+_LOBATTO_W = np.array([1.0 / 12.0, 5.0 / 12.0, 5.0 / 12.0])
 # Radau IIA, three stages (order 5, L-stable): nodes and coefficient matrix.
 _S6 = math.sqrt(6.0)
 _RADAU_C = np.array([(4.0 - _S6) / 10.0, (4.0 + _S6) / 10.0, 1.0])
@@ -245,7 +250,7 @@ class SlideTable:
 
     def warm_up(self):
         """
-        Build the master trajectories of the β-flow now (about 0.5 s), not on first use.
+        Build the master trajectories of the β-flow now (0.03–1 s), not on first use.
 
         Only :meth:`angle_path` (trajectories) needs them; a node that plays
         trajectories calls this at start-up so that no strike waits for it.
@@ -256,59 +261,79 @@ class SlideTable:
 
     def _build_flow(self, roots, span=1e9):
         """
-        One master trajectory b(s) of dβ/dσ = −B/A per flow interval.
+        One master trajectory b(s) of dβ/dσ = −B/A per flow interval, by quadrature.
 
-        The flow is autonomous, so the velocity angle after σ from β0 is
-        b(S(β0) + σ) with S the inverse of b: any trajectory is a shift of these.
-        Each is integrated from the interval's middle until it is within 1e-12
-        of both fixed points (the puck's algebraic approach to β = 0 needs a
-        long σ range, which the adaptive steps cover cheaply).
+        The flow is autonomous, so the velocity angle after σ from β0 is b(S(β0) + σ) with
+        S(β) = ∫_mid^β −A/B dβ' the inverse of b: any trajectory is a shift of these.  S is
+        summed by Gauss–Lobatto on a grid graded geometrically (:data:`FLOW_RATIO`) towards
+        the fixed points, to within 1e-12 of them where S diverges, and towards the support's
+        breakpoints and kinks, with A and B evaluated at every node in one vectorised call;
+        b is the cubic Hermite spline through (S_k, β_k) with the exact slopes −B/A.  The
+        puck's algebraic approach to β = 0 is cut where |S| exceeds ``span``.
         """
-
-        def rhs(_, y):
-            a, b = self.coefficients_unchecked(min(max(y[0], 0.0), HALF_PI))
-            return [-float(b) / float(a)]
-
+        singular = set(self.support.breakpoints) | set(getattr(self.support, 'kinks', ()))
         flows = []
         for lo, hi in zip(roots[:-1], roots[1:]):
-            mid = 0.5 * (lo + hi)
-
-            def near(_, y, lo=lo, hi=hi):
-                return min(y[0] - lo, hi - y[0]) - 1e-12 * max(1.0, hi)
-
-            near.terminal = True
-            parts = []
-            for direction in (-1.0, 1.0):
-                sol = integrate.solve_ivp(
-                    rhs,
-                    (0.0, direction * span),
-                    [mid],
-                    method='DOP853',
-                    rtol=1e-10,
-                    atol=1e-14,
-                    dense_output=True,
-                    events=near,
-                )
-                t = sol.t
-                fine = (
-                    t[:-1, None] + np.linspace(0.0, 1.0, 33)[None, :-1] * np.diff(t)[:, None]
-                ).ravel()
-                grid = np.append(fine, t[-1])
-                parts.append((grid, sol.sol(grid)[0]))
-            s_all = np.concatenate([parts[0][0][::-1], parts[1][0][1:]])
-            b_all = np.clip(np.concatenate([parts[0][1][::-1], parts[1][1][1:]]), lo, hi)
-            if b_all[0] > b_all[-1]:  # B > 0: β decreases along σ
-                b_inc, s_inc = b_all[::-1], s_all[::-1]
-            else:
-                b_inc, s_inc = b_all, s_all
-            keep = np.concatenate([[True], np.diff(b_inc) > 0])
-            uniq = np.concatenate([[True], np.diff(s_all) > 0])
-            a, b = self.coefficients_unchecked(b_all[uniq])
+            gap = 1e-12 * max(1.0, hi)
+            beta, step = self._flow_grid(lo, hi, gap, sorted(x for x in singular if lo < x < hi))
+            inner = beta[:-1, None] + _LOBATTO_X[None] * step[:, None]
+            a, b = self.coefficients_unchecked(np.concatenate([beta, inner.ravel()]))
+            with np.errstate(divide='ignore', invalid='ignore'):
+                rate = -b / a                                      # dβ/dσ
+                slope = 1.0 / rate                                 # dS/dβ
+            n = beta.size
+            ds = step * (_LOBATTO_W[0] * (slope[:n - 1] + slope[1:n])
+                         + slope[n:].reshape(-1, 2) @ _LOBATTO_W[1:3])
+            mid = int(np.searchsorted(beta, 0.5 * (lo + hi)))
+            first, s = self._flow_outward(ds, mid, span)
+            beta, rate = beta[first:first + s.size], rate[first:first + s.size]
+            order = np.argsort(s)
+            keep = np.concatenate([[True], np.diff(s[order]) > 0])
             path = interpolate.CubicHermiteSpline(
-                s_all[uniq], b_all[uniq], -b / a, extrapolate=False
+                s[order][keep], beta[order][keep], rate[order][keep], extrapolate=False
             )
-            flows.append((lo, hi, path, b_inc[keep], s_inc[keep]))
+            flows.append((lo, hi, path, beta, s))
         return flows
+
+    @staticmethod
+    def _flow_outward(ds, mid, span):
+        """
+        Return (first node, S at the nodes kept), S summed outwards from node ``mid`` (S = 0).
+
+        ``ds`` are the steps' increments of S; the sum on each side stops before the first
+        increment that is not finite or has not the sign of the middle one (B at its rounding
+        error next to a fixed point) or where |S| would exceed ``span``.
+        """
+        sign = np.sign(ds[mid])
+
+        def side(inc):
+            total = np.cumsum(inc)
+            good = np.minimum.accumulate(
+                np.isfinite(total) & (np.sign(inc) == sign) & (np.abs(total) <= span))
+            return total[good]
+        right, left = side(ds[mid:]), -side(ds[:mid][::-1])
+        return mid - left.size, np.concatenate([left[::-1], [0.0], right])
+
+    @staticmethod
+    def _flow_grid(lo, hi, gap, singular):
+        """
+        Nodes in [lo + gap, hi − gap] and their steps, graded towards every special point.
+
+        Between consecutive special points (the fixed points lo and hi, the interval's middle,
+        the ``singular`` points) the distance to the nearer end grows by :data:`FLOW_RATIO`
+        a step from ``gap`` to half the piece.
+        """
+        points = sorted({lo, 0.5 * (lo + hi), hi, *singular})
+        nodes = []
+        for p, q in zip(points[:-1], points[1:]):
+            half = 0.5 * (q - p)
+            grow = (np.geomspace(gap, half, int(math.log(half / gap) / FLOW_LOG) + 2)
+                    if half > gap else np.array([half]))
+            left = p + grow if p == lo else np.concatenate([[p], p + grow])
+            right = q - grow[::-1] if q == hi else np.concatenate([q - grow[::-1], [q]])
+            nodes.append(np.concatenate([left[:-1], right]))
+        beta = np.unique(np.concatenate(nodes))
+        return beta, np.diff(beta)
 
     def angle_path(self, beta0, sigma):
         """Velocity angle after log-speed drop σ (array, ≥ 0) from β0 [rad]."""

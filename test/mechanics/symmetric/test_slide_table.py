@@ -1,0 +1,58 @@
+"""The flow of the velocity angle (SlideTable.angle_path) against a direct integration."""
+import math
+
+from impulse_ros.mechanics import SlidingObject
+from impulse_ros.mechanics.symmetric.slide_table import HALF_PI
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+SIGMA = np.concatenate([[0.0], np.geomspace(1e-4, 25.0, 60)])
+
+
+def direct_flow(table, beta0, sigma):
+    """dβ/dσ = −B/A from β0 by DOP853 at rtol 1e-12, on the table's own A, B."""
+    def rhs(_, y):
+        a, b = table.coefficients_unchecked(min(max(y[0], 0.0), HALF_PI))
+        return [-float(b) / float(a)]
+    sol = solve_ivp(rhs, (0.0, sigma[-1]), [beta0], method='DOP853', rtol=1e-12, atol=1e-15,
+                    dense_output=True)
+    return sol.sol(sigma)[0]
+
+
+LATER_STARTS = [pytest.param(b, marks=pytest.mark.slow) for b in (1e-4, 1.2, HALF_PI - 1e-4)]
+
+
+@pytest.mark.parametrize('beta0', [0.3, *LATER_STARTS])
+def test_the_velocity_angle_follows_its_flow(obj, beta0):
+    table = obj.table
+    err = np.max(np.abs(table.angle_path(beta0, SIGMA) - direct_flow(table, beta0, SIGMA)))
+    assert err < 1e-9
+
+
+@pytest.mark.slow
+def test_a_profile_with_kinks_follows_its_flow():
+    obj = SlidingObject(0.1, 0.05, support='profile', friction=0.2,
+                        support_profile=([0.0, 0.02, 0.035, 0.05], [1.0, 0.3, 2.0, 0.5]))
+    for beta0 in (0.05, 0.8, 1.5):
+        path = obj.table.angle_path(beta0, SIGMA)
+        assert np.max(np.abs(path - direct_flow(obj.table, beta0, SIGMA))) < 1e-9
+
+
+def test_fixed_points_stay_and_the_flow_approaches_an_attractor(obj):
+    table = obj.table
+    for root in (0.0, HALF_PI, *table.stable_points):
+        assert np.all(table.angle_path(root, SIGMA) == root)
+    path = table.angle_path(0.7, np.geomspace(1.0, 1e6, 13))
+    gap = np.min(np.abs(path[:, None] - np.array(table.stable_points)[None]), axis=1)
+    assert np.all(np.diff(gap) < 0.0) or gap[-1] < 1e-12
+
+
+def test_a_puck_s_spin_dies_first_algebraically():
+    # Solid-cylinder inertia on a ring (a hockey puck): B > 0 throughout, β → 0 slowly.
+    puck = SlidingObject(0.17, 0.038, support='ring', friction=0.2)
+    path = puck.table.angle_path(1.0, np.array([1.0, 10.0, 100.0, 1000.0]))
+    assert np.all(np.diff(path) < 0.0) and path[-1] > 0.0
+    assert path[-1] == pytest.approx(direct_flow(puck.table, 1.0, np.array([1000.0]))[0],
+                                     abs=1e-9)
+    assert math.isclose(puck.table.angle_path(1.0, np.array([0.0]))[0], 1.0, abs_tol=1e-14)
