@@ -202,8 +202,19 @@ def _robust_line(t, q):
     with np.errstate(divide='ignore', invalid='ignore'):
         pair = (q[None, :, :] - q[:, None, :]) / dt[:, :, None]
     pair[dt == 0.0] = np.nan
-    slope = np.median(np.nanmedian(pair, axis=1), axis=0)
+    slope = np.median(nanmedian_rows(pair), axis=0)
     return np.median(q - np.outer(t, slope), axis=0), slope
+
+
+def nanmedian_rows(a):
+    """``np.nanmedian(a, axis=1)`` of an (n, n, k) array, without its masked-array slow path."""
+    ordered = np.sort(a, axis=1)                  # NaNs sort last
+    count = np.sum(~np.isnan(a), axis=1, keepdims=True)
+    lo = np.take_along_axis(ordered, np.maximum(count - 1, 0) // 2, axis=1)
+    hi = np.take_along_axis(ordered, count // 2, axis=1)
+    out = 0.5 * (lo + hi)[:, 0]
+    out[count[:, 0] == 0] = np.nan
+    return out
 
 
 class RestDetector:

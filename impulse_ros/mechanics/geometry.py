@@ -46,6 +46,9 @@ class Pose2D:
     theta: float = 0.0
 
     def __post_init__(self):
+        if (type(self.x) is float and type(self.y) is float and type(self.theta) is float
+                and math.isfinite(self.x + self.y + self.theta)):
+            return                        # finite floats already: nothing to check or convert
         for name, unit in (('x', 'm'), ('y', 'm'), ('theta', 'rad')):
             object.__setattr__(
                 self, name, check.real(f'pose {name}', getattr(self, name), unit)

@@ -40,6 +40,8 @@ def _fmt(value, unit):
 
 def as_float(name, value, unit=''):
     """Return ``value`` as a float, or raise TypeError naming ``name``."""
+    if type(value) is float:              # the common case, without the ABC checks below
+        return value
     if isinstance(value, (bool, np.bool_)) or not (
         isinstance(value, numbers.Real)
         or (isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in 'iuf')

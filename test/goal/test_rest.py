@@ -207,3 +207,15 @@ def test_outliers_in_a_row_suspend_rest_without_losing_the_run():
     det.add(1.04, Pose2D(0.0, 0.0, 0.0))
     assert det.at_rest and det.estimate().samples == n + 1 and det.estimate().outliers == 2
     assert det.restarts == 0
+
+
+def test_the_repeated_median_ignores_exactly_the_missing_pairs():
+    from impulse_ros.goal.rest import nanmedian_rows
+    rng = np.random.default_rng(3)
+    for n in (1, 2, 3, 6, 11):
+        a = rng.normal(size=(n, n, 3))
+        a[rng.random((n, n)) < 0.3] = np.nan
+        a[0, :, 1] = np.nan                            # a row with nothing left
+        with np.errstate(all='ignore'), pytest.warns(RuntimeWarning):
+            want = np.nanmedian(a, axis=1)
+        np.testing.assert_array_equal(nanmedian_rows(a), want)

@@ -51,6 +51,16 @@ def test_pose_stores_floats_and_defaults_theta_to_zero():
     p = Pose2D(1, np.int64(2))
     assert (p.x, p.y, p.theta) == (1.0, 2.0, 0.0)
     assert all(type(v) is float for v in (p.x, p.y, p.theta))
+    q = Pose2D(np.float64(0.5), 1.0, np.float32(0.25))
+    assert all(type(v) is float for v in (q.x, q.y, q.theta))
+
+
+def test_pose_accepts_finite_fields_whose_sum_overflows():
+    # Plain finite floats skip the per-field checks; their sum overflowing must not refuse them.
+    p = Pose2D(1e308, 1e308, 1e308)
+    assert (p.x, p.y, p.theta) == (1e308, 1e308, 1e308)
+    with pytest.raises(ValueError, match='pose theta must be finite'):
+        Pose2D(1e308, 1e308, math.nan)
 
 
 # -- metric helpers ----------------------------------------------------------------------------
