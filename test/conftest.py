@@ -30,11 +30,27 @@ import pytest  # noqa: E402
 NODES = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'nodes')
 
 
-def pytest_collection_modifyitems(items):
-    """Mark every test of the nodes' folder ``ros``: they run real nodes on real DDS."""
+def pytest_addoption(parser):
+    parser.addoption(
+        '--slow', action='store_true',
+        help='also run the long reference checks marked slow (scripts/test and CI do)')
+
+
+def pytest_collection_modifyitems(config, items):
+    """
+    Mark every test of the nodes' folder ``ros``; skip the ``slow`` ones unless asked for.
+
+    Node tests run real nodes on real DDS.  The long reference checks run with ``--slow``
+    (``scripts/test``, hence CI, passes it) or when ``-m`` names ``slow`` itself, as numpy and
+    scipy leave theirs to a full mode, so that ``pytest -m 'not ros'`` stays quick.
+    """
+    run_slow = config.getoption('--slow') or 'slow' in (config.getoption('-m') or '')
+    skip = pytest.mark.skip(reason='a long reference check: run with --slow')
     for item in items:
         if str(item.path).startswith(NODES + os.sep):
             item.add_marker(pytest.mark.ros)
+        if not run_slow and item.get_closest_marker('slow') is not None:
+            item.add_marker(skip)
 
 
 SHAPES = {

@@ -127,6 +127,7 @@ def _scene_values(neighbours):
     return values
 
 
+@pytest.mark.slow
 def test_goals_on_a_table_with_neighbours_are_reached_without_touching_them():
     values = _scene_values({'ring': (0.3, 0.0), 'post': (-0.2, 0.25)})
     vt = VirtualTable(dict(values), dict(values))
@@ -156,6 +157,7 @@ def test_the_sim_plays_a_contact_the_planner_was_not_told_of():
     assert out.contacts >= 1 and out.displaced > 0.05    # the sim shows it
 
 
+@pytest.mark.slow
 def test_on_an_unknown_table_bank_shots_teach_the_cushions():
     """The real tracker, an unknown surface, striker and cushions: learning converges."""
     tracker = {'sim.pose_noise.position': 5e-4, 'sim.pose_noise.angle': 5e-3,

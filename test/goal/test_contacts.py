@@ -49,6 +49,7 @@ def bank_shots(est, rng, count):
                          shot.plan.strike, shot.plan.contacts)
 
 
+@pytest.mark.slow
 def test_bank_shots_teach_the_cushion_and_nothing_of_the_objects():
     rng = np.random.default_rng(7)
     truth = PRIOR.with_contacts((0.65, 0.3), (0.9, 0.1))

@@ -37,7 +37,8 @@ def _converged_reference(obj, vx, vy, omega):
     return sol.y[:3, -1]
 
 
-@pytest.mark.parametrize('q', [0.5, 0.3, 0.75])
+@pytest.mark.parametrize('q', [0.5, pytest.param(0.3, marks=pytest.mark.slow),
+                               pytest.param(0.75, marks=pytest.mark.slow)])
 @pytest.mark.parametrize('twist', [(1.0, 0.0, 10.0), (0.5, 0.1, -5.0), (0.3, 0.0, 15.0),
                                    (0.8, -0.3, 1.0)])
 def test_barbell_matches_regularised_brute_force(q, twist):

@@ -138,6 +138,7 @@ def test_a_goal_off_the_table_or_on_a_neighbour_is_refused(goal, word):
 WIDE = ErrorModel(friction_spread=0.9, direction_error=0.12)   #: a table not learnt yet
 
 
+@pytest.mark.slow
 def test_under_a_wide_model_a_blocked_goal_gets_a_clear_probe_or_is_refused():
     w = world({'ring': (PUCK, Pose2D(0.3, 0.0, 0.0)), 'post': (PUCK, Pose2D(-0.25, 0.2, 0.0))})
     goal = Pose2D(0.6, 0.0, 0.5)

@@ -61,8 +61,12 @@ def assert_lands(shot, ref, goal):
     assert tuple(dict.fromkeys(met)) == tuple(dict.fromkeys(shot.contacts))
 
 
-@pytest.mark.parametrize('cushions', [('x_min',), ('y_min',), ('x_max',), ('y_max',),
-                                      ('x_min', 'x_max'), ('y_max', 'y_min')])
+SLOW_CUSHIONS = (('y_min',), ('x_max',), ('y_max',), ('x_min', 'x_max'))
+
+
+@pytest.mark.parametrize('cushions', [('x_min',), ('y_max', 'y_min'),
+                                      *(pytest.param(c, marks=pytest.mark.slow)
+                                        for c in SLOW_CUSHIONS)])
 def test_a_bank_shot_lands_on_its_goal_by_brute_force(cushions):
     shot = shots.bank_shot(PUCK, STRIKER, START, GOAL, world(), cushions, angle_tolerance=1e-6)
     assert shot.mode == 'bank' and shot.contacts == cushions and shot.residual[0] < 1e-9
