@@ -65,6 +65,7 @@ def test_bank_shots_teach_the_cushion_and_nothing_of_the_objects():
     assert est.updates == 12
 
 
+@pytest.mark.slow
 def test_caroms_teach_the_objects_and_nothing_of_the_cushions():
     rng = np.random.default_rng(3)
     truth = PRIOR.with_contacts((0.8, 0.2), (0.75, 0.15))

@@ -144,12 +144,7 @@ class PlanarObject(Body):
 
     # -- geometry ---------------------------------------------------------------------------
     def outline(self, n=32):
-        """
-        Return a closed list of body-frame boundary points [m] for drawing.
-
-        Polygon: its vertices, first repeated.  Barbell: the +x end circle, the rod, the −x end
-        circle and back along the rod, as one polyline of ``n`` points per circle.
-        """
+        """Return a closed list of body-frame boundary points [m] (``n`` a circle) for drawing."""
         return self.support.outline(n)
 
     def boundary_point(self, pose, contact, tolerance):
