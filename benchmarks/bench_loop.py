@@ -66,7 +66,8 @@ def run(time_scale, goals, rate=200.0, learn=False, extra=()):
         Odometry,
         'puck/odom',
         lambda m: odoms.append(
-            (_sec(m.header.stamp), m.pose.pose.position.x, m.pose.pose.position.y)
+            (_sec(m.header.stamp), m.pose.pose.position.x, m.pose.pose.position.y,
+             2.0 * math.atan2(m.pose.pose.orientation.z, m.pose.pose.orientation.w))
         ),
         1000,
     )
@@ -89,15 +90,22 @@ def run(time_scale, goals, rate=200.0, learn=False, extra=()):
             n0 = len(arrivals)
             t0 = time.perf_counter()
             client.send(*goal)
-            _spin_until(ex, lambda: len(arrivals) > n0, 10)
+            if not _spin_until(ex, lambda: len(arrivals) > n0, 10):
+                _spin_until(ex, lambda: client.outcome() is not None, 10)
+                raise RuntimeError(f'goal {goal} got no strike in 10 s; its outcome: '
+                                   f'{client.outcome()}')
             latencies.append(arrivals[n0] - t0)
             _spin_until(ex, lambda: client.outcome() is not None, 60)
-            _spin_until(ex, lambda: False, 0.2)  # drain the pose queue
-            rest = (client.pose.x, client.pose.y, client.pose.theta)
-            rest_xy = odoms[-1][1:]
+            # This process lags a 1000 Hz stream on two cores by up to a few tenths of a
+            # second: the rest is the truth's odometry once what was stamped after the
+            # outcome has arrived (at 500x the slide is over long before).
+            done = time.time()
+            _spin_until(ex, lambda: odoms[-1][0] > done, 10)
+            rest = odoms[-1][1:]
             # Slide wall time: from the command's stamp to the first odometry stamped at rest
-            # (None when this process lost the odometry of that slide: 1000 Hz on 2 cores).
-            at_rest = [t for t, x, y in odoms if t > stamps[n0] and (x, y) == rest_xy]
+            # (None when this process lost the odometry of that slide).
+            at_rest = [t for t, x, y, _ in odoms
+                       if t > stamps[n0] and math.hypot(x - rest[0], y - rest[1]) <= 1e-9]
             walls.append(min(at_rest) - stamps[n0] if at_rest else None)
             rests.append(rest)
     finally:
@@ -131,6 +139,11 @@ def main(argv=None):
         ratios = [w1 / w2 for w1, w2 in timed]
         dp = max(math.hypot(r1[0] - r2[0], r1[1] - r2[1]) for r1, r2 in zip(rest_rt, rest_fast))
         da = max(abs(r1[2] - r2[2]) for r1, r2 in zip(rest_rt, rest_fast))
+        if not timed:
+            print(f'slide wall time: the odometry of all {len(some)} slides was lost in one of '
+                  f'the runs (1000 Hz on a loaded machine); rest poses differ by at most '
+                  f'{dp:.1e} m, {da:.1e} rad')
+            return 1
         print(
             f'slide wall time over {len(timed)} of {len(some)} slides (the odometry of the '
             f'others was lost): time_scale 1 median '
