@@ -20,10 +20,14 @@ def direct_flow(table, beta0, sigma):
     return sol.sol(sigma)[0]
 
 
-LATER_STARTS = [pytest.param(b, marks=pytest.mark.slow) for b in (1e-4, 1.2, HALF_PI - 1e-4)]
+@pytest.mark.parametrize('beta0', [0.3, HALF_PI - 1e-4])
+def test_the_puck_s_velocity_angle_follows_its_flow(puck, beta0):
+    path = puck.table.angle_path(beta0, SIGMA)
+    assert np.max(np.abs(path - direct_flow(puck.table, beta0, SIGMA))) < 1e-9
 
 
-@pytest.mark.parametrize('beta0', [0.3, *LATER_STARTS])
+@pytest.mark.slow
+@pytest.mark.parametrize('beta0', [1e-4, 0.3, 1.2, HALF_PI - 1e-4])
 def test_the_velocity_angle_follows_its_flow(obj, beta0):
     table = obj.table
     err = np.max(np.abs(table.angle_path(beta0, SIGMA) - direct_flow(table, beta0, SIGMA)))
@@ -39,6 +43,7 @@ def test_a_profile_with_kinks_follows_its_flow():
         assert np.max(np.abs(path - direct_flow(obj.table, beta0, SIGMA))) < 1e-9
 
 
+@pytest.mark.slow
 def test_fixed_points_stay_and_the_flow_approaches_an_attractor(obj):
     table = obj.table
     for root in (0.0, HALF_PI, *table.stable_points):
@@ -56,3 +61,5 @@ def test_a_puck_s_spin_dies_first_algebraically():
     assert path[-1] == pytest.approx(direct_flow(puck.table, 1.0, np.array([1000.0]))[0],
                                      abs=1e-9)
     assert math.isclose(puck.table.angle_path(1.0, np.array([0.0]))[0], 1.0, abs_tol=1e-14)
+    for root in (0.0, HALF_PI):                      # pure slide, pure spin: they never change
+        assert np.all(puck.table.angle_path(root, SIGMA) == root)
