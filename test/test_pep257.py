@@ -5,13 +5,12 @@ import os
 
 from ament_pep257.main import main
 import pytest
-
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-PATHS = [os.path.join(ROOT, p) for p in ('impulse_ros', 'test', 'benchmarks', 'setup.py')]
+from test_flake8 import PART_IDS, PARTS, ROOT
 
 
 @pytest.mark.linter
 @pytest.mark.pep257
-def test_pep257():
-    rc = main(argv=PATHS)
+@pytest.mark.parametrize('part', PARTS, ids=PART_IDS)
+def test_pep257(part):
+    rc = main(argv=[os.path.join(ROOT, p) for p in part])
     assert rc == 0, 'Found code style errors / warnings'
