@@ -41,16 +41,25 @@ def pytest_collection_modifyitems(config, items):
     Mark every test of the nodes' folder ``ros``; skip the ``slow`` ones unless asked for.
 
     Node tests run real nodes on real DDS.  The long reference checks run with ``--slow``
-    (``scripts/test``, hence CI, passes it) or when ``-m`` names ``slow`` itself, as numpy and
-    scipy leave theirs to a full mode, so that ``pytest -m 'not ros'`` stays quick.
+    (``scripts/test``, hence CI, passes it), when ``-m`` names ``slow`` itself or when a test
+    is asked for by its node id, as numpy and scipy leave theirs to a full mode, so that
+    ``pytest -m 'not ros'`` stays quick.
     """
     run_slow = config.getoption('--slow') or 'slow' in (config.getoption('-m') or '')
+    named = tuple(_node_id(config, a) for a in config.args if '::' in a)   # asked for by name
     skip = pytest.mark.skip(reason='a long reference check: run with --slow')
     for item in items:
         if str(item.path).startswith(NODES + os.sep):
             item.add_marker(pytest.mark.ros)
-        if not run_slow and item.get_closest_marker('slow') is not None:
+        if (not run_slow and item.get_closest_marker('slow') is not None
+                and not item.nodeid.startswith(named)):
             item.add_marker(skip)
+
+
+def _node_id(config, arg):
+    """Return the node id of a ``path::name`` argument, relative to the rootdir."""
+    path, _, rest = arg.partition('::')
+    return os.path.relpath(os.path.abspath(path), str(config.rootpath)) + '::' + rest
 
 
 SHAPES = {
