@@ -287,11 +287,9 @@ class SlideTable:
             mid = int(np.searchsorted(beta, 0.5 * (lo + hi)))
             first, s = self._flow_outward(ds, mid, span)
             beta, rate = beta[first:first + s.size], rate[first:first + s.size]
-            order = np.argsort(s)
-            keep = np.concatenate([[True], np.diff(s[order]) > 0])
-            path = interpolate.CubicHermiteSpline(
-                s[order][keep], beta[order][keep], rate[order][keep], extrapolate=False
-            )
+            along = slice(None, None, 1 if s[-1] > s[0] else -1)   # S is strictly monotone
+            path = interpolate.CubicHermiteSpline(s[along], beta[along], rate[along],
+                                                  extrapolate=False)
             flows.append((lo, hi, path, beta, s))
         return flows
 
