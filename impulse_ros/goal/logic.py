@@ -23,8 +23,11 @@ the plan is done (``wake``; or within ``PLAN_WAIT``, when the step waits for it 
 at once) the next step takes it, unless the world it was made for has
 gone (another goal, a new model, the object or a neighbour moved, another object sliding):
 then it plans again, from what is known now.  So no plan, however slow, holds up a pose or
-a status, and none is struck on a world that has changed.  Without a planner, plans are made
-at once, in the step (the ROS-free loop and most tests).
+a status, and none is struck on a world that has changed.  A plan's report (the first
+strike's error bounds, the verdict) is no part of the strike: the strike is sent first, the
+planner then computes the report, and the STRIKING status says it once it is in (the goal
+moves on after; a status due before, say a preemption, says the strike without it).
+Without a planner, plans are made at once, in the step (the ROS-free loop and most tests).
 
 Time is honest: a strike's clock starts when it is sent, read from ``clock``
 after the plan is made, and the rest detector then counts only motion away
@@ -152,6 +155,15 @@ class _Pending:
 
 
 @dataclass
+class _Reporting:
+    """A strike sent, its plan's report (bounds, verdict) computed by the planner."""
+
+    task: object
+    goal_plan: object
+    future: object
+
+
+@dataclass
 class _Experiment:
     """One strike in flight, kept until its slide ends so that it can be learnt from."""
 
@@ -183,6 +195,8 @@ class GoalLogic:
         #: behind a preparation
         self.preparer = preparer
         self._pending = None     #: _Pending plan in the planner's hands
+        #: _Reporting: the strike sent last, whose status waits for its plan's report
+        self._reporting = None
         self._strike_cb, self._status_cb = strike, status
         #: reads the clock [s] when a strike is sent: a plan takes time, and the strike's
         #: clock starts when it leaves, not when the pose it was planned from arrived
@@ -359,6 +373,8 @@ class GoalLogic:
         if t - self._last_step > STALL:   # the planner itself was busy: poses are queued
             self._resumed = t
         self._last_step = t
+        if not self._collect_report():
+            return   # the strike's status (with its report) goes first
         self._finish_experiment(t)
         self._collect_plan(t)
         task = self.task
@@ -557,7 +573,7 @@ class GoalLogic:
                       f'twice: {repeated or "no motion within planner.strike_timeout"}')
             return
         sent = t if self._clock is None else self._clock()   # planning took time
-        task.plan, task.bounds, task.verdict = plan, goal_plan.bounds, goal_plan.verdict
+        task.plan, task.bounds, task.verdict = plan, None, None
         task.planned_strikes = task.strikes + len(goal_plan.strikes)
         task.strikes += 1
         task.strike_time = sent
@@ -574,8 +590,58 @@ class GoalLogic:
                                 if goal_plan.slides_free else self._shot_experiment(
                                     rest, plan, request, task.goal))
         self.rest.reset(sent * scale, reference=rest.pose)
-        self._set(task, GoalState.STRIKING,
-                  f'strike {task.strikes} of {task.planned_strikes} planned')
+        task.state = GoalState.STRIKING   # said once the report is in (:meth:`_report`)
+        task.reason = f'strike {task.strikes} of {task.planned_strikes} planned'
+        self._report(task, goal_plan)
+
+    def _report(self, task, goal_plan):
+        """
+        Report the strike just sent, with its plan's report (error bounds, verdict).
+
+        The report was left out of the strike's path: the planner computes it now (a quick
+        one is reported in this step), and the goal moves on once it is in.
+        """
+        if self.planner is None or goal_plan.reported:
+            self._striking(task, goal_plan, None)
+            return
+        future = self.planner.submit(goal_plan.resolve)
+        futures.wait([future], timeout=PLAN_WAIT)
+        self._reporting = _Reporting(task, goal_plan, future)
+        if not self._collect_report():
+            future.add_done_callback(lambda _: self._wake())
+
+    def _collect_report(self, drop=''):
+        """
+        Publish the strike's status once its report is in; whether none is awaited now.
+
+        ``drop``: why the status cannot wait (another status of the goal is due): it goes
+        out now, without the report if that is not in yet.
+        """
+        pending = self._reporting
+        if pending is None:
+            return True
+        if not (drop or pending.future.done()):
+            return False
+        self._reporting = None
+        self._striking(pending.task, pending.goal_plan, pending.future, drop)
+        return True
+
+    def _striking(self, task, goal_plan, future, drop=''):
+        """Say that ``task`` is STRIKING, with its plan's report where it is in."""
+        note = ''
+        try:
+            if future is None:
+                goal_plan.resolve()
+            elif not future.done():
+                note = f' (error report left out: {drop})'
+            else:
+                future.result()
+            if not note:
+                task.bounds, task.verdict = goal_plan.bounds, goal_plan.verdict
+        except (InfeasibleStrike, ValueError, ArithmeticError) as exc:   # the strike stands
+            note = f' (no error report: {exc})'
+        task.reason += note
+        self._status_cb(task)
 
     def _shot_experiment(self, rest, plan, request, goal):
         """Return the experiment of a shot (None if its cue is no longer known)."""
@@ -621,6 +687,9 @@ class GoalLogic:
             self._model_cb(self.estimator.estimate())
 
     def _set(self, task, state, reason):
+        pending = self._reporting
+        if pending is not None and pending.task is task:   # its strike is said first
+            self._collect_report(drop=f'{state.value} before it was in')
         task.state, task.reason = state, reason
         self._status_cb(task)
 

@@ -10,6 +10,7 @@ World frame REP-103/105; the strike's ``heading`` is the yaw of the inward conta
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -53,7 +54,7 @@ def plan_goal_for(obj, striker, start: Pose2D, goal: Pose2D, model, *, position_
 
     For a planar object the strikes come from :func:`plan_planar_strikes`, the bounds of
     the first from :func:`planar_error_bounds` (sampled) and the verdict from
-    :func:`planar_performability`.
+    :func:`planar_performability`; either way the report is deferred (:class:`GoalPlan`).
     """
     if not isinstance(obj, PlanarObject):
         return plan_goal(obj, striker, start, goal, model, position_tolerance=position_tolerance,
@@ -62,14 +63,22 @@ def plan_goal_for(obj, striker, start: Pose2D, goal: Pose2D, model, *, position_
              for leg in plan_planar_strikes(obj, striker, start, goal, max_strikes,
                                             (position_tolerance, angle_tolerance))]
     single = plans[0] if len(plans) == 1 else None
+    report = functools.partial(_planar_report, obj, striker, plans, model, goal,
+                               position_tolerance, angle_tolerance)
+    return GoalPlan(plans, single, '' if single else 'no single strike reaches the goal',
+                    report=report)
+
+
+def _planar_report(obj, striker, plans, model, goal, position_tolerance, angle_tolerance):
+    """Return the report of a planar plan: (bounds of the first strike, verdict)."""
+    single = plans[0] if len(plans) == 1 else None
     # A single strike may be planned to land near the goal (within a fraction of the
     # tolerance) rather than on it: its bounds are then measured from the goal itself.
     bounds = planar_error_bounds(obj, striker, plans[0], model, target=goal if single else None)
     verdict = planar_performability(obj, striker, plans, model, bounds=bounds,
                                     position_tolerance=position_tolerance,
                                     angle_tolerance=angle_tolerance)
-    return GoalPlan(plans, single, '' if single else 'no single strike reaches the goal', bounds,
-                    verdict)
+    return bounds, verdict
 
 
 def single_strike_for(obj, striker, start: Pose2D, goal: Pose2D) -> StrikePlan:

@@ -5,6 +5,7 @@ from impulse_ros import config
 from impulse_ros.goal import GoalConfig, GoalLogic, GoalState
 from impulse_ros.goal import logic as logic_module
 from impulse_ros.mechanics import Pose2D, SlidingObject, Striker
+from impulse_ros.mechanics.shapes import plan_goal_for
 from impulse_ros.virtual_table import AT_ONCE, VirtualTable
 import pytest
 
@@ -19,11 +20,13 @@ class Recorder:
 
     def __init__(self, **cfg):
         self.strikes, self.statuses = [], []
+        self.reports = []   #: (state, verdict, bounds) of each status
         self.logic = GoalLogic(SlidingObject(0.17, 0.038, support='ring'), Striker(),
                                GoalConfig(**cfg), self.strikes.append, self._status)
 
     def _status(self, task):
         self.statuses.append((task.id, task.state, task.reason))
+        self.reports.append((task.state, task.verdict, task.bounds))
 
     def still(self, t0, t1, pose=Pose2D(0.0, 0.0, 0.0), rate=50.0):
         t = t0
@@ -390,6 +393,49 @@ def test_a_plan_that_fails_elsewhere_ends_the_goal_with_its_reason():
     held.finish()
     r.logic.tick(t + 0.05)
     assert task.state is GoalState.REJECTED and task.reason.startswith('unreachable'), task
+
+
+def test_the_strike_goes_out_before_its_report_and_is_said_with_it():
+    r, held = held_recorder()
+    t = r.still(0.0, 0.5)
+    task = r.logic.on_goal(t, 'a', 0.3, 0.1, 0.5)
+    held.finish()                                # the plan
+    r.logic.tick(t)
+    assert len(r.strikes) == 1 and task.state is GoalState.STRIKING
+    assert len(held.jobs) == 1                   # its report, still being computed ...
+    assert GoalState.STRIKING not in [s for _, s, _ in r.statuses]   # ... is said with it
+    t = r.still(t, t + 0.3)                      # poses are taken meanwhile
+    assert task.state is GoalState.STRIKING and not held.jobs[1:]
+    held.finish()
+    assert held.woken == 2
+    r.logic.tick(t)
+    said = [(v, b) for s, v, b in r.reports if s is GoalState.STRIKING]
+    cfg = GoalConfig()
+    plan = plan_goal_for(r.logic.obj, r.logic.striker, r.strikes[0].plan.start,
+                         Pose2D(0.3, 0.1, 0.5), r.logic.model,
+                         position_tolerance=cfg.position_tolerance,
+                         angle_tolerance=cfg.angle_tolerance, max_strikes=cfg.max_strikes)
+    assert said == [(plan.verdict, plan.bounds)] and plan.verdict is not None
+    r.still(t, t + 0.1, Pose2D(0.01, 0.0, 0.0))  # it moves: the goal goes on
+    assert task.state is GoalState.SLIDING
+
+
+def test_a_goal_preempted_before_its_report_is_in_still_says_its_strike_first():
+    r, held = held_recorder()
+    t = r.still(0.0, 0.5)
+    r.logic.on_goal(t, 'a', 0.3, 0.1, 0.5)
+    held.finish()
+    r.logic.tick(t)                              # struck; the report is held
+    r.logic.on_goal(t + 0.01, 'b', -0.3, 0.2, 0.0)
+    said = [(s, reason) for i, s, reason in r.statuses if i == 'a']
+    assert [s for s, _ in said[-2:]] == [GoalState.STRIKING, GoalState.PREEMPTED]
+    assert 'error report left out: preempted' in said[-2][1]
+    striking = [rep for (i, _, _), rep in zip(r.statuses, r.reports)
+                if i == 'a' and rep[0] is GoalState.STRIKING]
+    assert striking == [(GoalState.STRIKING, None, None)]
+    held.finish()                                # the dropped report lands: nothing is said
+    r.logic.tick(t + 0.05)
+    assert [s for i, s, _ in r.statuses if i == 'a'][-1] is GoalState.PREEMPTED
 
 
 def test_after_learning_the_next_plan_s_model_is_the_one_prepared(monkeypatch):

@@ -18,6 +18,7 @@ the first strike is ever executed as planned.
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -190,14 +191,19 @@ def plan_goal_in_world(obj, striker, start: Pose2D, goal: Pose2D, model, world: 
             raise Blocked(why, blocked.blocker)
         verdict = Performability('no', 'maybe', 0, f'{why} under the model as learnt so far: '
                                  'a probe strike to learn from')
-        return GoalPlan([found], None, why, error_bounds_for(obj, striker, found, model),
-                        verdict, mode='probe')
+        return GoalPlan([found], None, why, mode='probe', report=functools.partial(
+            _first_bounds, verdict, obj, striker, found, model))
     _, w, strikes = min(routes, key=lambda r: r[0])
     reason = f'the direct strike is {blocked.reason}'
     verdict = Performability('no', 'maybe', 0, f'{reason}; routed through ({w.x:.3f}, '
                              f'{w.y:.3f}) m: no strike bound is proved for a route')
-    return GoalPlan(strikes, None, reason, error_bounds_for(obj, striker, strikes[0], model),
-                    verdict, mode='routed')
+    return GoalPlan(strikes, None, reason, mode='routed', report=functools.partial(
+        _first_bounds, verdict, obj, striker, strikes[0], model))
+
+
+def _first_bounds(verdict, obj, striker, plan, model):
+    """Return the report (bounds of ``plan``, ``verdict``) of a plan whose verdict is known."""
+    return error_bounds_for(obj, striker, plan, model), verdict
 
 
 def _shot_plan(obj, striker, start, goal, model, world, tol, why, kind, name):
