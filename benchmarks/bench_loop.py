@@ -5,10 +5,13 @@ Starts ``sim_puck_node`` and ``planner_node`` as separate processes on loopback
 DDS and, from this process, publishes goals and times the arrival of the
 planner's ``striker/cmd_vel``, with learning off (the configured, exact model)
 and on (whose uncertain model makes every plan run the error analysis), and on with the real
-table's tracker (whose rest poses are known to their σ, which widens the model).  Then
+table's tracker (whose rest poses are known to their σ, which widens the model); each beside
+its floor, measured just before on the same sim and client with ``echo_planner.py`` (a node
+that answers every goal with a command at once) in the planner's place.  Then
 runs the same slides at ``sim.time_scale`` 1 and 500 (learning off, so that the
 plans are the same) and compares wall time and rest pose.
-    python benchmarks/bench_loop.py [--goals N]
+``--object box`` or ``barbell`` plans for a non-symmetric object instead of the ring puck.
+    python benchmarks/bench_loop.py [--goals N] [--object ring|box|barbell]
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ import argparse
 import math
 import os
 import statistics
+import sys
 import time
 
 os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
@@ -47,11 +51,31 @@ TRACKER = ('sim.pose_noise.position:=0.0005', 'sim.pose_noise.angle:=0.005',
            'sim.pose_dropout:=0.05')
 
 
-def run(time_scale, goals, rate=200.0, learn=False, extra=()):
+#: objects other than the shipped ring puck, as parameter overrides of both nodes
+OBJECTS = {
+    'ring': (),
+    'box': ('object.support:=polygon', 'object.mass:=0.2'),
+    'barbell': ('object.support:=barbell', 'object.mass:=0.2', 'object.length:=0.12',
+                'object.mass_ratio:=0.3', 'object.radius:=0.02'),
+}
+
+#: the floor's planner: answers each goal at once (:mod:`echo_planner`)
+ECHO = [sys.executable, os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                     'echo_planner.py')]
+
+
+def run(time_scale, goals, rate=200.0, learn=False, extra=(), floor=False):
+    """
+    Time each goal's strike command; ([s] latencies, [s] slide wall times, rest poses).
+
+    ``floor``: the echo planner in the planner's place (the sim refuses its commands, so
+    only latencies are returned).
+    """
     procs = start_nodes(
         default_config(),
         [f'sim.time_scale:={time_scale}', f'sim.publish_rate:={rate}', f'sim.rate:={rate}',
          f'planner.learn:={str(learn).lower()}', *extra],
+        log_level='error' if floor else 'warn', planner=ECHO if floor else None,
     )
     client = GoalClient('bench_client')
     arrivals, stamps, odoms = [], [], []
@@ -85,7 +109,7 @@ def run(time_scale, goals, rate=200.0, learn=False, extra=()):
             # Let the planner see the puck at rest (0.2 s window + settle); with the tracker's
             # noise, long enough for its rest pose to be precise (~40 samples): a planner plans
             # from nothing less, so that wait is no part of the plan's latency.
-            time.sleep(1.0 if extra else 0.5)
+            time.sleep(1.0 if any(e.startswith('sim.pose_noise') for e in extra) else 0.5)
             _spin_until(ex, lambda: False, 0.05)
             n0 = len(arrivals)
             t0 = time.perf_counter()
@@ -95,6 +119,8 @@ def run(time_scale, goals, rate=200.0, learn=False, extra=()):
                 raise RuntimeError(f'goal {goal} got no strike in 10 s; its outcome: '
                                    f'{client.outcome()}')
             latencies.append(arrivals[n0] - t0)
+            if floor:
+                continue
             _spin_until(ex, lambda: client.outcome() is not None, 60)
             # This process lags a 1000 Hz stream on two cores by up to a few tenths of a
             # second: the rest is the truth's odometry once what was stamped after the
@@ -115,10 +141,22 @@ def run(time_scale, goals, rate=200.0, learn=False, extra=()):
     return latencies, walls, rests
 
 
+def _stats(latencies):
+    """(median, p99, max) [ms] of latencies [s]."""
+    lat = sorted(latencies)
+    p99 = lat[min(len(lat) - 1, math.ceil(0.99 * len(lat)) - 1)]
+    return 1e3 * statistics.median(lat), 1e3 * p99, 1e3 * lat[-1]
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--goals', type=int, default=20)
+    ap.add_argument('--object', choices=sorted(OBJECTS), default='ring',
+                    help='the object struck (default: the shipped ring puck)')
     args = ap.parse_args(argv)
+    shape = OBJECTS[args.object]
+    # Issue 19: a symmetric object's goal → strike p99; a first plan's median for the others.
+    target = 'p99 ≤ 5 ms' if args.object == 'ring' else 'median ≤ 20 ms'
     goals = [
         (0.3 + 0.02 * (i % 10), 0.1 * math.sin(i), 0.5 * math.cos(i)) for i in range(args.goals)
     ]
@@ -126,14 +164,17 @@ def main(argv=None):
     try:
         for label, learn, extra in (('learning off', False, ()), ('learning on', True, ()),
                                     ('learning on, real-table tracker', True, TRACKER)):
-            lat = sorted(run(1.0, goals, learn=learn, extra=extra)[0])
-            p99 = lat[min(len(lat) - 1, math.ceil(0.99 * len(lat)) - 1)]
-            print(f'goal → strike command latency across processes, {label}: median '
-                  f'{statistics.median(lat) * 1e3:.2f} ms, p99 {p99 * 1e3:.2f} ms, max '
-                  f'{max(lat) * 1e3:.2f} ms over {len(lat)} goals (target p99 ≤ 5 ms)')
+            floor = _stats(run(1.0, goals, extra=shape + extra, floor=True)[0])
+            ours = _stats(run(1.0, goals, learn=learn, extra=shape + extra)[0])
+            print(f'{args.object}: goal → strike command latency across processes, {label}: '
+                  f'median {ours[0]:.2f} ms, p99 {ours[1]:.2f} ms, max {ours[2]:.2f} ms over '
+                  f'{len(goals)} goals (target {target}); the floor (a node answering at '
+                  f'once, the same sim and client): median {floor[0]:.2f} ms, p99 '
+                  f'{floor[1]:.2f} ms, max {floor[2]:.2f} ms; the planner adds a median '
+                  f'{ours[0] - floor[0]:.2f} ms')
         some = goals[:8]
-        _, wall_rt, rest_rt = run(1.0, some, rate=1000.0)
-        _, wall_fast, rest_fast = run(500.0, some, rate=1000.0)
+        _, wall_rt, rest_rt = run(1.0, some, rate=1000.0, extra=shape)
+        _, wall_fast, rest_fast = run(500.0, some, rate=1000.0, extra=shape)
         timed = [(w1, w2) for w1, w2 in zip(wall_rt, wall_fast) if w1 and w2]
         wall_rt, wall_fast = [w for w, _ in timed], [w for _, w in timed]
         ratios = [w1 / w2 for w1, w2 in timed]

@@ -52,23 +52,20 @@ def node_command(exe, module):
     return [path] if path else [sys.executable, '-m', module]
 
 
-def start_nodes(config, overrides=(), env=None, log_level='warn'):
-    """Start the sim and the planner on ``config`` (one YAML path, or layers); [Popen]."""
+def start_nodes(config, overrides=(), env=None, log_level='warn', planner=None):
+    """
+    Start the sim and the planner on ``config`` (one YAML path, or layers); [Popen].
+
+    ``planner``: a command to run in the planner's place (it gets no parameters).
+    """
     files = [config] if isinstance(config, str) else list(config)
     extra = [a for o in overrides for a in ('-p', o)]
-    procs = []
-    for exe, module in (
-        ('sim_puck_node', 'impulse_ros.nodes.sim_puck_node'),
-        ('planner_node', 'impulse_ros.nodes.planner_node'),
-    ):
-        cmd = (
-            node_command(exe, module)
-            + ['--ros-args', *(a for f in files for a in ('--params-file', f)),
-               '--log-level', log_level]
-            + extra
-        )
-        procs.append(subprocess.Popen(cmd, env=env, stdin=subprocess.DEVNULL))
-    return procs
+    ros_args = ['--ros-args', *(a for f in files for a in ('--params-file', f)),
+                '--log-level', log_level, *extra]
+    commands = [node_command('sim_puck_node', 'impulse_ros.nodes.sim_puck_node') + ros_args,
+                planner or node_command('planner_node', 'impulse_ros.nodes.planner_node')
+                + ros_args]
+    return [subprocess.Popen(cmd, env=env, stdin=subprocess.DEVNULL) for cmd in commands]
 
 
 def stop_nodes(procs):
