@@ -57,19 +57,34 @@ def warm_up(obj, striker):
 
 
 class _Slide:
-    """One slide in world coordinates, from ``t0`` on: the dense output of its exact samples."""
+    """
+    One slide in world coordinates, from ``t0`` on: the dense output of its exact samples.
 
-    def __init__(self, obj, start: Pose2D, twist, t0):
-        self.start, self.t0 = start, t0
-        self.motion = Motion(obj.trajectory_twist(*twist, n=SAMPLES),
-                             math.sqrt(obj.inertia / obj.mass))
-        self.duration = self.motion.duration
+    ``out`` is the strike's :class:`StrikeOutcome`: its rest pose and duration end the
+    slide.  The samples are computed when a state within the slide is first asked for, so
+    a slide that a faster-than-real-time clock passes over in one tick costs only its rest.
+    """
+
+    def __init__(self, obj, start: Pose2D, out, t0):
+        self.obj, self.start, self.t0, self.out = obj, start, t0, out
+        self.duration = out.duration
+        self._motion = None
+
+    @property
+    def sampled(self):
+        """Whether the samples of the slide have been computed."""
+        return self._motion is not None
 
     def state(self, t):
         """(pose, world velocity (vx, vy), ω, done) at time ``t``."""
-        x, y, theta, vx, vy, w = self.motion.state(t - self.t0)
-        pose, done = self.start.compose(Pose2D(x, y, theta)), t - self.t0 >= self.duration
-        return pose, rotate((vx, vy), self.start.theta), w, done
+        if t - self.t0 >= self.duration:
+            return self.out.rest, (0.0, 0.0), 0.0, True
+        if self._motion is None:
+            self._motion = Motion(self.obj.trajectory_twist(*self.out.twist, n=SAMPLES),
+                                  math.sqrt(self.obj.inertia / self.obj.mass))
+        x, y, theta, vx, vy, w = self._motion.state(t - self.t0)
+        return (self.start.compose(Pose2D(x, y, theta)), rotate((vx, vy), self.start.theta),
+                w, False)
 
 
 class _SceneSlide:
@@ -239,7 +254,7 @@ class SimulatedPuck:
         if not all(math.isfinite(v) for v in rest):
             raise ValueError(f'striker speed {math.hypot(*vel):.3g} m/s overflows the slide')
         if self.table is None and not self.neighbours:
-            self.slide = _Slide(surface, self.pose, out.twist, t)
+            self.slide = _Slide(surface, self.pose, out, t)
         else:
             self.slide = self._play_scene(t, name, out.hit, friction_factor)
         self.strikes += 1

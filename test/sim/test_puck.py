@@ -169,12 +169,30 @@ def test_the_striker_hits_whichever_object_the_contact_is_on():
         sim.strike(t, (0.6, -0.3), (0.5, 0.0))
 
 
+def test_a_slide_passed_over_in_one_step_ends_at_its_rest_unsampled():
+    ring = SlidingObject(0.17, 0.038, support='ring', friction=0.25)
+    start = Pose2D(0.1, -0.2, 0.4)
+    struck = []
+    for step in (0.001, 10.0):                       # sampled along the way; passed over
+        sim = SimulatedPuck(ring, Striker(), start)
+        velocity = (1.2 * math.cos(0.4), 1.2 * math.sin(0.4))
+        _, duration = sim.strike(0.0, start.apply((-0.038, 0.01)), velocity)
+        slide, t = sim.slide, 0.0
+        while sim.sliding:
+            t += step
+            sim.advance(t)
+        struck.append((slide.sampled, sim.pose, sim.velocity, sim.omega))
+        assert sim.pose == slide.out.rest and t >= duration
+    assert struck[0][0] and not struck[1][0]
+    assert struck[0][1:] == struck[1][1:] == (struck[0][1], (0.0, 0.0), 0.0)
+
+
 def test_the_slide_between_samples_is_the_exact_one_to_ten_nanometres():
     ring = SlidingObject(0.17, 0.038, support='ring', friction=0.25)
     sim = SimulatedPuck(ring, Striker(), Pose2D(0.1, -0.2, 0.4))
     hit, duration = sim.strike(0.0, Pose2D(0.1, -0.2, 0.4).apply((-0.038, 0.01)),
                                (1.2 * math.cos(0.4), 1.2 * math.sin(0.4)))
-    twist = sim.slide.motion.rows[0][3:]
+    twist = sim.slide.out.twist
     fine = ring.trajectory_twist(*twist, n=4001)     # an independent, ten times denser sampling
     for k in range(37, 4000, 97):                    # mostly between the sim's 400 samples
         sim.advance(float(fine.t[k]))
