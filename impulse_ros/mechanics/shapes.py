@@ -41,10 +41,9 @@ def body_twist(plan: StrikePlan):
 def _as_strike_plan(obj, leg):
     """Express a planar leg as a :class:`StrikePlan` (heading = direction of CoM velocity)."""
     vx, vy = leg.velocity
-    duration = obj.slide_full(*leg.twist).duration
     return StrikePlan(leg.start, leg.predicted, leg.predicted.theta - leg.start.theta, 0,
                       math.hypot(vx, vy), leg.omega, math.atan2(vy, vx), leg.strike, leg.energy,
-                      duration)
+                      leg.duration)
 
 
 def plan_goal_for(obj, striker, start: Pose2D, goal: Pose2D, model, *, position_tolerance,
