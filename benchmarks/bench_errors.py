@@ -6,8 +6,9 @@ turn up to ±3 rad) under five error models (a learnt table's, wide and narrow b
 model, a direction error of 0.3 rad): ``error_bounds`` per strike (median, 90th percentile),
 against its 81 direction offsets played one at a time through the checked ``impact`` and
 ``slide`` (in the same run: the least a strike-by-strike sweep costs); then the §5.4 policy
-constants of models not met before (``policy_constants``), and a whole plan under a learnt
-model (``plan_goal``) once its constants are known.
+constants of models not met before (``policy_constants``), and a plan under two learnt
+models (``plan_goal``) once their constants are known: its strikes (what a strike waits for)
+and with its report (the first strike's bounds and the verdict, deferred by ``GoalPlan``).
 
     python benchmarks/bench_errors.py [--strikes N] [--seed S]
 """
@@ -97,21 +98,28 @@ def main(argv=None):
         times.append(_timed(policy.policy_constants, obj, striker, model))
     print(f'policy_constants of a new uniform model (21 shapes): median '
           f'{statistics.median(times) * 1e3:.1f} ms over {len(times)} models')
-    learnt = ErrorModel(0.0029, 0.0, 0.0027)
     cfg = config.make_goal_config(config.load_yaml(config.default_config()))
     tol = {'position_tolerance': cfg.position_tolerance, 'angle_tolerance': cfg.angle_tolerance,
            'max_strikes': cfg.max_strikes}
     goals = [Pose2D(0.3 + 0.02 * (i % 10), 0.1 * math.sin(i), 0.5 * math.cos(i))
              for i in range(20)]
     start = Pose2D(0.0, 0.0, 0.0)
-    plan_goal(obj, striker, start, goals[0], learnt, **tol)
+    # A learnt table's model (one strike is within tolerance), and a wider one (the tracker's
+    # σ in the direction error, an uncertain speed: the bound asks for an approach strike).
+    for learnt in (ErrorModel(0.0029, 0.0, 0.0027), ErrorModel(0.004, 0.006, 0.0039)):
+        plan_goal(obj, striker, start, goals[0], learnt, **tol)
 
-    def one(goal):
-        plan_goal(obj, striker, start, goal, learnt, **tol)
-    plans = sorted(_timed(one, g) for g in goals)
-    print(f'plan_goal under a learnt model (its constants known), {len(goals)} goals of '
-          f'bench_loop.py: median {statistics.median(plans) * 1e3:.2f} ms, max '
-          f'{plans[-1] * 1e3:.2f} ms')
+        def strikes(goal, model=learnt):
+            return plan_goal(obj, striker, start, goal, model, **tol)
+        n = statistics.median(len(strikes(g).strikes) for g in goals)
+        for what, fn in (('its strikes (what a strike waits for)', strikes),
+                         ('with its report (bounds, verdict)', lambda g: strikes(g).resolve())):
+            plans = sorted(_timed(fn, g) for g in goals)
+            print(f'plan_goal under μ ±{learnt.friction_spread:g}, speed ±{learnt.speed_error:g}, '
+                  f'direction ±{learnt.direction_error:g} rad (its constants known; a median '
+                  f'{n:g} strikes), '
+                  f'{what}, {len(goals)} goals of bench_loop.py: median '
+                  f'{statistics.median(plans) * 1e3:.2f} ms, max {plans[-1] * 1e3:.2f} ms')
     return 0
 
 
