@@ -30,9 +30,11 @@ from geometry_msgs.msg import TwistStamped  # noqa: E402
 from impulse_ros.config import default_config  # noqa: E402
 from impulse_ros.demo import start_nodes, stop_nodes  # noqa: E402
 from impulse_ros.nodes.client import GoalClient  # noqa: E402
+from impulse_ros.nodes.markers import NS, PUCK  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
 import rclpy  # noqa: E402
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+from visualization_msgs.msg import MarkerArray  # noqa: E402
 
 
 def _sec(stamp):
@@ -96,13 +98,21 @@ def run(time_scale, goals, rate=200.0, learn=False, extra=(), floor=False):
         1000,
     )
     set_pose = client.create_publisher(Pose2DMsg, 'sim/set_pose', 10)
+    # The planner draws the puck once it has seen a pose: a goal sent before that would
+    # rightly fail ('no pose ever arrived'), as one did at start-up on a loaded machine.
+    seen = []
+    drawn = client.create_subscription(
+        MarkerArray, 'markers',
+        lambda m: seen.extend(k for k in m.markers if k.id == PUCK and k.ns == NS), 10)
     ex = SingleThreadedExecutor()
     ex.add_node(client)
     latencies, walls, rests = [], [], []
     try:
         assert _spin_until(
-            ex, lambda: client.connected and set_pose.get_subscription_count() > 0, 30
+            ex, lambda: client.connected and set_pose.get_subscription_count() > 0
+            and (floor or seen), 30
         )
+        client.destroy_subscription(drawn)   # the planner then stops drawing for it
         for i, goal in enumerate(goals):
             set_pose.publish(Pose2DMsg(x=0.0, y=0.0, theta=0.0))
             _spin_until(ex, lambda: client.pose is not None and abs(client.pose.x) < 1e-12, 5)
