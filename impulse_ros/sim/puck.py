@@ -80,8 +80,14 @@ class _Slide:
         if t - self.t0 >= self.duration:
             return self.out.rest, (0.0, 0.0), 0.0, True
         if self._motion is None:
-            self._motion = Motion(self.obj.trajectory_twist(*self.out.twist, n=SAMPLES),
-                                  math.sqrt(self.obj.inertia / self.obj.mass))
+            try:
+                path = self.obj.trajectory_twist(*self.out.twist, n=SAMPLES)
+            except (ValueError, ArithmeticError):
+                # Its rest was computed, so this cannot happen; were it to, the slide ends
+                # there at once rather than raising in the sim's tick.
+                self.duration = t - self.t0
+                return self.out.rest, (0.0, 0.0), 0.0, True
+            self._motion = Motion(path, math.sqrt(self.obj.inertia / self.obj.mass))
         x, y, theta, vx, vy, w = self._motion.state(t - self.t0)
         return (self.start.compose(Pose2D(x, y, theta)), rotate((vx, vy), self.start.theta),
                 w, False)

@@ -187,6 +187,20 @@ def test_a_slide_passed_over_in_one_step_ends_at_its_rest_unsampled():
     assert struck[0][1:] == struck[1][1:] == (struck[0][1], (0.0, 0.0), 0.0)
 
 
+def test_a_slide_whose_samples_fail_ends_at_its_rest_and_raises_nothing(monkeypatch):
+    ring = SlidingObject(0.17, 0.038, support='ring', friction=0.25)
+    start = Pose2D(0.1, -0.2, 0.4)
+    sim = SimulatedPuck(ring, Striker(), start)
+    velocity = (1.2 * math.cos(0.4), 1.2 * math.sin(0.4))
+    sim.strike(0.0, start.apply((-0.038, 0.01)), velocity)
+
+    def fails(*args, **kwargs):
+        raise ValueError('no samples')
+    monkeypatch.setattr(sim.slide.obj, 'trajectory_twist', fails)
+    rest = sim.slide.out.rest
+    assert sim.advance(0.01) and sim.pose == rest and not sim.sliding
+
+
 def test_the_slide_between_samples_is_the_exact_one_to_ten_nanometres():
     ring = SlidingObject(0.17, 0.038, support='ring', friction=0.25)
     sim = SimulatedPuck(ring, Striker(), Pose2D(0.1, -0.2, 0.4))
