@@ -640,6 +640,10 @@ class GoalLogic:
                 task.bounds, task.verdict = goal_plan.bounds, goal_plan.verdict
         except (InfeasibleStrike, ValueError, ArithmeticError) as exc:   # the strike stands
             note = f' (no error report: {exc})'
+        except Exception as exc:  # noqa: B902 - a fault of ours in the report: the strike stands
+            self._log('error', 'internal error in the report of a plan: ' + ''.join(
+                traceback.format_exception(type(exc), exc, exc.__traceback__)))
+            note = f' (no error report: internal error: {type(exc).__name__}: {exc})'
         task.reason += note
         self._status_cb(task)
 

@@ -5,6 +5,7 @@ from impulse_ros import config
 from impulse_ros.goal import GoalConfig, GoalLogic, GoalState
 from impulse_ros.goal import logic as logic_module
 from impulse_ros.mechanics import Pose2D, SlidingObject, Striker
+from impulse_ros.mechanics.planning import GoalPlan
 from impulse_ros.mechanics.shapes import plan_goal_for
 from impulse_ros.virtual_table import AT_ONCE, VirtualTable
 import pytest
@@ -436,6 +437,34 @@ def test_a_goal_preempted_before_its_report_is_in_still_says_its_strike_first():
     held.finish()                                # the dropped report lands: nothing is said
     r.logic.tick(t + 0.05)
     assert [s for i, s, _ in r.statuses if i == 'a'][-1] is GoalState.PREEMPTED
+
+
+@pytest.mark.parametrize('preempted', [False, True])
+def test_a_report_that_raises_leaves_the_strike_standing_and_says_why(monkeypatch, preempted):
+    real = logic_module.plan_goal_in_world
+
+    def broken(*args, **kwargs):
+        plan = real(*args, **kwargs)
+
+        def report():
+            raise TypeError('a fault of ours')
+        return GoalPlan(plan.strikes, plan.single_strike, plan.single_strike_reason,
+                        report=report)
+    monkeypatch.setattr(logic_module, 'plan_goal_in_world', broken)
+    r, held = held_recorder()
+    t = r.still(0.0, 0.5)
+    task = r.logic.on_goal(t, 'a', 0.3, 0.1, 0.5)
+    held.finish()
+    r.logic.tick(t)
+    held.finish()                                # the report raises in the planner's thread
+    if preempted:
+        r.logic.on_goal(t + 0.01, 'b', -0.3, 0.2, 0.0)
+    else:
+        r.logic.tick(t + 0.01)
+    said = [reason for i, s, reason in r.statuses if i == 'a' and s is GoalState.STRIKING]
+    assert len(said) == 1 and 'no error report: internal error: TypeError' in said[0]
+    assert len(r.strikes) == 1 and task.verdict is None
+    assert task.state is (GoalState.PREEMPTED if preempted else GoalState.STRIKING)
 
 
 def test_after_learning_the_next_plan_s_model_is_the_one_prepared(monkeypatch):
