@@ -11,7 +11,7 @@ that answers every goal with a command at once) in the planner's place.  Then
 runs the same slides at ``sim.time_scale`` 1 and 500 (learning off, so that the
 plans are the same) and compares wall time and rest pose.
 ``--object box`` or ``barbell`` plans for a non-symmetric object instead of the ring puck.
-    python benchmarks/bench_loop.py [--goals N] [--object ring|box|barbell]
+    python benchmarks/bench_loop.py [--goals N] [--object puck|box|barbell]
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
 from geometry_msgs.msg import Pose2D as Pose2DMsg  # noqa: E402
 from geometry_msgs.msg import TwistStamped  # noqa: E402
 from impulse_ros.config import default_config  # noqa: E402
-from impulse_ros.demo import start_nodes, stop_nodes  # noqa: E402
+from impulse_ros.demo import OBJECTS, start_nodes, stop_nodes  # noqa: E402
 from impulse_ros.nodes.client import GoalClient  # noqa: E402
 from impulse_ros.nodes.markers import NS, PUCK  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
@@ -52,14 +52,6 @@ def _spin_until(ex, pred, timeout):
 TRACKER = ('sim.pose_noise.position:=0.0005', 'sim.pose_noise.angle:=0.005',
            'sim.pose_dropout:=0.05')
 
-
-#: objects other than the shipped ring puck, as parameter overrides of both nodes
-OBJECTS = {
-    'ring': (),
-    'box': ('object.support:=polygon', 'object.mass:=0.2'),
-    'barbell': ('object.support:=barbell', 'object.mass:=0.2', 'object.length:=0.12',
-                'object.mass_ratio:=0.3', 'object.radius:=0.02'),
-}
 
 #: the floor's planner: answers each goal at once (:mod:`echo_planner`)
 ECHO = [sys.executable, os.path.join(os.path.dirname(os.path.abspath(__file__)),
@@ -161,12 +153,12 @@ def _stats(latencies):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--goals', type=int, default=20)
-    ap.add_argument('--object', choices=sorted(OBJECTS), default='ring',
-                    help='the object struck (default: the shipped ring puck)')
+    ap.add_argument('--object', choices=sorted(OBJECTS), default='puck',
+                    help="the object struck, as the demo's (default: the shipped ring puck)")
     args = ap.parse_args(argv)
-    shape = OBJECTS[args.object]
+    shape = tuple(OBJECTS[args.object])
     # Issue 19: a symmetric object's goal → strike p99; a first plan's median for the others.
-    target = 'p99 ≤ 5 ms' if args.object == 'ring' else 'median ≤ 20 ms'
+    target = 'p99 ≤ 5 ms' if args.object == 'puck' else 'median ≤ 20 ms'
     goals = [
         (0.3 + 0.02 * (i % 10), 0.1 * math.sin(i), 0.5 * math.cos(i)) for i in range(args.goals)
     ]
