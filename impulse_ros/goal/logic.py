@@ -363,11 +363,11 @@ class GoalLogic:
 
     def _internal_error(self, exc):
         self._experiment = None
-        self._log('error', 'internal error: ' + ''.join(
-            traceback.format_exception(type(exc), exc, exc.__traceback__)))
+        trace, fault = _fault(exc)
+        self._log('error', 'internal error: ' + trace)
         task = self.task
         if task is not None and not task.state.terminal:
-            self._set(task, GoalState.FAILED, f'internal error: {type(exc).__name__}: {exc}')
+            self._set(task, GoalState.FAILED, fault)
 
     def _step(self, t):
         if t - self._last_step > STALL:   # the planner itself was busy: poses are queued
@@ -641,9 +641,9 @@ class GoalLogic:
         except (InfeasibleStrike, ValueError, ArithmeticError) as exc:   # the strike stands
             note = f' (no error report: {exc})'
         except Exception as exc:  # noqa: B902 - a fault of ours in the report: the strike stands
-            self._log('error', 'internal error in the report of a plan: ' + ''.join(
-                traceback.format_exception(type(exc), exc, exc.__traceback__)))
-            note = f' (no error report: internal error: {type(exc).__name__}: {exc})'
+            trace, fault = _fault(exc)
+            self._log('error', 'internal error in the report of a plan: ' + trace)
+            note = f' (no error report: {fault})'
         task.reason += note
         self._status_cb(task)
 
@@ -700,6 +700,12 @@ class GoalLogic:
 
 def _nothing_moves():
     return ''
+
+
+def _fault(exc):
+    """Return (the traceback, 'internal error: <type>: <message>') of a fault of ours."""
+    return (''.join(traceback.format_exception(type(exc), exc, exc.__traceback__)),
+            f'internal error: {type(exc).__name__}: {exc}')
 
 
 def _prepare_models(obj, striker, models):
