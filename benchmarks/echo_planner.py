@@ -29,10 +29,9 @@ class EchoPlanner(Node):
         self.cmd_vel_pub = self.create_publisher(TwistStamped, 'striker/cmd_vel', 10)
         self.create_subscription(Pose2D, 'puck/pose', self._on_pose, 10)
         self.create_subscription(Pose2D, 'goal_pose', self._on_goal, 10)
-        self.poses = 0
 
     def _on_pose(self, msg):
-        self.poses += 1
+        """Take a pose as the planner does, and do nothing with it (the floor plans nothing)."""
 
     def _on_goal(self, msg):
         stamp = self.get_clock().now().to_msg()
