@@ -43,7 +43,8 @@ class PlanarObject(Body):
     integrator uses, :meth:`.support.Support.dynamics`), ``kind`` (a descriptive name:
     'barbell', 'polygon', …), the support's ``points``, ``weights``, ``end_radius``,
     ``vertices`` and ``area`` (None where they do not apply) and ``strike_tables``, the
-    planner's cache {striker μ_s: :class:`.chain.StrikeTable`} (:func:`.chain.strike_table`).
+    planner's cache {striker μ_s: :class:`.chain.StrikeTable`} (:func:`.chain.strike_table`),
+    and ``recent_slides``, its last few slides (:class:`.slide.RecentSlides`, one per copy).
     ``support``, ``dynamics`` and ``strike_tables`` are shared by :meth:`with_friction` copies.
     Body frame REP-103 with the origin at the centre of mass.
     """
@@ -60,6 +61,7 @@ class PlanarObject(Body):
         self.support = support
         self.dynamics = support.dynamics(self.rho)
         self.strike_tables = {}
+        self.recent_slides = slider.RecentSlides()
         self._disc = None
 
     # Geometry, read through to the support (one home for each).
@@ -132,6 +134,7 @@ class PlanarObject(Body):
         clone.__dict__.update(self.__dict__)
         clone.friction = friction
         clone.mu_g = friction * clone.gravity
+        clone.recent_slides = slider.RecentSlides()
         try:
             clone._disc = self.equivalent_disc().with_friction(friction)
         except ValueError:          # no disc for this shape: the inverse falls back without

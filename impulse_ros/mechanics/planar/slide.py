@@ -54,8 +54,10 @@ them into samples, each record sampling itself.
 """
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass
 import math
+import threading
 from typing import NamedTuple, Optional
 
 import numpy as np
@@ -63,7 +65,7 @@ import numpy as np
 from .dop853 import error_norm, step_function
 from ..body import Slide
 
-__all__ = ['PlanarSlide', 'Stick', 'SlipResult', 'PivotResult', 'TranslateRecord',
+__all__ = ['PlanarSlide', 'RecentSlides', 'Stick', 'SlipResult', 'PivotResult', 'TranslateRecord',
            'SlipRecord', 'PivotRecord', 'slide', 'slip_phase', 'pivot_phase',
            'reslip_direction', 'dense', 'sample', 'TOL', 'LOOSE']
 
@@ -75,6 +77,7 @@ LOOSE = 1e-8                #: tolerance of the slides behind finite-difference 
 GROW_TO = 1e-3              #: re-slip: integrate in ln|slip| until the slip speed reaches this
 NEAR_STICK = 0.05           #: stick approach: aim at the predicted stick below this slip speed
 STICK_MAX = 1e-4            #: largest slip speed ever taken as stuck (loose tolerances, late σ)
+RECENT = 8                  #: slides an object remembers (:class:`RecentSlides`)
 
 
 # -- results and trace records -----------------------------------------------------------------
@@ -84,6 +87,32 @@ class PlanarSlide(Slide):
 
     pivot: int = -1     #: index of the support point the slide ended pivoting on, or −1
     steps: int = 0      #: accepted integrator steps (cost indicator)
+
+
+class RecentSlides:
+    """
+    The last :data:`RECENT` slides of one object, by twist, μ g and tolerance.
+
+    A planner slides the twist it has just solved for again to build its plan (the inverse's
+    last iterate, a chain's legs): the slide is a pure function of those, so the answer is
+    the same bit for bit, at no cost.  Thread-safe (a report's analysis slides alongside).
+    """
+
+    def __init__(self):
+        self._slides = OrderedDict()
+        self._lock = threading.Lock()
+
+    def get(self, key):
+        """Return the :class:`PlanarSlide` remembered under ``key``, or None."""
+        with self._lock:
+            return self._slides.get(key)
+
+    def put(self, key, result):
+        """Remember ``result`` under ``key``, forgetting the oldest beyond :data:`RECENT`."""
+        with self._lock:
+            self._slides[key] = result
+            if len(self._slides) > RECENT:
+                self._slides.popitem(last=False)
 
 
 class Stick(NamedTuple):
@@ -231,7 +260,21 @@ def slide(obj, vx, vy, omega, record=None, tol=TOL) -> PlanarSlide:
 
     Unchecked floats (the callers validate).  ``record``: a list that receives the trace
     records (module docstring), or None; ``tol``: the integrator tolerance on the scaled state.
+    An object with ``recent_slides`` (:class:`RecentSlides`) answers a repeated slide from it.
     """
+    recent = getattr(obj, 'recent_slides', None) if record is None else None
+    if recent is None:
+        return _slide(obj, vx, vy, omega, record, tol)
+    key = (vx, vy, omega, tol, obj.mu_g, obj.rho)
+    out = recent.get(key)
+    if out is None:
+        out = _slide(obj, vx, vy, omega, None, tol)
+        recent.put(key, out)
+    return out
+
+
+def _slide(obj, vx, vy, omega, record, tol):
+    """:func:`slide` itself."""
     mg, rho = obj.mu_g, obj.rho
     if omega == 0.0:
         speed2 = vx * vx + vy * vy

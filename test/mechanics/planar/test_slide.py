@@ -137,6 +137,24 @@ def test_slide_is_not_scale_invariant():
     assert not np.allclose(4 * a, b, rtol=1e-3)
 
 
+def test_recent_slides_answer_a_repeat_bit_for_bit():
+    obj = PlanarObject.polygon(L_SHAPE, 0.3)
+    twists = [(0.4 + 0.01 * k, 0.1, 3.0) for k in range(slider.RECENT + 1)]
+    first = [obj.slide_full(*tw) for tw in twists]
+    fresh = PlanarObject.polygon(L_SHAPE, 0.3)
+    # The latest are remembered (the same object back), the oldest forgotten (slid again,
+    # to the same result): a memo never changes an answer.
+    assert obj.slide_full(*twists[-1]) is first[-1]
+    again = obj.slide_full(*twists[0])
+    assert again is not first[0] and again == first[0] == fresh.slide_full(*twists[0])
+    # Another tolerance, or a copy on another surface, is its own slide.
+    loose = slider.slide(obj, *twists[-1], None, slider.LOOSE)
+    assert loose is not first[-1] and loose.x != first[-1].x
+    slippery = obj.with_friction(0.1)
+    assert slippery.slide_full(*twists[-1]) == fresh.with_friction(0.1).slide_full(*twists[-1])
+    assert slippery.slide_full(*twists[-1]).x != first[-1].x
+
+
 def test_trajectory_ends_at_the_rest_pose():
     obj = PlanarObject.polygon(BOX, 0.2)
     tr = obj.trajectory(0.7, 0.1, 6.0, n=150)
