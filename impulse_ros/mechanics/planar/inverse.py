@@ -25,11 +25,13 @@ from .. import validate as check
 from ..body import kinetic_energy
 from ..geometry import TWO_PI, wrap_angle
 
-__all__ = ['LADDER', 'disc_jacobian', 'guess', 'newton', 'residual', 'solve_branch',
+__all__ = ['ADMIT', 'LADDER', 'disc_jacobian', 'guess', 'newton', 'residual', 'solve_branch',
            'solve_inverse']
 
 #: Newton stages (slide tolerance, residual target per metre of goal): cheap slides while far.
 LADDER = ((1e-6, 1e-5), (LOOSE, 1e-7), (TOL, 2e-11))
+#: Residual per metre of goal within which a loose root is judged by ``admissible``.
+ADMIT = 1e-6
 
 
 def _energy(obj, u):
@@ -111,7 +113,7 @@ def _line_search(obj, u, step, goal, nr, slide_tol):
     return None
 
 
-def newton(obj, u, goal, scale, bound=math.inf, max_iter=40):
+def newton(obj, u, goal, scale, bound=math.inf, max_iter=40, admissible=None):
     """
     Damped Newton with Broyden updates in the scaled unknowns u = (vx, vy, ρω).
 
@@ -119,11 +121,18 @@ def newton(obj, u, goal, scale, bound=math.inf, max_iter=40):
     differences on loose slides when it fails to descend): each slides at its tolerance
     until the residual is within its target times the goal ``scale`` [m] or stops falling
     (its noise floor); the last, accurate one then takes one or two iterations.
-    An iterate whose energy is clearly above ``bound`` [J] (another branch's) is given up.
+    An iterate whose energy is clearly above ``bound`` [J] (another branch's) is given up, and
+    so is one that ``admissible`` (given the twist (vx, vy, ω), None: any) refuses before the
+    accurate stage: the loose stages leave the twist within ~1e-7 of its root, so what it
+    refuses with a margin the accurate slides cannot bring back (a strike's cone, say).
     Returns (u, |residual|), the residual infinite when given up.
     """
-    jac, tried_disc, fresh = None, False, False
+    jac, tried_disc, fresh, nr = None, False, False, math.inf
     for slide_tol, target in LADDER:
+        # Only a twist the loose stages brought near its root is judged (else continuation).
+        if slide_tol == TOL and admissible is not None and nr <= ADMIT * scale \
+                and not admissible(_twist(obj, u)):
+            return u, math.inf
         target *= scale
         r = residual(obj, u, goal, slide_tol)
         nr = math.sqrt(sum(v * v for v in r))
@@ -158,20 +167,27 @@ def newton(obj, u, goal, scale, bound=math.inf, max_iter=40):
     return u, nr
 
 
-def solve_branch(obj, gx, gy, alpha, bound=math.inf):
+def _twist(obj, u):
+    """Body twist (vx, vy [m/s], ω [rad/s]) of the scaled unknowns u = (vx, vy, ρω)."""
+    return [float(u[0]), float(u[1]), float(u[2]) / obj.rho]
+
+
+def solve_branch(obj, gx, gy, alpha, bound=math.inf, admissible=None):
     """
     Return the twist (vx, vy, ω) reaching (gx, gy) [m] turning by ``alpha`` [rad], or None.
 
-    None when the branch is dearer than ``bound`` [J] or neither Newton from the disc guess
-    nor its continuation in the size of the goal converges.
+    None when the branch is dearer than ``bound`` [J], when ``admissible`` refuses it
+    (:func:`newton`) or when neither Newton from the disc guess nor its continuation in the
+    size of the goal converges.
     """
     dist, heading = math.hypot(gx, gy), math.atan2(gy, gx)
     scale = max(dist, obj.rho * abs(alpha))
     tol = 2e-11 * scale         # a few times the slide's own accuracy
     goal = (gx, gy, alpha)
-    u, nr = newton(obj, guess(obj, dist, heading, alpha), goal, scale, bound)
+    u, nr = newton(obj, guess(obj, dist, heading, alpha), goal, scale, bound,
+                   admissible=admissible)
     if math.isinf(nr):
-        return None             # dearer than the branch already solved
+        return None             # dearer than the branch already solved, or refused
     if nr > tol:
         # Continuation in the size of the goal from where the disc guess is good.
         u = None
@@ -184,7 +200,7 @@ def solve_branch(obj, gx, gy, alpha, bound=math.inf):
             if nr > 1e-9 * f * scale:
                 return None
             prev = f
-    return [float(u[0]), float(u[1]), float(u[2]) / obj.rho]
+    return _twist(obj, u)
 
 
 def _branches(obj, gx, gy, base):
@@ -200,14 +216,17 @@ def _branches(obj, gx, gy, base):
     return [base]
 
 
-def solve_inverse(obj, x, y, theta, branches=True):
+def solve_inverse(obj, x, y, theta, branches=True, admissible=None):
     """
     Least-energy body twist (vx, vy [m/s], ω [rad/s]) that slides the object to (x, y, θ).
 
     Goal in the body frame of the start pose [m, rad].  With ``branches`` the rotation is
     taken modulo 2π and the branches θ + 2πk that can be cheapest (the nearest turn each
     way) are solved, keeping the least kinetic energy M|v|²/2 + Iω²/2; otherwise θ is the
-    literal rotation.  Raises ValueError when no twist reaches the goal.
+    literal rotation.  ``admissible`` (a predicate on twists, see :func:`newton`) drops the
+    branches it refuses before they are polished; when it refuses the only branch solved,
+    the other turn is solved too.  Raises ValueError when no twist reaches the goal (or none
+    that ``admissible`` takes).
     """
     gx, gy, gth = check.real('x', x), check.real('y', y), check.real('theta', theta)
     base = wrap_angle(gth) if branches else gth
@@ -218,16 +237,28 @@ def solve_inverse(obj, x, y, theta, branches=True):
         d = math.hypot(gx, gy)
         v0 = math.sqrt(2.0 * obj.mu_g * d)
         return v0 * gx / d, v0 * gy / d, 0.0
+    turns = _branches(obj, gx, gy, base) if branches else [base]
+    best = _least_energy(obj, gx, gy, turns, admissible)
+    if best is None and branches and admissible is not None and len(turns) == 1:
+        # The nearest turn refused: the other way round may be admissible, at any energy.
+        best = _least_energy(obj, gx, gy, [base - math.copysign(TWO_PI, base)], admissible)
+    if best is None:
+        refused = '' if admissible is None else ', or refused,'
+        raise ValueError(f'no initial twist slides the object to the goal '
+                         f'(x={gx:.6g} m, y={gy:.6g} m, theta={gth:.6g} rad): the Newton '
+                         f'iteration and its continuation failed{refused} on every rotation '
+                         f'branch')
+    return tuple(best[1])
+
+
+def _least_energy(obj, gx, gy, turns, admissible):
+    """(energy [J], twist) of the cheapest of the rotations ``turns`` solved, or None."""
     best = None
-    for a in (_branches(obj, gx, gy, base) if branches else [base]):
-        sol = solve_branch(obj, gx, gy, a, math.inf if best is None else best[0])
+    for a in turns:
+        sol = solve_branch(obj, gx, gy, a, math.inf if best is None else best[0], admissible)
         if sol is None:
             continue
         e = _energy(obj, [sol[0], sol[1], obj.rho * sol[2]])
         if best is None or e < best[0]:
             best = (e, sol)
-    if best is None:
-        raise ValueError(f'no initial twist slides the object to the goal '
-                         f'(x={gx:.6g} m, y={gy:.6g} m, theta={gth:.6g} rad): the Newton '
-                         f'iteration and its continuation failed on every rotation branch')
-    return tuple(best[1])
+    return best

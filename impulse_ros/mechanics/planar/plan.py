@@ -15,13 +15,15 @@ import math
 
 from .chain import leg_twist, solve_legs, SPEEDS, strike_table
 from .impact import strike_for_twist
+from .inverse import solve_inverse
 from .. import validate as check
 from ..body import Body, kinetic_energy
 from ..geometry import Pose2D, rotate, TWO_PI, wrap
 from ..striker import Infeasibility, InfeasibleStrike, Strike, Striker
 
 __all__ = ['PlanarStrikePlan', 'plan_planar_strike', 'plan_planar_strikes', 'SMALL_GOAL',
-           'SEEDS', 'SEED_MARGIN', 'REFINE', 'NEAR_FRACTION', 'NEAR_ITER', 'NEAR_DROP']
+           'SEEDS', 'SEED_MARGIN', 'REFINE', 'NEAR_FRACTION', 'NEAR_ITER', 'NEAR_DROP',
+           'PROBE']
 
 
 @dataclass(frozen=True)
@@ -57,6 +59,46 @@ def _plan_from_twist(obj, striker, start, tw):
                             math.hypot(rest.x, rest.y))
 
 
+#: Relative size [of λ] of the twist perturbations by which :class:`_Strikable` probes.
+PROBE = 1e-4
+
+
+class _Strikable:
+    """
+    Whether a body twist at ``start`` can be given by a strike, or one near it can.
+
+    The inverse slide's ``admissible`` (:func:`.inverse.newton`): it judges the loose root,
+    and refuses it when the twist and its six neighbours ±PROBE λ along (vx, vy, ρω) all
+    have no strike (λ = |(vx, vy, ρω)|), so that no twist within PROBE λ/√3 of it has one
+    where the edge of the strikable twists is flat on that scale; polishing moves the root
+    ~1e-7 λ.  ``reasons`` keeps why each refused twist had no strike.
+    """
+
+    def __init__(self, obj, striker, start):
+        self.obj, self.striker, self.start = obj, striker, start
+        self.reasons = []
+
+    def __call__(self, tw):
+        """Return True when ``tw`` (vx, vy [m/s], ω [rad/s]) or a neighbour has a strike."""
+        rho = self.obj.rho
+        h = PROBE * math.sqrt(tw[0] ** 2 + tw[1] ** 2 + (rho * tw[2]) ** 2)
+        probes = [tw]
+        for k, step in ((0, h), (1, h), (2, h / rho)):
+            for sign in (1.0, -1.0):
+                p = list(tw)
+                p[k] += sign * step
+                probes.append(p)
+        why = None
+        for p in probes:
+            try:
+                strike_for_twist(self.obj, self.striker, self.start, *p)
+                return True
+            except InfeasibleStrike as exc:
+                why = why or str(exc)
+        self.reasons.append(why)
+        return False
+
+
 def _single(obj, striker, start_pose, goal_pose):
     """(single-strike plans, reasons of failure) over the rotation branches (see below)."""
     gx, gy, gth = _relative_goal(start_pose, goal_pose)
@@ -64,18 +106,22 @@ def _single(obj, striker, start_pose, goal_pose):
     if gx == 0.0 and gy == 0.0 and base == 0.0:
         raise InfeasibleStrike('start and goal coincide: nothing to strike',
                                Infeasibility.COINCIDE)
+    strikable = _Strikable(obj, striker, start_pose)
     reasons, plans = [], []
-    tries = [(None, True)]
+    tries = [(base, True)]
     if base != 0.0:
         tries.append((base - math.copysign(TWO_PI, base), False))
     for alpha, branches in tries:
         try:
-            tw = obj.solve_inverse(gx, gy, base if alpha is None else alpha, branches=branches)
+            tw = solve_inverse(obj, gx, gy, alpha, branches, strikable)
             plans.append(_plan_from_twist(obj, striker, start_pose, tw))
-            if alpha is None:
-                break
-        except (InfeasibleStrike, ValueError) as exc:
+            break
+        except InfeasibleStrike as exc:
+            # Admitted by a strikable neighbour, not itself: the other turn may be.
             reasons.append(str(exc))
+        except ValueError as exc:
+            reasons += strikable.reasons or [str(exc)]
+            break               # every turn solved was refused, or none converged
     return plans, reasons
 
 

@@ -150,30 +150,42 @@ def test_a_small_residual_gets_small_strikes(bar, box, kind, rel):
         assert abs(p.predicted.theta - p.start.theta) <= 3.0 * size / obj.radius
 
 
-def test_after_an_imperfect_strike_one_near_strike_ends_the_goal():
-    # A barbell's single strikes reach a thin slab of poses.  This goal (from a learnt-table
-    # run that failed) lies just outside it: after the first strike of its two-strike chain
-    # lands 1 % long, no exact last strike exists, and exact re-planning prepended another
-    # small strike every time until the budget ran out.  With the tolerance, one strike that
-    # lands within a quarter of it ends the goal.  The first strike is that of the chain
-    # planned then (the planner now finds a cheaper chain, whose first strike leaves an
-    # exact last strike after a 1 % error): the re-plan has no memory of it.
+def test_a_goal_just_off_the_single_strike_slab_ends_with_one_near_strike():
+    # A barbell's single strikes reach a thin slab of poses.  This goal lies 1.2 mm off it
+    # (the rest of a strike at the edge of the cone, moved sideways): no exact single strike
+    # exists, and exact re-planning on a real table would go on prepending small correcting
+    # strikes.  With the tolerance, one strike that lands within a quarter of it ends the goal.
+    bar = PlanarObject.barbell(0.2, 0.12, 0.3, 0.02, friction=0.36)
+    striker = Striker(0.3, 0.28, 3.0)
+    start = Pose2D(0.0, 0.0, 0.0)
+    goal = Pose2D(-0.017461441830185442, -0.03060283021970594, -1.065602600389943)
+    assert len(plan_planar_strikes(bar, striker, start, goal, max_strikes=4)) == 2
+    tol = (5e-3, 0.05)
+    near = plan_planar_strikes(bar, striker, start, goal, max_strikes=4, tolerance=tol)
+    assert len(near) == 1
+    assert _reached(near[0].predicted, goal, 0.25 * tol[0], 0.25 * tol[1])
+    assert not _reached(near[0].predicted, goal, 1e-6, 1e-6)
+    assert _reached(_play(bar, start, near[0].strike, striker=striker), goal, 0.25 * tol[0],
+                    0.25 * tol[1])
+
+
+def test_a_refused_turn_leaves_the_other_one_to_a_single_strike():
+    # After the first strike of a chain lands 1 % long (a learnt-table run), the exact last
+    # strike turns the barbell by −3.10 rad, though the equivalent disc rates the other turn
+    # (+3.18 rad) cheaper and it has no strike.  That turn used to be tried twice and this one
+    # never, and a second strike was planned.
     bar = PlanarObject.barbell(0.2, 0.12, 0.3, 0.02, friction=0.36)
     striker = Striker(0.3, 0.28, 3.0)
     start = Pose2D(-0.16151338834024712, -0.30939452884731594, 18.047273250906205)
     goal = Pose2D(-0.3200758477338609, -0.3398380212691005, 2.9351789289236114)
-    chain = plan_planar_strikes(bar, striker, start, goal, max_strikes=4)
-    assert len(chain) == 2
     first = Strike((-0.16662245794109076, -0.28537215042726205), 3.048476841387605,
                    (-0.6202470748951829, 0.018777759837503127))
     pose = _play(bar, start, first, 1.01, striker)
-    assert len(plan_planar_strikes(bar, striker, pose, goal, max_strikes=4)) == 2
-    tol = (5e-3, 0.05)
-    near = plan_planar_strikes(bar, striker, pose, goal, max_strikes=4, tolerance=tol)
-    assert len(near) == 1
-    assert _reached(near[0].predicted, goal, 0.25 * tol[0], 0.25 * tol[1])
-    assert _reached(_play(bar, pose, near[0].strike, striker=striker), goal, 0.25 * tol[0],
-                    0.25 * tol[1])
+    last = plan_planar_strikes(bar, striker, pose, goal, max_strikes=4)
+    assert len(last) == 1
+    turn = last[0].predicted.theta - pose.theta
+    assert turn == pytest.approx(math.remainder(goal.theta - pose.theta, 2 * math.pi))
+    assert _reached(_play(bar, pose, last[0].strike, striker=striker), goal, 1e-9, 1e-9)
 
 
 def test_strike_table_serves_any_surface_friction_exactly(bar, box):

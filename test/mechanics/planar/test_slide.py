@@ -1,7 +1,7 @@
 """Forward and inverse slides of non-symmetric planar objects (paper §5.1)."""
 import math
 
-from impulse_ros.mechanics.planar import slide as slider
+from impulse_ros.mechanics.planar import inverse, slide as slider
 from impulse_ros.mechanics.planar.object import PlanarObject
 import numpy as np
 from planar_brute_force import barbell_support, brute_slide, rectangle_grid
@@ -195,6 +195,25 @@ def test_inverse_picks_least_energy_branch():
     e2 = obj.mass * (tw2[0] ** 2 + tw2[1] ** 2) + obj.inertia * tw2[2] ** 2
     assert e <= e2 * (1 + 1e-9)
     assert obj.slide(*tw2)[2] == pytest.approx(3.0 - 2 * math.pi, abs=1e-9)
+
+
+def test_inverse_admissible_refuses_a_turn_before_polishing_it():
+    # Goal 2.0 rad: the near turn is far cheaper, so only it is solved — unless it is refused.
+    obj = PlanarObject.barbell(0.2, 0.12, 0.4)
+    goal = (0.15, 0.03, 2.0)
+    asked = []
+
+    def spin_left(tw):
+        asked.append(tw)
+        return tw[2] < 0.0
+    tw = inverse.solve_inverse(obj, *goal, admissible=spin_left)
+    assert tw[2] < 0.0 and obj.slide(*tw)[2] == pytest.approx(goal[2] - 2 * math.pi, abs=1e-9)
+    assert tw == obj.solve_inverse(goal[0], goal[1], goal[2] - 2 * math.pi, branches=False)
+    # Each turn is judged once, on its loose root (within ~1e-7 of the polished twist).
+    near = obj.solve_inverse(*goal)
+    assert len(asked) == 2 and np.allclose(asked[0], near, rtol=1e-5)
+    with pytest.raises(ValueError, match='refused'):
+        inverse.solve_inverse(obj, *goal, admissible=lambda tw: False)
 
 
 @pytest.mark.parametrize('shape', ['barbell', 'box'])
