@@ -40,10 +40,10 @@ energy stays above the best found is given up early).
 Refinement.  The nearest combinations seed a Gauss–Newton iteration on the 3k strike
 parameters with minimum-norm Levenberg–Marquardt steps (3 equations, 3k unknowns).  The
 Jacobian is exact in structure: the goal residual of F = A_i ∘ T_i ∘ B_i depends on strike i
-only through T_i, so each strike costs one slide and three finite-difference slides per
-Jacobian (not 3k), and the Jacobian is kept while the residual falls ten-fold per step (chord
-iterations).  Converged chains are checked against the striker speed limit and the least total
-energy wins.
+only through T_i, so each strike costs one slide and two finite-difference slides per
+Jacobian (not 3k; the third direction is exact, :func:`.slide.rest_jacobian`), and the
+Jacobian is kept while the residual falls ten-fold per step (chord iterations).  Converged
+chains are checked against the striker speed limit and the least total energy wins.
 """
 from __future__ import annotations
 
@@ -54,7 +54,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from .impact import approach_blocked, striker_velocity
-from .slide import slide
+from .slide import rest_jacobian, slide, TOL
 from .support import EDGE_END
 from ..body import kinetic_energy
 from ..geometry import wrap
@@ -319,14 +319,7 @@ class _Chain:
             dft = np.array([[ca, -sa, ca * -qy - sa * qx],
                             [sa, ca, sa * -qy + ca * qx],
                             [0.0, 0.0, w]])
-            tw = tws[i]
-            lam = math.sqrt(tw[0] ** 2 + tw[1] ** 2 + (obj.rho * tw[2]) ** 2)
-            js = np.empty((3, 3))
-            for k in range(3):
-                h = 1e-4 * lam / (obj.rho if k == 2 else 1.0)
-                tp = list(tw)
-                tp[k] += h
-                js[:, k] = (np.array(_rest(obj, tp, itol)) - np.array(t)) / h
+            js = rest_jacobian(obj, *tws[i], t, TOL if itol is None else itol)
             blocks.append(dft @ js @ _twist_jacobian(obj, self.fs[i], uu[i], self.phi))
         return np.hstack(blocks)
 

@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from .slide import LOOSE, slide, TOL
+from .slide import LOOSE, rest_jacobian, slide, TOL
 from .. import validate as check
 from ..body import kinetic_energy
 from ..geometry import TWO_PI, wrap_angle
@@ -88,16 +88,14 @@ def disc_jacobian(obj, u):
 
 
 def _fd_jacobian(obj, u, goal, r, slide_tol):
-    """Forward differences on loose slides (1e-4 relative Jacobian error)."""
-    jac = np.empty((3, 3))
+    """Jacobian on loose slides (1e-4 relative error; two slides, :func:`.slide.rest_jacobian`)."""
     jac_tol = max(slide_tol, LOOSE)
     base = r if slide_tol == jac_tol else residual(obj, u, goal, jac_tol)
-    for k in range(3):
-        hk = 1e-4 * max(math.sqrt(sum(v * v for v in u)), 1e-6)
-        up = list(u)
-        up[k] += hk
-        jac[:, k] = (np.array(residual(obj, up, goal, jac_tol)) - np.array(base)) / hk
-    return jac
+    rest = (base[0] + goal[0], base[1] + goal[1], base[2] / obj.rho + goal[2])
+    jac = rest_jacobian(obj, *_twist(obj, u), rest, jac_tol)
+    # In the scaled unknowns u = (vx, vy, ρω) and residual (x, y, ρθ).
+    return jac * np.array([[1.0, 1.0, 1.0 / obj.rho], [1.0, 1.0, 1.0 / obj.rho],
+                           [obj.rho, obj.rho, 1.0]])
 
 
 def _line_search(obj, u, step, goal, nr, slide_tol):

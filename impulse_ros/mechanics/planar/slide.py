@@ -67,7 +67,7 @@ from ..body import Slide
 
 __all__ = ['PlanarSlide', 'RecentSlides', 'Stick', 'SlipResult', 'PivotResult', 'TranslateRecord',
            'SlipRecord', 'PivotRecord', 'slide', 'slip_phase', 'pivot_phase',
-           'reslip_direction', 'dense', 'sample', 'TOL', 'LOOSE']
+           'reslip_direction', 'dense', 'sample', 'rest_jacobian', 'TOL', 'LOOSE']
 
 SIGMA_END = 14.0            #: e^{−2σ} = 7e-13 of the pose increments are left to the tail
 STICK = 1e-7                #: slip speed (in units of λ) below which a point is taken as stuck
@@ -812,6 +812,48 @@ def hermite_samples(cols, t):
            + h11 * cols[k + 3][i + 1] for k in (1, 2, 3)]
     vel = [(1 - u) * cols[k][i] + u * cols[k][i + 1] for k in (4, 5, 6)]
     return pos + vel
+
+
+def rest_jacobian(obj, vx, vy, omega, rest, tol=TOL, step=1e-4):
+    """
+    Return ∂(x, y, θ)/∂(vx, vy, ω) (3 × 3) of the rest pose at a twist, on two slides.
+
+    ``rest`` is the twist's own rest pose (x [m], y [m], θ [rad]), slid at ``tol``.  The rest
+    pose is constant along the slide's trajectory, R(w0) = P(t) ∘ R(w(t)), so along the
+    twist's rate of change ẇ = (μ g a + ω (vy, −vx), ρ ω̇) in z = (vx, vy, ρω) the derivative
+    is exact and free, J ẇ = (ω y − vx, −ω x − vy, −ω); forward differences of ``step`` λ
+    (λ = |z|) give it along two unit directions normal to ẇ.  Where ẇ vanishes (no friction
+    direction: never while sliding) all three directions are differenced.
+    """
+    rho = obj.rho
+    z = np.array([vx, vy, rho * omega])
+    lam = float(np.linalg.norm(z))
+    a1, a2, a3, _ = obj.dynamics.accel_fn()(*(z / lam))
+    rate = np.array([obj.mu_g * a1 + omega * vy, obj.mu_g * a2 - omega * vx, obj.mu_g * a3])
+    size = float(np.linalg.norm(rate))
+    exact = size > 1e-9 * obj.mu_g
+    if exact:
+        e0 = rate / size
+        axis = np.zeros(3)
+        axis[int(np.argmin(np.abs(e0)))] = 1.0
+        e1 = axis - (axis @ e0) * e0
+        e1 /= np.linalg.norm(e1)
+        basis = np.column_stack([e0, e1, np.cross(e0, e1)])
+    else:
+        basis = np.eye(3)
+    jz = np.empty((3, 3))
+    base = np.array(rest)
+    h = step * lam
+    for k in range(3):
+        if k == 0 and exact:
+            x, y = rest[0], rest[1]
+            jz[:, 0] = np.array([omega * y - vx, -omega * x - vy, -omega]) / size
+            continue
+        p = z + h * basis[:, k]
+        r = slide(obj, float(p[0]), float(p[1]), float(p[2]) / rho, None, tol)
+        jz[:, k] = (np.array([r.x, r.y, r.theta]) - base) / h
+    # J_z B = jz for the orthonormal basis B, and J_w = J_z diag(1, 1, ρ).
+    return (jz @ basis.T) * np.array([1.0, 1.0, rho])
 
 
 def sample(obj, vx, vy, omega, n, tol=TOL):

@@ -155,6 +155,35 @@ def test_recent_slides_answer_a_repeat_bit_for_bit():
     assert slippery.slide_full(*twists[-1]).x != first[-1].x
 
 
+@pytest.mark.parametrize('shape', ['barbell', 'L'])
+@pytest.mark.parametrize('twist', [(1.0, 0.2, 3.0), (0.5, 0.0, 20.0), (0.3, -0.2, -5.0),
+                                   (0.8, 0.1, 0.0)])
+def test_rest_jacobian_matches_central_differences(shape, twist):
+    obj = PlanarObject.barbell(0.2, 0.12, 0.3) if shape == 'barbell' else \
+        PlanarObject.polygon(L_SHAPE, 0.3)
+    vx, vy, om = twist
+
+    def rest(tw):
+        r = obj.slide_full(*tw)
+        return np.array([r.x, r.y, r.theta])
+    here = rest(twist)
+    jac = slider.rest_jacobian(obj, vx, vy, om, here)
+
+    def central(direction, h):
+        step = h * np.asarray(direction)
+        return (rest(np.add(twist, step)) - rest(np.subtract(twist, step))) / (2 * h)
+    ref = np.column_stack([central(np.eye(3)[k], 1e-5 if k < 2 else 1e-4) for k in range(3)])
+    assert np.max(np.abs(jac - ref)) <= 1e-3 * np.max(np.abs(ref))
+    # Along the twist's own rate of change (from the physical wrench, not the integrator's
+    # normalised one) the derivative is exact: the rest pose is constant along the slide.
+    fx, fy, tau = obj.wrench(vx, vy, om)
+    rate = np.array([fx / obj.mass + om * vy, fy / obj.mass - om * vx, tau / obj.inertia])
+    exact = np.array([om * here[1] - vx, -om * here[0] - vy, -om])
+    assert jac @ rate == pytest.approx(exact, rel=1e-9, abs=1e-12)
+    along = central(rate / np.linalg.norm(rate), 1e-6) * np.linalg.norm(rate)
+    assert np.max(np.abs(along - exact)) <= 1e-6 * np.max(np.abs(exact))
+
+
 def test_trajectory_ends_at_the_rest_pose():
     obj = PlanarObject.polygon(BOX, 0.2)
     tr = obj.trajectory(0.7, 0.1, 6.0, n=150)
