@@ -35,9 +35,12 @@ TWISTS = [(1.0, 0.2, 3.0), (0.5, 0.0, 20.0), (1.0, 0.0, 0.5), (0.5, 0.1, -5.0), 
 GOALS = [(0.3, 0.05, 1.0), (0.2, -0.1, -2.0), (0.05, 0.02, 3.0), (0.15, 0.1, -0.3)]
 
 
-def _median_ms(fn, repeat):
+def _median_ms(fn, repeat, obj=None):
+    """Median [ms] of ``repeat`` calls, ``obj``'s remembered slides forgotten before each."""
     times = []
     for _ in range(repeat):
+        if obj is not None:
+            obj.recent_slides.clear()
         t0 = time.perf_counter()
         fn()
         times.append(time.perf_counter() - t0)
@@ -144,7 +147,7 @@ def main():
     bar.equivalent_disc()
     ok = True
     for name, obj in (('barbell 0.3', bar), ('box 0.12x0.04', box)):
-        ours = [_median_ms(lambda tw=tw: obj.slide(*tw), 15) for tw in TWISTS]
+        ours = [_median_ms(lambda tw=tw: obj.slide(*tw), 15, obj) for tw in TWISTS]
         base = [_median_ms(lambda tw=tw: baseline_slide(obj, *tw), 2) for tw in TWISTS[:3]]
         # Ours agrees with converged references to ~1e-9 (test/test_planar_slide.py), so the
         # difference measures the baseline's own error (regulariser 1e-6 m/s, rtol 1e-8).
@@ -157,7 +160,7 @@ def main():
         print(f'{name}: slide median {mo:.2f} ms (max {max(ours):.2f}); solve_ivp baseline '
               f'{mb:.1f} ms; ratio {mb / mo:.0f}x; baseline differs from ours by '
               f'{max(err_base):.1e} (relative)')
-        inv = [_median_ms(lambda g=g: obj.solve_inverse(*g), 3) for g in GOALS]
+        inv = [_median_ms(lambda g=g: obj.solve_inverse(*g), 3, obj) for g in GOALS]
         rt = max(max(abs(a - b) for a, b in zip(obj.slide(*obj.solve_inverse(*g))[:2], g[:2]))
                  for g in GOALS)
         g = GOALS[0]

@@ -114,6 +114,11 @@ class RecentSlides:
             if len(self._slides) > RECENT:
                 self._slides.popitem(last=False)
 
+    def clear(self):
+        """Forget every slide (a benchmark timing the same slide again clears it first)."""
+        with self._lock:
+            self._slides.clear()
+
 
 class Stick(NamedTuple):
     """A support point that stuck at the end of a slip phase."""
