@@ -153,6 +153,8 @@ def test_recent_slides_answer_a_repeat_bit_for_bit():
     slippery = obj.with_friction(0.1)
     assert slippery.slide_full(*twists[-1]) == fresh.with_friction(0.1).slide_full(*twists[-1])
     assert slippery.slide_full(*twists[-1]).x != first[-1].x
+    obj.recent_slides.clear()
+    assert obj.slide_full(*twists[-1]) is not first[-1]
 
 
 @pytest.mark.parametrize('shape', ['barbell', 'L'])
