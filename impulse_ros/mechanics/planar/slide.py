@@ -263,10 +263,13 @@ def slide(obj, vx, vy, omega, record=None, tol=TOL) -> PlanarSlide:
     """
     Return the :class:`PlanarSlide` after the body twist (vx, vy [m/s], ω [rad/s]).
 
-    Unchecked floats (the callers validate).  ``record``: a list that receives the trace
-    records (module docstring), or None; ``tol``: the integrator tolerance on the scaled state.
+    Unchecked numbers (the callers validate; used as Python floats).  ``record``: a list that
+    receives the trace records (module docstring), or None; ``tol``: the integrator tolerance
+    on the scaled state.
     An object with ``recent_slides`` (:class:`RecentSlides`) answers a repeated slide from it.
     """
+    # Python floats: np.float64 arithmetic makes the unrolled integrator ~3x slower.
+    vx, vy, omega = float(vx), float(vy), float(omega)
     recent = getattr(obj, 'recent_slides', None) if record is None else None
     if recent is None:
         return _slide(obj, vx, vy, omega, record, tol)
