@@ -32,6 +32,29 @@ def pose_to_msg(pose: Pose2D) -> Pose2DMsg:
     return Pose2DMsg(x=pose.x, y=pose.y, theta=pose.theta)
 
 
+#: [s] a reception time older than this is not this host's system clock: the node's is used
+RECEPTION_WINDOW = 10.0
+
+
+def reception_seconds(clock, info):
+    """
+    Return when the middleware received a message [s] on ``clock``, from its message info.
+
+    ``puck/pose`` is a ``geometry_msgs/Pose2D``, which carries no stamp: its arrival is its
+    time.  The middleware's reception time does not wait for this node's executor, which
+    may be late while a plan or a report holds the interpreter, so a track timed by it is
+    not skewed by the node's own load.  It is on the system clock: under simulated time, or
+    where the middleware gives none (or one not within RECEPTION_WINDOW of now), the time is
+    ``clock``'s now.
+    """
+    now = clock.now().nanoseconds * 1e-9
+    ns = (info or {}).get('received_timestamp', 0)
+    if getattr(clock, 'ros_time_is_active', False) or ns <= 0:
+        return now
+    t = ns * 1e-9
+    return t if now - RECEPTION_WINDOW < t <= now else now
+
+
 def stamp_nanoseconds(stamp):
     """Convert a builtin_interfaces/Time to integer nanoseconds (exact, unlike float seconds)."""
     return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)

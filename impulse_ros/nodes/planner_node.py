@@ -30,7 +30,7 @@ from rclpy.node import Node
 from visualization_msgs.msg import MarkerArray
 
 from . import markers, params
-from .msgs import pose_from_msg, run, stamp_nanoseconds, yaw_to_quaternion
+from .msgs import pose_from_msg, reception_seconds, run, stamp_nanoseconds, yaw_to_quaternion
 from ..config import FIRST_OBJECT
 from ..goal import (
     GoalConfig,
@@ -171,14 +171,15 @@ class PlannerNode(Node):
         return params.make_world(v, self.goals.others(name, starts))
 
     # -- inputs ----------------------------------------------------------------------
-    def _on_pose(self, msg, name=FIRST_OBJECT):
+    def _on_pose(self, msg, info, name=FIRST_OBJECT):
+        # Two arguments: rclpy passes the message info, whose reception time times the pose.
         try:
             pose = pose_from_msg(msg)
         except ValueError as exc:
             self.get_logger().warning(f'{self.goals.logics[name].pose_source} ignored: {exc}',
                                       throttle_duration_sec=1.0)
             return
-        self.goals.on_pose(name, self._now(), pose)
+        self.goals.on_pose(name, reception_seconds(self.get_clock(), info), pose)
 
     def _on_goal(self, msg, name=FIRST_OBJECT):
         goal_id = f'{self._boot}-{next(self._ids)}'

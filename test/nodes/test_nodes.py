@@ -3,6 +3,7 @@ import math
 import os
 import subprocess
 import sys
+import time
 
 from geometry_msgs.msg import Pose2D as Pose2DMsg
 from geometry_msgs.msg import PoseStamped, TwistStamped
@@ -10,6 +11,7 @@ from impulse_ros import config
 from impulse_ros.nodes.planner_node import PlannerNode
 from impulse_ros.nodes.sim_puck_node import SimPuckNode
 from nav_msgs.msg import Odometry
+import numpy as np
 import pytest
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.parameter import Parameter
@@ -139,6 +141,26 @@ def test_fails_with_reason_when_strikes_run_out(loop):
     loop.wait_connected()
     out = loop.goal(0.03, 0.0, 2.0)  # needs two strikes, only one allowed
     assert out['state'] in ('rejected', 'failed') and out['reason']
+
+
+@pytest.mark.parametrize('loop', [{'with_sim': False, 'sim.time_scale': 1.0}], indirect=True)
+def test_poses_are_timed_by_their_reception_not_by_a_late_executor(loop):
+    # puck/pose carries no stamp.  A planner busy with a plan or a report takes its poses
+    # late, in a burst: timed when taken, a slide's track would be squeezed and its learnt
+    # duration wrong (a planar object's report holds the interpreter ~0.1 s after a strike).
+    pub = loop.client.create_publisher(Pose2DMsg, 'puck/pose', 10)
+    assert loop.spin_until(lambda: pub.get_subscription_count() >= 1, 10.0)
+    track = loop.planner.logic.rest.track
+    track.clear()
+    sent = []
+    for k in range(5):          # published while no executor runs: nothing is taken
+        sent.append(time.time())
+        pub.publish(Pose2DMsg(x=0.01 * k, y=0.0, theta=0.0))
+        time.sleep(0.03)
+    assert loop.spin_until(lambda: len(track) >= 5, 5.0)
+    times = [row[0] for row in list(track)[-5:]]
+    assert np.diff(times) == pytest.approx(np.diff(sent), abs=0.01)
+    assert times[-1] <= time.time() - 0.02     # not the time they were taken
 
 
 @pytest.mark.parametrize('loop', [{'with_sim': False}], indirect=True)
