@@ -19,11 +19,11 @@ v = s P̂ and ω = M s (c × P̂) / I.  Approaches blocked by the object itself 
 the discs, the far side of a notch) are excluded.  For a barbell the u2 = 0 strikes are pure
 pushes through a disc centre (no tangential impulse at all).
 
-Reachable set and seeds.  :class:`StrikeTable` tabulates, once per object and striker
-friction, the rest poses T_e of a grid of such strikes (features × contact × φ × energy; the
-grid is in the energy speed λ = √(2E/M), not in s, so that spinning strikes are not
-over-sampled with slides of many turns).  Rest
-poses compose in SE(2): k strikes reach T_e1 ∘ … ∘ T_ek from the identity, so the two-strike
+Reachable set and seeds.  :class:`StrikeTable` tabulates, once per object and step of a
+ladder of striker friction (:func:`table_friction`), the rest poses T_e of a grid of such
+strikes (features × contact × φ × energy; the grid is in the energy speed λ = √(2E/M), not
+in s, so that spinning strikes are not over-sampled with slides of many turns).  Rest poses
+compose in SE(2): k strikes reach T_e1 ∘ … ∘ T_ek from the identity, so the two-strike
 reachable set is the table of all pair compositions, held in a k-d tree over the embedding
 (x, y, R cos θ, R sin θ) (R the bounding radius; chord distance on the angle, no wrap).  A
 goal is looked up directly for two strikes; for three, each first strike e is tried with the
@@ -60,6 +60,7 @@ from ..body import kinetic_energy
 from ..geometry import wrap
 
 __all__ = ['StrikeTable', 'features', 'leg_geometry', 'leg_twist', 'solve_legs', 'strike_table',
+           'table_friction', 'FRICTION_STEP',
            'compose', 'inverse', 'EDGE_END', 'MARGIN', 'SPEEDS', 'TABLE_TOL']
 
 MARGIN = 0.7                #: fraction of the friction-cone angle planned strikes may use
@@ -240,14 +241,35 @@ class StrikeTable:
                 for combo in kept]
 
 
+#: Strike tables stand on a geometric ladder of μ_s with this ratio (:func:`table_friction`).
+FRICTION_STEP = 1.05
+
+
+def table_friction(friction):
+    """
+    Return the μ_s of the strike table that serves a striker of μ_s ``friction``.
+
+    The ladder's step at or below it (0 for a frictionless striker): a table's strikes keep
+    within MARGIN of its own cone, hence within the cone of every striker of larger μ_s, so
+    one table serves a learnt μ_s that moves by less than a step, where a table per value
+    would cost 0.2–0.5 s and 2–5 MB at every learnt strike, kept for good.
+    """
+    friction = float(friction)
+    if friction <= 0.0:
+        return 0.0
+    k = math.floor(math.log(friction) / math.log(FRICTION_STEP) + 1e-9)
+    return FRICTION_STEP ** k
+
+
 def strike_table(obj, friction):
     """
     Return the object's :class:`StrikeTable` for striker friction μ_s (built once, cached).
 
+    The table is built on :func:`table_friction` (μ_s): at most one per step of the ladder.
     Shared with :meth:`PlanarObject.with_friction` copies: use :meth:`StrikeTable.speed_factor`.
     """
     cache = obj.strike_tables
-    key = float(friction)
+    key = table_friction(friction)
     with _TABLE_LOCK:   # built once, also when a preparing thread and a planning one ask at once
         if key not in cache:
             cache[key] = StrikeTable(obj, key)

@@ -3,7 +3,8 @@ import math
 
 from impulse_ros.mechanics import Pose2D
 from impulse_ros.mechanics.planar import slide as slider
-from impulse_ros.mechanics.planar.chain import leg_twist, strike_table, TABLE_TOL
+from impulse_ros.mechanics.planar.chain import FRICTION_STEP, leg_twist, strike_table, TABLE_TOL
+from impulse_ros.mechanics.planar.chain import table_friction
 from impulse_ros.mechanics.planar.impact import approach_blocked, planar_impact, strike_for_twist
 from impulse_ros.mechanics.planar.object import PlanarObject
 from impulse_ros.mechanics.planar.plan import plan_planar_strike, plan_planar_strikes
@@ -186,6 +187,27 @@ def test_a_refused_turn_leaves_the_other_one_to_a_single_strike():
     turn = last[0].predicted.theta - pose.theta
     assert turn == pytest.approx(math.remainder(goal.theta - pose.theta, 2 * math.pi))
     assert _reached(_play(bar, pose, last[0].strike, striker=striker), goal, 1e-9, 1e-9)
+
+
+def test_a_learnt_striker_friction_reuses_its_step_of_the_table_ladder():
+    # A learnt μ_s moves a little at every strike; a table per value cost 0.2–0.5 s and
+    # 2–5 MB each, kept for good.  Within a step of the ladder they share one, built for the
+    # step's μ_s at or below theirs, so its strikes stay inside every one of their cones.
+    bar = PlanarObject.barbell(0.2, 0.12, 0.3)
+    learnt = [0.3, 0.2981, 0.3049, 0.3012, 0.2964]
+    tables = {id(strike_table(bar, mu)) for mu in learnt}
+    assert len(bar.strike_tables) == len(tables) <= 2
+    for mu in learnt + [0.0, 0.05, 1.0, FRICTION_STEP ** 7]:
+        base = table_friction(mu)
+        assert base <= mu * (1 + 1e-9) and (mu == 0.0 or mu < FRICTION_STEP * base)
+    for mu in learnt:
+        striker = Striker(mu, 0.5, 3.0)
+        chain = plan_planar_strikes(bar, striker, Pose2D(0, 0, 0), Pose2D(0.35, 0.1, 2.0))
+        pose = Pose2D(0, 0, 0)
+        for leg in chain:
+            strike_for_twist(bar, striker, leg.start, *leg.twist)     # inside its own cone
+            pose = _play(bar, pose, leg.strike, striker=striker)
+        assert _reached(pose, Pose2D(0.35, 0.1, 2.0), 1e-8, 1e-8)
 
 
 def test_strike_table_serves_any_surface_friction_exactly(bar, box):
