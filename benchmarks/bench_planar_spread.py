@@ -20,21 +20,16 @@ import random
 import statistics
 import time
 
+from impulse_ros.mechanics.planar.friction import polygon_centroid
 from impulse_ros.mechanics.planar.object import PlanarObject
-import numpy as np
 
 SLIDE_TARGET, INVERSE_TARGET = 2.0, 20.0   # [ms] issue 11's, over the spread (issue 19)
 
 
 def centred(vertices):
     """Move the polygon so that its area centroid is the origin (the centre of mass)."""
-    v = np.asarray(vertices, dtype=float)
-    x, y = v[:, 0], v[:, 1]
-    cross = x * np.roll(y, -1) - np.roll(x, -1) * y
-    area = 0.5 * cross.sum()
-    cx = ((x + np.roll(x, -1)) * cross).sum() / (6.0 * area)
-    cy = ((y + np.roll(y, -1)) * cross).sum() / (6.0 * area)
-    return [(float(a - cx), float(b - cy)) for a, b in v]
+    cx, cy = polygon_centroid(vertices)
+    return [(float(x) - cx, float(y) - cy) for x, y in vertices]
 
 
 def rectangle(w, h):
