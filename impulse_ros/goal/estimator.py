@@ -26,6 +26,7 @@ tracker's latency.
 from __future__ import annotations
 
 from collections import Counter
+import copy
 from dataclasses import dataclass, replace
 import math
 
@@ -238,6 +239,9 @@ class TableEstimator:
         self.suspect = False            #: the last observation was beyond the gate
         #: the cushions' and the objects' e and μ (:meth:`know_contacts`), None in free space
         self.contacts = None
+        #: counts the changes of the state: a learning made on a :meth:`snapshot` is stale
+        #: once the state has changed since
+        self.revision = 0
 
     # -- state -----------------------------------------------------------------
     def values(self, mean=None):
@@ -306,10 +310,19 @@ class TableEstimator:
             contacts.load_dict(data['contacts'])
         self.mean, self.cov = mean, cov
         self.updates, self.stick_floor = int(updates), float(floor)
+        self.revision += 1
         if contacts is not None:
             if self.contacts is not None:
                 contacts.configured = self.contacts.configured
             self.contacts = contacts
+
+    def snapshot(self):
+        """Return an independent copy of the state, to learn on elsewhere (:meth:`adopt`)."""
+        return copy.deepcopy(self)
+
+    def adopt(self, learnt):
+        """Take the whole state of ``learnt``, a :meth:`snapshot` that has learnt since."""
+        self.__dict__.update(learnt.__dict__)   # ``learnt`` is not used after
 
     # -- what the planner uses ---------------------------------------------------
     def surface_friction(self):
@@ -358,6 +371,7 @@ class TableEstimator:
         cushion = ((world.table.restitution, world.table.friction) if world.table is not None
                    else (0.8, 0.2))
         objects = (world.restitution, world.friction)
+        self.revision += 1
         if self.contacts is None:
             self.contacts = ContactEstimator(cushion, objects)
         else:
@@ -409,6 +423,7 @@ class TableEstimator:
         """
         if self.contacts is None:
             return Rejection.UNINFORMATIVE
+        self.revision += 1
         return self.contacts.update(shot, rest.pose, self.shot_noise(base, start, rest))
 
     def predict(self, obj, mean, start, strike, max_speed):
@@ -478,6 +493,7 @@ class TableEstimator:
     def reject(self, reason: Rejection) -> Rejection:
         """Count an observation refused for ``reason``; return the reason."""
         self.rejected[reason.value] += 1
+        self.revision += 1
         return reason
 
     def update(self, obj, start, strike, obs: Observation, max_speed,
@@ -536,6 +552,7 @@ class TableEstimator:
             return self.reject(edge)
         self.mean, self.cov = fit.mean, fit.cov
         self.updates += 1
+        self.revision += 1
         self._new_floor(fit, fits)
         return None
 

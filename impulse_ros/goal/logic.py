@@ -23,7 +23,10 @@ the plan is done (``wake``; or within ``PLAN_WAIT``, when the step waits for it 
 at once) the next step takes it, unless the world it was made for has
 gone (another goal, a new model, the object or a neighbour moved, another object sliding):
 then it plans again, from what is known now.  So no plan, however slow, holds up a pose or
-a status, and none is struck on a world that has changed.  A plan's report (the first
+a status, and none is struck on a world that has changed.  So it is with learning: a finished
+strike is learnt on the planner's thread, on a snapshot of the estimator, which takes it once
+it is done unless the estimator has changed since (then it is learnt again from the estimator
+as it is); the next plan waits for it.  A plan's report (the first
 strike's error bounds, the verdict) is no part of the strike: the strike is sent first, the
 planner then computes the report, and the STRIKING status says it once it is in (the goal
 moves on after; a status due before, say a preemption, says the strike without it).
@@ -163,13 +166,54 @@ class _Reporting:
     future: object
 
 
+@dataclass(frozen=True)
+class _Lesson:
+    """What a finished strike teaches: a snapshot, so another thread may learn it."""
+
+    experiment: object              #: _Experiment
+    rest: object                    #: RestEstimate of the slide's end
+    track: tuple                    #: the slide's (t, x, y, θ) samples
+    restarts: int                   #: still runs left again (a bump)
+    obj: object                     #: the configured object (its μ is the estimate's)
+    max_speed: float
+    error_model: ErrorModel         #: the configured per-strike errors
+
+    def learn(self, estimator):
+        """Fold the strike into ``estimator``: None when learnt, else the Rejection."""
+        exp, rest = self.experiment, self.rest
+        # The plan's slide played again, here and not when it was struck (a polygon's: ~50 ms)
+        predicted = None if exp.shot is not None else progress_trajectory(exp.obj, exp.plan)
+        rejection = _track_problem(exp, predicted, rest, self.restarts)
+        if rejection is not None:
+            learner = estimator if exp.shot is None else estimator.contacts
+            if learner is not None:
+                learner.reject(rejection)
+            return rejection
+        if exp.shot is not None:
+            return estimator.learn_shot(exp.shot, exp.start, rest, self.error_model)
+        obs = observe_slide(list(self.track), exp.start, rest, predicted)
+        return estimator.update(self.obj, exp.start.pose, exp.plan.strike, obs,
+                                self.max_speed, self.error_model)
+
+
+@dataclass
+class _Learning:
+    """A lesson in the planner's hands, learnt on a snapshot of ``estimator``."""
+
+    lesson: _Lesson
+    estimator: TableEstimator
+    revision: int                   #: the estimator's when the snapshot was taken
+    snapshot: TableEstimator
+    future: object
+
+
 @dataclass
 class _Experiment:
     """One strike in flight, kept until its slide ends so that it can be learnt from."""
 
     start: object                   #: RestEstimate before the strike
     plan: object
-    predicted: object               #: Trajectory of the planned slide (None for a shot)
+    obj: object                     #: the object it was planned for (None for a shot)
     shot: ShotRecord = None         #: a bank shot or carom, played again to learn contacts
     goal: Pose2D = None             #: where a shot sends the object
 
@@ -195,6 +239,7 @@ class GoalLogic:
         #: behind a preparation
         self.preparer = preparer
         self._pending = None     #: _Pending plan in the planner's hands
+        self._learning = None    #: _Learning: a finished strike learnt in the planner's hands
         #: _Reporting: the strike sent last, whose status waits for its plan's report
         self._reporting = None
         self._strike_cb, self._status_cb = strike, status
@@ -375,6 +420,7 @@ class GoalLogic:
         self._last_step = t
         if not self._collect_report():
             return   # the strike's status (with its report) goes first
+        self._collect_lesson()
         self._finish_experiment(t)
         self._collect_plan(t)
         task = self.task
@@ -439,7 +485,7 @@ class GoalLogic:
         rest = self.rest.estimate() if self.rest.at_rest else None
         if rest is None or t - rest.last / self.config.time_scale > self.config.pose_timeout:
             return   # never plan from a moving puck or from an old pose
-        if not self._precise(rest) or self._experiment is not None:
+        if not self._precise(rest) or self._experiment is not None or self._learning is not None:
             return   # more still samples make the start pose precise; learn before planning
         if self.elsewhere() or self._pending is not None:
             return   # another object still slides (the world is not known yet), or planning
@@ -583,12 +629,11 @@ class GoalLogic:
         # Struck first: what follows takes time, and is needed only once poses arrive (this
         # step ends before the next pose is taken).
         self._strike_cb(StrikeCommand(task.id, plan))
-        # The normalised path maps a free slide's progress to its duration; a bank shot or a
-        # carom is played again to learn what its contacts are.
+        # Kept to be learnt from once the slide ends: a free slide's progress along its planned
+        # path times it; a bank shot or a carom is played again to learn its contacts.
         if self.learning:
-            self._experiment = (_Experiment(rest, plan, progress_trajectory(self.obj, plan))
-                                if goal_plan.slides_free else self._shot_experiment(
-                                    rest, plan, request, task.goal))
+            self._experiment = (_Experiment(rest, plan, self.obj) if goal_plan.slides_free
+                                else self._shot_experiment(rest, plan, request, task.goal))
         self.rest.reset(sent * scale, reference=rest.pose)
         task.state = GoalState.STRIKING   # said once the report is in (:meth:`_report`)
         task.reason = f'strike {task.strikes} of {task.planned_strikes} planned'
@@ -661,7 +706,13 @@ class GoalLogic:
         return _Experiment(rest, plan, None, shot, goal)
 
     def _finish_experiment(self, t):
-        """Learn from a strike whose slide has ended (whichever goal it served)."""
+        """
+        Learn from a strike whose slide has ended (whichever goal it served).
+
+        With a planner, on its thread (a planar object's learning takes 0.2–0.8 s of slides):
+        the lesson is learnt on a snapshot of the estimator, taken once it is done
+        (:meth:`_collect_lesson`); the next plan waits for it.
+        """
         exp = self._experiment
         if exp is None or not (self.rest.motion_seen and self.rest.at_rest):
             return
@@ -669,26 +720,53 @@ class GoalLogic:
         if rest.last - rest.since < LEARN_AFTER:
             return   # a hand that bumps the object just after it stops shows as a restart
         self._experiment = None
-        rejection = _track_problem(exp, rest, self.rest.restarts)
-        if rejection is not None:
-            learner = self.estimator if exp.shot is None else self.estimator.contacts
-            if learner is not None:
-                learner.reject(rejection)
-        elif exp.shot is not None:
-            rejection = self.estimator.learn_shot(exp.shot, exp.start, rest,
-                                                  self.config.error_model)
+        lesson = _Lesson(exp, rest, tuple(self.rest.track), self.rest.restarts, self.base_obj,
+                         self.base_striker.max_speed, self.config.error_model)
+        if self.planner is None:
+            self._learnt(lesson.learn(self.estimator))
         else:
-            obs = observe_slide(list(self.rest.track), exp.start, rest, exp.predicted)
-            rejection = self.estimator.update(self.base_obj, exp.start.pose, exp.plan.strike,
-                                              obs, self.base_striker.max_speed,
-                                              self.config.error_model)
+            self._learn_elsewhere(lesson)
+
+    def _learn_elsewhere(self, lesson):
+        snapshot = self.estimator.snapshot()
+        future = self.planner.submit(functools.partial(lesson.learn, snapshot))
+        self._learning = _Learning(lesson, self.estimator, self.estimator.revision, snapshot,
+                                   future)
+        future.add_done_callback(lambda _: self._wake())
+
+    def _collect_lesson(self):
+        """
+        Take a lesson the planner has learnt, unless the estimator changed meanwhile.
+
+        Learnt again from the estimator as it is now when another object's lesson (or a
+        strike that moved nothing) changed it since the snapshot; dropped, and said, when
+        new parameters replaced the estimator.
+        """
+        pending = self._learning
+        if pending is None or not pending.future.done():
+            return
+        self._learning = None
+        if self.estimator is not pending.estimator:
+            pending.future.exception()   # retrieved: the estimator it was for is gone
+            self._log('warn', 'strike outcome not learnt from: the parameters changed '
+                              'while it was learnt')
+            return
+        if self.estimator.revision != pending.revision:
+            pending.future.exception()
+            self._learn_elsewhere(pending.lesson)
+            return
+        rejection = pending.future.result()
+        self.estimator.adopt(pending.snapshot)
+        self._learnt(rejection)
+
+    def _learnt(self, rejection):
+        """Plan with what a lesson taught (None), or say why it taught nothing."""
         if rejection is None:
             self.refresh_models()
-            self._model_cb(self.estimator.estimate())
         else:
             self._log('warn', f'strike outcome not learnt from ({rejection.value}): '
                               f'{rejection.description}; model estimate unchanged')
-            self._model_cb(self.estimator.estimate())
+        self._model_cb(self.estimator.estimate())
 
     def _set(self, task, state, reason):
         pending = self._reporting
@@ -728,24 +806,25 @@ def _world_moved(planned: World, now: World):
     return any(before[n][1].distance_to(after[n][1]) > limit for n in before)
 
 
-def _track_problem(exp, rest, restarts):
+def _track_problem(exp, predicted, rest, restarts):
     """
     Why the track of a finished slide is not one slide of the planned strike, or None.
 
     A rest within the noise of the start, where the plan moved the object well beyond it,
     moved nothing (tracker outliers in a row passed for motion, or a refused strike); a
     track that stopped and moved again was bumped (a slide decelerates monotonically and
-    never restarts).
+    never restarts).  ``predicted``: the plan's slide as progress along its chord (None for a
+    shot).
     """
     start, pose = exp.start, rest.pose
     near = STILL_SIGMAS * math.hypot(start.position_sigma, rest.position_sigma) + 5e-4
     turn = STILL_SIGMAS * math.hypot(start.angle_sigma, rest.angle_sigma) + 5e-3
-    if exp.predicted is None:      # a shot: it sends the object to its goal
+    if predicted is None:          # a shot: it sends the object to its goal
         planned = (start.pose.distance_to(exp.goal) > 3.0 * near
                    or start.pose.angle_error(exp.goal) > 3.0 * turn)
     else:
-        planned = (float(exp.predicted.x[-1]) > 3.0 * near
-                   or abs(float(exp.predicted.theta[-1])) > 3.0 * turn)
+        planned = (float(predicted.x[-1]) > 3.0 * near
+                   or abs(float(predicted.theta[-1])) > 3.0 * turn)
     still = start.pose.distance_to(pose) <= near and start.pose.angle_error(pose) <= turn
     if planned and still:
         return Rejection.MOVED_NOTHING

@@ -490,3 +490,88 @@ def test_after_learning_the_next_plan_s_model_is_the_one_prepared(monkeypatch):
     assert len(plans) >= 3
     for i in plans:
         assert ('prepared', *events[i][1:]) in events[:i], events[i]
+
+
+def learning_recorder(planner=None):
+    """Return a Recorder that learns, its plans and lessons made by ``planner`` (None: at once)."""
+    r = Recorder()
+    r.logs = []
+    r.logic = GoalLogic(SlidingObject(0.17, 0.038, support='ring'), Striker(), GoalConfig(),
+                        r.strikes.append, r._status, log=lambda *m: r.logs.append(m),
+                        planner=planner, wake=planner and planner.wake)
+    return r
+
+
+def strike_and_slide(r, held=None, t=0.0):
+    """Send a goal, strike it and slide the puck as planned to rest; return the clock."""
+    t = r.still(t, t + 0.5)
+    r.logic.on_goal(t, f'g{t:.2f}', 0.3, 0.1, 0.5)
+    while held is not None and held.jobs:        # the plan, then its report
+        held.finish()
+        r.logic.tick(t)
+    plan = r.strikes[-1].plan
+    start, end, duration = plan.start, plan.goal, plan.duration
+    for k in range(1, int(duration * 50.0) + 1):   # a constant deceleration, to rest
+        s = 1.0 - (1.0 - k / (duration * 50.0)) ** 2
+        r.logic.on_pose(t + k / 50.0, Pose2D(start.x + s * (end.x - start.x),
+                                             start.y + s * (end.y - start.y),
+                                             start.theta + s * (end.theta - start.theta)))
+    return r.still(t + duration, t + duration + 1.0, end)
+
+
+def lessons(estimator):
+    """Return how many strikes ``estimator`` took: learnt from or refused."""
+    return estimator.updates + sum(estimator.rejected.values())
+
+
+def test_a_strike_is_learnt_elsewhere_and_the_next_plan_waits_for_the_lesson():
+    held = Held()
+    r = learning_recorder(held)
+    t = strike_and_slide(r, held)
+    estimator = r.logic.estimator
+    assert len(held.jobs) == 1 and lessons(estimator) == 0   # the lesson, in the planner's hands
+    r.logic.on_goal(t, 'next', -0.2, 0.0, 0.0)
+    t = r.still(t, t + 0.5, r.strikes[-1].plan.goal)      # poses go on; no plan before it
+    assert len(held.jobs) == 1 and len(r.strikes) == 1
+    held.finish()
+    r.logic.tick(t)
+    assert lessons(estimator) == 1 and r.logic.estimator is estimator
+    assert len(held.jobs) == 1                           # now the next goal's plan
+
+
+def test_a_lesson_learnt_elsewhere_teaches_what_one_learnt_at_once_does():
+    held = Held()
+    threaded, inline = learning_recorder(held), learning_recorder()
+    strike_and_slide(threaded, held)
+    held.finish()
+    threaded.logic.tick(10.0)
+    strike_and_slide(inline)
+    a, b = threaded.logic.estimator, inline.logic.estimator
+    assert lessons(a) == lessons(b) == 1 and a.rejected == b.rejected
+    assert (a.mean == b.mean).all() and (a.cov == b.cov).all()
+
+
+def test_a_lesson_overtaken_by_a_change_of_the_estimator_is_learnt_again():
+    held = Held()
+    r = learning_recorder(held)
+    t = strike_and_slide(r, held)
+    estimator = r.logic.estimator
+    estimator.reject(logic_module.Rejection.MOVED_NOTHING)   # another object's, meanwhile
+    held.finish()
+    r.logic.tick(t)
+    assert lessons(estimator) == 1 and len(held.jobs) == 1   # stale: learnt again, from now
+    held.finish()
+    r.logic.tick(t)
+    assert lessons(estimator) == 2 and estimator.rejected['moved_nothing'] >= 1
+
+
+def test_a_lesson_for_an_estimator_that_new_parameters_replaced_is_dropped_and_said():
+    held = Held()
+    r = learning_recorder(held)
+    t = strike_and_slide(r, held)
+    fresh = logic_module.TableEstimator(0.25, 0.5, 0.3)
+    r.logic.configure(r.logic.base_obj, r.logic.base_striker, r.logic.config, fresh)
+    held.finish()
+    r.logic.tick(t)
+    assert lessons(fresh) == 0 and not held.jobs
+    assert any('parameters changed' in text for _, text in r.logs), r.logs
