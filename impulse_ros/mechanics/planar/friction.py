@@ -43,12 +43,16 @@ __all__ = [
     'point_wrench', 'polygon_wrench', 'polygon_wrench_exact', 'polygon_wrench_quadrature',
     'polygon_area', 'polygon_centroid', 'polygon_polar_moment', 'polygon_is_simple',
     'triangle_rule', 'polygon_edges', 'polygon_wrench1', 'WrenchTable', 'icr_integrals',
+    'far_field_residual', 'FAR_SERIES',
 ]
 
 #: ICR distance, in bounding radii, beyond which polygons use quadrature (cancellation ≤ 16²).
 FAR_ICR = 4.0
 #: Gauss–Legendre order per direction of the collapsed-square rule on each fan triangle.
 FAR_ORDER = 14
+#: Terms of the far-field series (:func:`far_field_residual`): beyond 20 R its remainder is
+#: below 20⁻¹¹ ≈ 5e-15 of the wrench.
+FAR_SERIES = 10
 
 
 def _twist_array(twist):
@@ -317,6 +321,98 @@ def polygon_wrench1(edges, area, vx, vy, omega):
             abs(omega) * s0 / area)
 
 
+def _legendre(n):
+    """Coefficients c_k of P_n(z) = Σ_k c_k z^(n−2k), k = 0 … ⌊n/2⌋ (Legendre polynomial)."""
+    f = math.factorial
+    return [(-1) ** k * f(2 * n - 2 * k) / (2 ** n * f(k) * f(n - k) * f(n - 2 * k))
+            for k in range(n // 2 + 1)]
+
+
+def _moment_terms(moments, order):
+    """
+    Coefficients W (5, order + 1, J + 1, J + 1) of the series' area integrals in e, J = order + 2.
+
+    With e = (cos γ, sin γ), q(r) = ẑ × r = (−y, x), a = e · q and b = |r|², term n of the
+    series needs ∫ L_n, ∫ q_x L_n, ∫ q_y L_n, ∫ a L_n and ∫ b L_n over the polygon, where
+    L_n = Σ_k c_k (−a)^(n−2k) b^k (:func:`_legendre`).  Each is a polynomial in e:
+    Σ_{j,m} W[·, n, j, m] e_y^m (−e_x)^(j−m), from the area moments ``moments[p, q]`` = ∫ x^p y^q.
+    """
+    size = order + 3
+    w = np.zeros((5, order + 1, size, size))
+
+    def add(out, c, j, k, px, py):
+        # ∫ a^j b^k x^px y^py, a^j = Σ_m C(j, m) e_y^m (−e_x)^(j−m) x^m y^(j−m)
+        for m in range(j + 1):
+            total = sum(math.comb(k, ell) * moments[m + 2 * ell + px, j - m + 2 * (k - ell) + py]
+                        for ell in range(k + 1))
+            out[j, m] += c * math.comb(j, m) * total
+    for n in range(order + 1):
+        for k, c in enumerate(_legendre(n)):
+            j = n - 2 * k
+            c *= (-1) ** j
+            add(w[0, n], c, j, k, 0, 0)
+            add(w[1, n], -c, j, k, 0, 1)        # q_x = −y
+            add(w[2, n], c, j, k, 1, 0)         # q_y = x
+            add(w[3, n], c, j + 1, k, 0, 0)     # a L_n
+            add(w[4, n], c, j, k + 1, 0, 0)     # b L_n
+    return w
+
+
+def far_field_residual(vertices, rho, beta, gamma, order=FAR_SERIES):
+    """
+    Far-field wrench of a uniform polygon less pure translation, by its series in R/|c|.
+
+    At the directions d = (sin β cos γ, sin β sin γ, cos β) of the grid ``beta`` × ``gamma``
+    (1-D [rad]; d = (vx, vy, ρω)/|·|, ``rho`` the radius of gyration [m]) returns (a1 + v̂x,
+    a2 + v̂y, a3, ψ − |v|), shape (len(beta), len(gamma), 4), as :class:`WrenchTable`
+    tabulates it; the ICR must lie outside the polygon's bounding circle (|c| > R, R the
+    vertices' largest distance from the body origin), and the series converges like
+    (R/|c|)^n.
+
+    With v = |v| e, ε = ω/|v| and q = ẑ × r, the slip is |v| (e + ε q), and the Legendre
+    generating function gives 1/|e + ε q| = (1 + 2ε a + ε² b)^(−1/2) = Σ_n ε^n L_n (a = e·q,
+    b = |q|²), so that per unit μMg and area A
+        a = −(1/A) ∫ (e + ε q) Σ ε^n L_n,      τ = −(1/A) ∫ (a + ε b) Σ ε^n L_n
+    (r × e = a, r × q = b) and ψ = (|v|/A) ∫ (1 + 2ε a + ε² b) Σ ε^n L_n: polynomials in r,
+    whose integrals are the polygon's area moments (exact: Gauss over its fan triangles).
+    """
+    return _series_residual(_series_terms(vertices, order), rho, beta, gamma)
+
+
+def _series_terms(vertices, order):
+    """Return the series' integrals in e (:func:`_moment_terms`), the area and the order."""
+    pts, wts = triangle_rule(vertices, order // 2 + 4)       # exact to degree order + 6
+    powers = np.arange(order + 3)
+    xp, yp = pts[:, :1] ** powers, pts[:, 1:] ** powers
+    return _moment_terms((wts[:, None] * xp).T @ yp, order), float(np.sum(wts)), order
+
+
+def _series_residual(series, rho, beta, gamma):
+    """:func:`far_field_residual` from the terms of :func:`_series_terms`."""
+    terms, area, order = series
+    beta, gamma = np.asarray(beta, dtype=float), np.asarray(gamma, dtype=float)
+    ex, ey = np.cos(gamma), np.sin(gamma)
+    size = order + 3
+    basis = np.zeros((len(gamma), size, size))
+    for j in range(size):
+        for m in range(j + 1):
+            basis[:, j, m] = ey ** m * (-ex) ** (j - m)
+    s0, sqx, sqy, sa, sb = np.einsum('gjm,snjm->sgn', basis, terms)     # (len(gamma), n)
+    sin_b = np.sin(beta)
+    eps = np.cos(beta) / (sin_b * rho)                         # ω/|v| = (ρω/|v|)/ρ
+    ep = eps[:, None] ** np.arange(order + 3)                  # ε^n, (len(beta), n)
+    lower = ep[:, 1:order + 1] @ s0[:, 1:].T                  # Σ_{n≥1} ε^n ∫ L_n (∫ L_0 = A)
+    qx, qy = ep[:, 1:order + 2] @ sqx.T, ep[:, 1:order + 2] @ sqy.T
+    ta, tb = ep[:, :order + 1] @ sa.T, ep[:, 1:order + 2] @ sb.T
+    out = np.empty((len(beta), len(gamma), 4))
+    out[..., 0] = -(ex * lower + qx) / area
+    out[..., 1] = -(ey * lower + qy) / area
+    out[..., 2] = -(ta + tb) / (area * rho)
+    out[..., 3] = sin_b[:, None] * (lower + 2.0 * (ep[:, 1:order + 2] @ sa.T)
+                                    + ep[:, 2:order + 3] @ sb.T) / area
+    return out
+
+
 class WrenchTable:
     """
     Far-field limit surface of a uniform polygon: the wrench for ICRs far outside it.
@@ -330,8 +426,9 @@ class WrenchTable:
     wrench is analytic.  Tabulated is the residual from pure translation, a − (−v̂, 0) and
     ψ − |v|, which is O(ρ ω/|v|) small, on a uniform (β, γ) grid (β a few cells past the band
     and past the equator, γ periodic) with bicubic Hermite interpolation (node derivatives
-    from cubic splines; O(h⁴) error).  ``max_error`` is the largest difference to the exact
-    wrench at the cell centres, measured at build time.
+    from cubic splines; O(h⁴) error).  The residual at the nodes is the far-field series
+    (:func:`far_field_residual`, exact to rounding there).  ``max_error`` is the largest
+    difference to it at the cell centres, measured at build time.
     """
 
     def __init__(self, vertices, rho, icr=25.0, n_beta=24, n_gamma=256):
@@ -342,7 +439,7 @@ class WrenchTable:
         self.vertices, self.area, self.rho = p, area, float(rho)
         self.radius = float(np.max(np.hypot(p[:, 0], p[:, 1])))
         self.edges = polygon_edges(p)
-        self.rule = triangle_rule(p, 6)          # analytic field far from the ICR: 6² suffices
+        self._series = _series_terms(p, FAR_SERIES)
         #: |c| > icr R ⇔ ρ sin β > icr R cos β: the table's band.
         self.icr = float(icr)
         self.beta0 = math.atan2(self.icr * self.radius, self.rho)
@@ -352,23 +449,18 @@ class WrenchTable:
         self.n_gamma, self.pad = n_gamma, pad
         beta = self.beta0 + np.arange(-pad, n_beta + pad + 1) * self.h_beta
         gamma = np.arange(n_gamma) * self.h_gamma
-        self._build(beta, gamma, self._residual(beta[:, None], gamma[None, :]))
+        self._build(beta, gamma, self._residual(beta, gamma))
         self._cells = {}
         bc = self.beta0 + (np.arange(n_beta) + 0.5) * self.h_beta
         gc = (np.arange(n_gamma) + 0.5) * self.h_gamma
         bb, gg = np.meshgrid(bc, gc, indexing='ij')
         d = np.stack([np.sin(bb) * np.cos(gg), np.sin(bb) * np.sin(gg), np.cos(bb)], axis=-1)
         self.max_error = float(np.max(np.abs(self.evaluate(d)
-                                             - self._residual(bb, gg) - _translation(d))))
+                                             - self._residual(bc, gc) - _translation(d))))
 
     def _residual(self, beta, gamma):
-        bb, gg = np.broadcast_arrays(beta, gamma)
-        d = np.stack([np.sin(bb) * np.cos(gg), np.sin(bb) * np.sin(gg), np.cos(bb)], axis=-1)
-        tw = d.copy()
-        tw[..., 2] /= self.rho
-        f = polygon_wrench(self.vertices, tw, rule=self.rule, radius=self.radius)
-        f[..., 2] /= self.rho                         # a3 = τ / ρ
-        return f - _translation(d)
+        """Return the series' residual on the grid ``beta`` × ``gamma`` (1-D), (nβ, nγ, 4)."""
+        return _series_residual(self._series, self.rho, beta, gamma)
 
     def _build(self, beta, gamma, f):
         gp = np.append(gamma, 2.0 * math.pi)
@@ -389,7 +481,7 @@ class WrenchTable:
             big[..., r0 + 1, c0 + 1] = arr[1:, j1] * scale
         hermite = np.array([[1.0, 0, 0, 0], [0, 0, 1.0, 0], [-3.0, 3, -2, -1], [2.0, -2, 1, 1]])
         # p(s, t) = [1 s s² s³] C [1 t t² t³]ᵀ with C = M F Mᵀ.
-        self.coef = np.einsum('ik,...kl,jl->...ij', hermite, big, hermite)
+        self.coef = hermite @ big @ hermite.T
 
     def covers(self, d1, d2, d3):
         """Whether the direction's ICR is beyond ``icr`` R (the table's band)."""

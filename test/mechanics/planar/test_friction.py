@@ -2,7 +2,8 @@
 import math
 
 from impulse_ros.mechanics.planar.friction import (
-    point_wrench, polygon_wrench, polygon_wrench1, WrenchTable)
+    far_field_residual, point_wrench, polygon_area, polygon_wrench, polygon_wrench1,
+    polygon_wrench_quadrature, triangle_rule, WrenchTable)
 from impulse_ros.mechanics.planar.object import PlanarObject
 import numpy as np
 from planar_brute_force import barbell_support, grid_wrench, rectangle_grid
@@ -78,6 +79,29 @@ def test_wrench_table_far_field_is_accurate():
         assert got[:2] == pytest.approx(tuple(ref[:2]), abs=1e-9)
         assert got[2] * obj.rho == pytest.approx(ref[2], abs=1e-9 * obj.rho)
         assert got[3] == pytest.approx(ref[3], abs=1e-9)
+
+
+@pytest.mark.parametrize('verts', [BOX, L_SHAPE, [(x + 0.02, y - 0.01) for x, y in L_SHAPE]],
+                         ids=['box', 'L', 'L off its centroid'])
+@pytest.mark.parametrize('icr, order', [(20.0, 10), (4.0, 30)])
+def test_far_field_series_matches_quadrature(verts, icr, order):
+    """The series against Gauss quadrature of the point wrench, where the field is smooth."""
+    rho = 0.03
+    radius = max(math.hypot(x, y) for x, y in verts)
+    beta0 = math.atan2(icr * radius, rho)           # |c| = ρ tan β: icr R at β0
+    beta = np.linspace(beta0, math.pi - beta0, 9)   # to ω < 0, through pure translation
+    gamma = np.linspace(0.0, 2.0 * math.pi, 13)
+    got = far_field_residual(verts, rho, beta, gamma, order)
+    rule, area = triangle_rule(verts, 14), polygon_area(verts)
+    for i, b in enumerate(beta):
+        for j, g in enumerate(gamma):
+            s = math.sin(b)
+            tw = (s * math.cos(g), s * math.sin(g), math.cos(b) / rho)
+            ref = np.array(polygon_wrench_quadrature(rule, area, tw), dtype=float)
+            ref[:2] += (math.cos(g), math.sin(g))   # less pure translation, (−v̂, 0, |v|)
+            ref[2] /= rho
+            ref[3] -= s
+            assert got[i, j] == pytest.approx(ref, abs=1e-14), (b, g)
 
 
 def test_pure_translation_has_no_torque_and_full_force():
