@@ -399,9 +399,7 @@ class SlideTable:
         self.x = np.concatenate(xs + [np.array([HALF_PI])])
         self.c = np.concatenate(coefs, axis=1)
         self._xl = self.x.tolist()
-        self._cl = [
-            self.c[:, i, :].T.tolist() for i in range(self.c.shape[1])
-        ]  # per interval: 3 × 4
+        self._cl = self.c.transpose(1, 2, 0).tolist()  # per interval: 3 × 4
         vals = self.evaluate(np.clip(self.x, 0.0, HALF_PI))
         x_n, th_n = vals[:, 0], vals[:, 1]
         with np.errstate(divide='ignore'):
