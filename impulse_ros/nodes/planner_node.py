@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import functools
 import itertools
 import os
+import sys
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -51,6 +52,10 @@ _PRIOR_KEYS = ('object.', 'surface.', 'striker.', 'planner.prior_sigma')
 #: what a calibration file calibrates: the object, and the nominal surface and striker
 _CALIBRATES = ('object.', 'surface.', 'striker.friction', 'striker.restitution',
                'table.restitution', 'table.friction', 'scene.restitution', 'scene.friction')
+#: [s] the interpreter's switch interval while this node runs: the plan thread and the
+#: executor share the GIL, and at CPython's 5 ms the executor waits up to that long to take it
+#: back after every wait for DDS and every system call (a box's learning held poses 0.4 s)
+SWITCH_INTERVAL = 5e-4
 
 
 @dataclass(frozen=True)
@@ -75,8 +80,10 @@ class PlannerNode(Node):
         self.setup = None
         self.goals = None                    #: TableGoals: one GoalLogic per object
         self.logic = None                    #: the first object's (puck's) GoalLogic
-        # Plans are made off the executor's thread, so that no plan delays a pose, a timer or
-        # a status; a finished plan wakes the executor (a guard condition) to be taken at once.
+        # Plans (and the learning from each strike) are made off the executor's thread, so that
+        # none delays a pose, a timer or a status; a finished plan wakes the executor (a guard
+        # condition) to be taken at once.
+        sys.setswitchinterval(min(sys.getswitchinterval(), SWITCH_INTERVAL))
         self._planner = ThreadPoolExecutor(max_workers=1, thread_name_prefix='impulse_plan')
         # What the next plans will need is prepared on a thread of its own: no plan waits
         # behind it (each object's models are prepared after every update of the table).
