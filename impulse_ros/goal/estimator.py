@@ -418,12 +418,21 @@ class TableEstimator:
         """
         Fold a completed bank shot or carom into the contacts; None when learnt, else why not.
 
+        Only once the surface and the striker are known (σ of the gain's log at most
+        ``KNOWN_GAIN``, as :meth:`explores_cushions` asks); before, the shot is refused as
+        confounded.
+
         ``shot`` a :class:`~.contacts.ShotRecord`; ``start`` and ``rest`` as
         :meth:`shot_noise` takes them.
         """
         if self.contacts is None:
             return Rejection.UNINFORMATIVE
         self.revision += 1
+        if self._gain_sigma() > KNOWN_GAIN:
+            # Its rest moves with μ, e and μ_s as much as with the contacts: learnt before those
+            # are known, their errors are taken for the contacts' (a cushion's e by 0.2, at a σ
+            # of 0.005, after a first shot on an unknown table).
+            return self.contacts.reject(Rejection.CONFOUNDED)
         return self.contacts.update(shot, rest.pose, self.shot_noise(base, start, rest))
 
     def predict(self, obj, mean, start, strike, max_speed):

@@ -31,6 +31,7 @@ class Rejection(enum.Enum):
     INCONSISTENT = 'inconsistent'
     RANGE = 'out_of_range'
     MODEL = 'model_failed'
+    CONFOUNDED = 'confounded'
 
     @property
     def description(self):
@@ -46,6 +47,8 @@ _WHY = {
     Rejection.INCONSISTENT: 'no change of the learnt parameters explains it (an outlier)',
     Rejection.RANGE: 'the update would leave the declared parameter ranges',
     Rejection.MODEL: 'the forward model failed on it',
+    Rejection.CONFOUNDED: ('a shot made before the surface and striker were known: their '
+                           "errors would pass for the contacts'"),
 }
 
 

@@ -185,3 +185,26 @@ def test_a_new_prior_is_taken_until_shots_have_taught_the_contacts():
     est.updates = 1
     est.prior((0.5, 0.1), (0.9, 0.1))
     assert est.values()[:2] == pytest.approx((0.7, 0.25))
+
+
+def test_a_shot_before_the_surface_and_striker_are_known_is_refused_as_confounded():
+    rng = np.random.default_rng(11)
+    truth = PRIOR.with_contacts((0.65, 0.3), (0.9, 0.1))
+    table = TableEstimator(0.2, 0.5, 0.3)
+    table.know_contacts(PRIOR)
+    record = next(bank_shots(table.contacts, rng, 1))
+    start = RestLike(record.bodies['puck'][1], 2e-4, 2e-3)
+    rest = RestLike(observed(truth, record, rng), 2e-4, 2e-3)
+    before = table.contacts.values(), table.contacts.sigmas()
+    assert table.learn_shot(record, start, rest) is Rejection.CONFOUNDED
+    assert (table.contacts.values(), table.contacts.sigmas()) == before
+    assert table.contacts.rejected['confounded'] == 1
+    table.cov = np.diag([1e-5, 1e-5, 0.09])     # surface and striker known (σ 0.3 %)
+    assert table.learn_shot(record, start, rest) is None and table.contacts.updates == 1
+
+
+class RestLike:
+    """The rest estimate of a tracked body, as the goal logic hands it over."""
+
+    def __init__(self, pose, position_sigma, angle_sigma):
+        self.pose, self.position_sigma, self.angle_sigma = pose, position_sigma, angle_sigma
