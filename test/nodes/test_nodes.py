@@ -316,15 +316,10 @@ def test_corrupt_calibration_file_is_one_line_and_the_configured_values(tmp_path
         node.destroy_node()
 
 
-#: Here the three nodes share one interpreter and one executor, and the planner's work after a
-#: planar strike (its report: 0.3-0.7 s of sampled bounds; learning from the last slide) holds
-#: the sim back: a command stamp was seen 0.65 s old when the sim took it, past the 0.5 s a
-#: striker driver in a process of its own allows (the sim refused it, as it should).
-ONE_PROCESS = {'sim.command_timeout': 2.0}
 PLANAR = {
-    'box': {'object.support': 'polygon', 'object.mass': 0.2, **ONE_PROCESS},
+    'box': {'object.support': 'polygon', 'object.mass': 0.2},
     'barbell': {'object.support': 'barbell', 'object.mass': 0.2, 'object.radius': 0.02,
-                'object.length': 0.12, **ONE_PROCESS},
+                'object.length': 0.12},
 }
 
 
