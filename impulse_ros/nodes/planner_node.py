@@ -54,7 +54,8 @@ _CALIBRATES = ('object.', 'surface.', 'striker.friction', 'striker.restitution',
                'table.restitution', 'table.friction', 'scene.restitution', 'scene.friction')
 #: [s] the interpreter's switch interval while this node runs: the plan thread and the
 #: executor share the GIL, and at CPython's 5 ms the executor waits up to that long to take it
-#: back after every wait for DDS and every system call (a box's learning held poses 0.4 s)
+#: back after every wait for DDS and every system call (behind a box's learning on that
+#: thread, poses waited 0.2 s: the subscription's whole queue)
 SWITCH_INTERVAL = 5e-4
 
 
