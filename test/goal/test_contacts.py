@@ -7,6 +7,7 @@ the estimator sees is the truth's, with tracker noise.  The shots are the planne
 """
 import math
 
+from impulse_ros.goal import RestEstimate
 from impulse_ros.goal.contacts import ContactEstimator, NAMES, ShotNoise, ShotRecord
 from impulse_ros.goal.estimator import TableEstimator
 from impulse_ros.goal.learning import Rejection
@@ -193,18 +194,11 @@ def test_a_shot_before_the_surface_and_striker_are_known_is_refused_as_confounde
     table = TableEstimator(0.2, 0.5, 0.3)
     table.know_contacts(PRIOR)
     record = next(bank_shots(table.contacts, rng, 1))
-    start = RestLike(record.bodies['puck'][1], 2e-4, 2e-3)
-    rest = RestLike(observed(truth, record, rng), 2e-4, 2e-3)
+    start = RestEstimate(record.bodies['puck'][1], 2e-4, 2e-3, 5e-4, 5e-3, 40, 0.0, 1.0)
+    rest = RestEstimate(observed(truth, record, rng), 2e-4, 2e-3, 5e-4, 5e-3, 40, 2.0, 3.0)
     before = table.contacts.values(), table.contacts.sigmas()
     assert table.learn_shot(record, start, rest) is Rejection.CONFOUNDED
     assert (table.contacts.values(), table.contacts.sigmas()) == before
     assert table.contacts.rejected['confounded'] == 1
     table.cov = np.diag([1e-5, 1e-5, 0.09])     # surface and striker known (σ 0.3 %)
     assert table.learn_shot(record, start, rest) is None and table.contacts.updates == 1
-
-
-class RestLike:
-    """The rest estimate of a tracked body, as the goal logic hands it over."""
-
-    def __init__(self, pose, position_sigma, angle_sigma):
-        self.pose, self.position_sigma, self.angle_sigma = pose, position_sigma, angle_sigma

@@ -334,11 +334,8 @@ class Held:
 
 
 def held_recorder():
-    r = Recorder(learn=False)
     held = Held()
-    r.logic = GoalLogic(SlidingObject(0.17, 0.038, support='ring'), Striker(), GoalConfig(),
-                        r.strikes.append, r._status, planner=held, wake=held.wake)
-    return r, held
+    return learning_recorder(held, learn=False), held
 
 
 def test_a_plan_made_elsewhere_meanwhile_poses_and_ticks_go_on_and_then_it_strikes():
@@ -492,11 +489,11 @@ def test_after_learning_the_next_plan_s_model_is_the_one_prepared(monkeypatch):
         assert ('prepared', *events[i][1:]) in events[:i], events[i]
 
 
-def learning_recorder(planner=None):
-    """Return a Recorder that learns, its plans and lessons made by ``planner`` (None: at once)."""
+def learning_recorder(planner=None, **cfg):
+    """Return a Recorder (learning, unless ``cfg`` says), its plans made by ``planner``."""
     r = Recorder()
     r.logs = []
-    r.logic = GoalLogic(SlidingObject(0.17, 0.038, support='ring'), Striker(), GoalConfig(),
+    r.logic = GoalLogic(SlidingObject(0.17, 0.038, support='ring'), Striker(), GoalConfig(**cfg),
                         r.strikes.append, r._status, log=lambda *m: r.logs.append(m),
                         planner=planner, wake=planner and planner.wake)
     return r
