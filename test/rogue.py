@@ -29,6 +29,7 @@ FAST = {'sim.time_scale': 25.0, 'sim.rate': 200.0, 'sim.publish_rate': 100.0}
 COMMANDS = 'sim_puck: commands'
 LAST = ('last_refusal', 'last_refused_stamp')   #: the status values that are not counts
 NS = 10 ** 9
+GET_RESEND = 2.0   #: [s] between repeats of an unanswered get_parameters
 
 
 def overrides(values):
@@ -251,8 +252,19 @@ class Rig:
         return [response.result] if atomically else list(response.results)
 
     def get_params(self, node_name, names, timeout=10.0):
-        """Read parameters over the node's service; return their values by name."""
-        future = self.param_client(node_name, timeout).get_parameters(names)
-        assert self.spin_until(future.done, timeout), f'{node_name}: no reply to get_parameters'
+        """
+        Read parameters over the node's service; return their values by name.
+
+        The request is sent again every ``GET_RESEND`` [s] until ``timeout`` [s]: a server that
+        has not yet matched this client's response reader drops its reply after 100 ms
+        (rmw_fastrtps, ros2/rmw_fastrtps#390), as a freshly started, loaded process can. A get
+        changes nothing, so sending it twice is harmless; sets are sent once.
+        """
+        pc = self.param_client(node_name, timeout)
+        end = time.monotonic() + timeout
+        future = pc.get_parameters(names)
+        while not self.spin_until(future.done, min(GET_RESEND, end - time.monotonic())):
+            assert time.monotonic() < end, f'{node_name}: no reply to get_parameters'
+            future = pc.get_parameters(names)
         return {n: Parameter.from_parameter_msg(ParameterMsg(name=n, value=v)).value
                 for n, v in zip(names, future.result().values)}

@@ -553,26 +553,32 @@ def test_a_configuration_that_cannot_be_built_is_refused_with_its_reason(rig, mo
     ('sim_puck_node', SIM),
     ('planner_node', PLANNER),
 ])
-def test_pathological_annulus_set_is_answered_promptly(rig, executable, node):
+def test_pathological_annulus_set_is_answered_promptly(rig, executable, node, tmp_path):
     # In a process of its own: a set callback that never returns would block this test's executor.
     ns = '/hostile'
-    proc = subprocess.Popen(
-        [sys.executable, '-m', f'impulse_ros.nodes.{executable}', '--ros-args',
-         '-r', f'__ns:={ns}'], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    log = tmp_path / 'stderr.txt'
+    with open(log, 'w') as err:
+        proc = subprocess.Popen(
+            [sys.executable, '-m', f'impulse_ros.nodes.{executable}', '--ros-args',
+             '-r', f'__ns:={ns}'], stdout=subprocess.DEVNULL, stderr=err)
     try:
-        name = f'{ns}/{node}'
-        assert rig.get_params(name, ['object.support'], timeout=30.0) == {
-            'object.support': 'ring'}
-        for ratio in (1 - 1e-12, 0.99999, 0.9999, 0.999):   # annuli 38 fm to 38 µm wide
-            bad = {'object.support': 'annulus', 'object.support_inner_radius': 0.038 * ratio}
-            try:
-                rig.set_params(name, bad, atomically=True, timeout=5.0)
-            finally:
-                assert proc.poll() is None, f'{executable} died'
-        assert rig.get_params(name, ['object.support'], timeout=5.0)   # and still answers
+        _annulus_sets_are_answered(rig, proc, f'{ns}/{node}')
+    except AssertionError as e:
+        raise AssertionError(f'{e}\n{executable} said:\n{log.read_text()[-3000:]}') from e
     finally:
         proc.kill()
         proc.wait(timeout=10)
+
+
+def _annulus_sets_are_answered(rig, proc, name):
+    assert rig.get_params(name, ['object.support'], timeout=30.0) == {'object.support': 'ring'}
+    for ratio in (1 - 1e-12, 0.99999, 0.9999, 0.999):   # annuli 38 fm to 38 µm wide
+        bad = {'object.support': 'annulus', 'object.support_inner_radius': 0.038 * ratio}
+        try:
+            rig.set_params(name, bad, atomically=True, timeout=5.0)
+        finally:
+            assert proc.poll() is None, f'{name} died'
+    assert rig.get_params(name, ['object.support'], timeout=5.0)   # and still answers
 
 
 # -- 4. goals --------------------------------------------------------------------------------
