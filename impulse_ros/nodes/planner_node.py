@@ -32,6 +32,7 @@ from visualization_msgs.msg import MarkerArray
 
 from . import markers, params
 from .msgs import pose_from_msg, reception_seconds, run, stamp_nanoseconds, yaw_to_quaternion
+from .throttle import LogThrottle
 from ..config import FIRST_OBJECT
 from ..goal import (
     GoalConfig,
@@ -78,6 +79,7 @@ class PlannerNode(Node):
         # Goal ids stay unique across restarts: a start-up token, then a counter.
         self._boot = f'{int(time.time() * 1e3) % 10 ** 10:010d}{os.getpid() % 1000:03d}'
         self._ids = itertools.count(1)
+        self._flood = LogThrottle()   # floods of bad poses or goals: logged in part
         self.setup = None
         self.goals = None                    #: TableGoals: one GoalLogic per object
         self.logic = None                    #: the first object's (puck's) GoalLogic
@@ -184,8 +186,10 @@ class PlannerNode(Node):
         try:
             pose = pose_from_msg(msg)
         except ValueError as exc:
-            self.get_logger().warning(f'{self.goals.logics[name].pose_source} ignored: {exc}',
-                                      throttle_duration_sec=1.0)
+            source = self.goals.logics[name].pose_source
+            held = self._flood.admit(source)
+            if held is not None:
+                self.get_logger().warning(f'{source} ignored: {exc}{LogThrottle.said(held)}')
             return
         self.goals.on_pose(name, reception_seconds(self.get_clock(), info), pose)
 
@@ -257,6 +261,18 @@ class PlannerNode(Node):
         status.values = [KeyValue(key=k, value=_text(v)) for k, v in values.items()]
         self._publish_statuses([status])
 
+    def _log_status(self, task):
+        # rclpy pins one severity per call site, hence a call per kind of line.
+        line = f'goal {task.id} ({task.subject}): {task.state.value}: {task.reason}'
+        if task.state is GoalState.REJECTED:      # as many as a flood of goals: in part
+            held = self._flood.admit(f'rejected {task.subject}')
+            if held is not None:
+                self.get_logger().error(line + LogThrottle.said(held, ', each on diagnostics'))
+        elif task.state is GoalState.FAILED:
+            self.get_logger().error(line)
+        else:
+            self.get_logger().info(line)
+
     def _publish_markers(self):
         if self.marker_pub.get_subscription_count() == 0:
             return
@@ -270,13 +286,7 @@ class PlannerNode(Node):
             world=first.world, target=active.obj))
 
     def _publish_status(self, task):
-        # rclpy pins one severity per call site, hence two calls.
-        if task.state in (GoalState.FAILED, GoalState.REJECTED):
-            self.get_logger().error(
-                f'goal {task.id} ({task.subject}): {task.state.value}: {task.reason}')
-        else:
-            self.get_logger().info(
-                f'goal {task.id} ({task.subject}): {task.state.value}: {task.reason}')
+        self._log_status(task)
         fields = {'goal_id': task.id, 'object': task.subject, 'state': task.state.value,
                   'strike': task.strikes, 'reason': task.reason}
         if task.goal is not None:

@@ -27,6 +27,7 @@ from rclpy.node import Node
 
 from . import params
 from .msgs import pose_from_msg, pose_to_msg, run, stamp_nanoseconds, yaw_to_quaternion
+from .throttle import LogThrottle
 from ..goal.logic import ANGLE_LIMIT, WORKSPACE_LIMIT
 from ..mechanics import Pose2D, rotate
 from ..sim import CommandGate, SimulatedPuck, Tracker
@@ -57,6 +58,7 @@ class SimPuckNode(Node):
         self.tracker = None
         self.sim_time = 0.0
         self._last_refusal = None
+        self._flood = LogThrottle()   # a flood of refusals is logged in part, counted whole
         self._last_tick = self.get_clock().now()
         self._tick_timer = self._publish_timer = None
         self.pose_pub = self.create_publisher(Pose2DMsg, 'puck/pose', 10)
@@ -189,7 +191,10 @@ class SimPuckNode(Node):
     def _refused(self, refusal):
         """Log one refusal and publish it at once (message ``refused (<key>): <text>``)."""
         line = f'refused ({refusal.key}): {refusal.text}'
-        self.get_logger().warning(f'strike {line}')
+        held = self._flood.admit(refusal.key)
+        if held is not None:
+            more = LogThrottle.said(held, ', each counted on diagnostics')
+            self.get_logger().warning(f'strike {line}{more}')
         self._last_refusal = refusal
         self._publish_counts(line)
 
@@ -222,18 +227,24 @@ class SimPuckNode(Node):
         try:
             pose = pose_from_msg(msg)
         except ValueError as exc:
-            self.get_logger().warning(f'{topic} ignored: {exc}')
+            self._ignored(topic, str(exc))
             return
         if max(abs(pose.x), abs(pose.y)) > WORKSPACE_LIMIT or abs(pose.theta) > ANGLE_LIMIT:
-            self.get_logger().warning(
-                f'{topic} ignored: ({pose.x:.6g}, {pose.y:.6g}, {pose.theta:.6g}) is outside '
-                f'the workspace (|x|, |y| ≤ {WORKSPACE_LIMIT:g} m, |θ| ≤ {ANGLE_LIMIT:g} rad)')
+            self._ignored(topic, f'({pose.x:.6g}, {pose.y:.6g}, {pose.theta:.6g}) is outside '
+                          f'the workspace (|x|, |y| ≤ {WORKSPACE_LIMIT:g} m, |θ| ≤ '
+                          f'{ANGLE_LIMIT:g} rad)')
             return
         self.puck.teleport(pose, name)
         (self.tracker if name == 'puck' else self.neighbour_trackers[name]).clear()
         self.get_logger().info(f'{name} teleported to ({pose.x:.3f}, {pose.y:.3f}, '
                                f'{pose.theta:.3f})')
         self._publish()
+
+    def _ignored(self, topic, why):
+        held = self._flood.admit(topic)
+        if held is not None:
+            more = LogThrottle.said(held)
+            self.get_logger().warning(f'{topic} ignored: {why}{more}')
 
     # -- simulation ------------------------------------------------------------------
     def _advance(self):

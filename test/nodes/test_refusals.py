@@ -16,9 +16,11 @@ import sys
 import time
 
 from diagnostic_msgs.msg import DiagnosticStatus
+from geometry_msgs.msg import Pose2D as Pose2DMsg
 from geometry_msgs.msg import PoseStamped
 from impulse_ros.nodes import params
 from impulse_ros.nodes.sim_puck_node import SimPuckNode
+from impulse_ros.nodes.throttle import LogThrottle
 import pytest
 from rclpy.parameter import Parameter
 import rogue
@@ -162,7 +164,9 @@ def test_replayed_stamp_is_refused(rig):
     _at_rest_where_it_was(rig, pose, strikes=1)
 
 
-@pytest.mark.parametrize('rig', [{'sim.command_timeout': 5.0}], indirect=True)
+# The longest timeout: the flood takes seconds on a loaded machine (8 s when each refusal was
+# logged), and a replay older than the timeout is refused as stale before it is judged a replay.
+@pytest.mark.parametrize('rig', [{'sim.command_timeout': 60.0}], indirect=True)
 def test_replay_is_refused_after_a_flood_of_refused_stamps(rig):
     stamp = rig.strike(speed=0.5)
     assert rig.spin_until(lambda: rig.count('accepted') == 1, 2.0)
@@ -178,6 +182,65 @@ def test_replay_is_refused_after_a_flood_of_refused_stamps(rig):
     rig.spin_for(0.2)
     assert rig.count('accepted') == 1 and rig.count('replay') >= 1
     _at_rest_where_it_was(rig, pose, strikes=1)
+
+
+def test_a_flood_of_refusals_is_logged_in_part_and_counted_whole(rig, capfd):
+    base = rig.now_ns()
+    junk = PoseStamped()
+    junk.header.frame_id, junk.pose.orientation.w = 'map', 1.0
+    burst = LogThrottle().burst
+
+    def flood(count, first):
+        for i in range(first, first + count):     # what DDS would deliver: the sim's callback
+            junk.header.stamp = stamp_of(base + 1000 * i)
+            rig.sim._on_strike_pose(junk)
+
+    def lines():
+        out = capfd.readouterr()
+        return [ln for ln in (out.out + out.err).splitlines() if 'strike refused (frame)' in ln]
+    flood(300, 1)
+    assert rig.spin_until(lambda: rig.count('frame') == 300, 3.0), rig.counts()
+    assert len(lines()) == burst                 # every refusal counted, a burst logged
+    rig.spin_for(1.0)                            # the throttle's window closes
+    flood(1, 301)
+    assert rig.spin_until(lambda: rig.count('frame') == 301, 3.0), rig.counts()
+    (line,) = lines()
+    assert f'({300 - burst} more like it since the last such line, each counted on ' \
+        'diagnostics)' in line, line
+
+
+@pytest.mark.parametrize('rig', [{'planner': True}], indirect=True)
+def test_a_flood_of_malformed_goals_is_rejected_whole_and_logged_in_part(rig, capfd):
+    _ready(rig)
+    for _ in range(10):
+        for _ in range(5):                       # what DDS would deliver: the planner's callback
+            rig.planner._on_goal(Pose2DMsg(x=math.nan, y=0.0, theta=0.0))
+        rig.spin_for(0.05)
+    assert rig.spin_until(lambda: len(_rejected(rig)) == 50, 5.0), len(_rejected(rig))
+    assert all('malformed' in s['reason'] for s in _rejected(rig))
+    out = capfd.readouterr()
+    logged = [ln for ln in (out.out + out.err).splitlines() if ': rejected: ' in ln]
+    assert len(logged) == LogThrottle().burst, logged
+
+
+@pytest.mark.parametrize('rig', [{'planner': True}], indirect=True)
+def test_floods_of_malformed_poses_are_ignored_and_logged_in_part(rig, capfd):
+    bad = Pose2DMsg(x=math.inf, y=0.0, theta=0.0)
+    start = rig.sim.puck.pose
+    for _ in range(40):                          # what DDS would deliver: the nodes' callbacks
+        rig.sim._on_set_pose(bad)
+        rig.planner._on_pose(bad, None)
+    rig.spin_for(0.2)
+    out = capfd.readouterr()
+    lines = (out.out + out.err).splitlines()
+    burst = LogThrottle().burst
+    for topic in ('sim/set_pose', 'puck/pose'):
+        assert len([ln for ln in lines if f'{topic} ignored' in ln]) == burst, (topic, lines)
+    assert rig.sim.puck.pose == start
+
+
+def _rejected(rig):
+    return [s for s in rig.client.statuses if s['state'] == 'rejected']
 
 
 @pytest.mark.parametrize('frames', [{'frame': 'map'}, {'pose_frame': 'map'},
