@@ -9,14 +9,7 @@ exit code 0, as it does for a stop at any later time.
 """
 from __future__ import annotations
 
-import sys
-
 from .signals import StopSignals
-
-#: [s] how long a thread holds the interpreter before another may run: the planner's plans
-#: run on a thread of their own, and a finished plan (or a pose) waits for the executor's
-#: thread at most this long (Python's default is 5 ms)
-SWITCH_INTERVAL = 5e-4
 
 __all__ = ['planner_main', 'sim_puck_main']
 
@@ -24,7 +17,6 @@ __all__ = ['planner_main', 'sim_puck_main']
 def planner_main(args=None):
     """Run the impulse_planner node (the ``planner_node`` executable)."""
     stop = StopSignals().install()
-    sys.setswitchinterval(SWITCH_INTERVAL)
     # Imported only now, with the handlers in place: these imports take most of start-up.
     from .msgs import run
     from .planner_node import PlannerNode

@@ -23,9 +23,19 @@ class StopSignals:
         self.received.append(signum)
 
     def install(self):
-        """Take over the stop signals (keeping what was there for :meth:`restore`)."""
-        self._previous = {s: signal.signal(s, self) for s in STOP_SIGNALS}
-        return self
+        """
+        Take over the stop signals (keeping what was there for :meth:`restore`).
+
+        A SIGINT that came just before is a stop like any other: ``signal.signal`` first runs
+        the handlers of pending signals, and Python's default one raises KeyboardInterrupt
+        there, before any handler is changed; it is recorded and the handlers installed.
+        """
+        while True:
+            try:
+                self._previous = {s: signal.signal(s, self) for s in STOP_SIGNALS}
+                return self
+            except KeyboardInterrupt:
+                self.received.append(signal.SIGINT)
 
     def restore(self):
         """Give the stop signals back; after a stop, ignore them while the process exits."""

@@ -18,11 +18,17 @@ import time
 import pytest
 
 ROOT = os.path.join(os.path.dirname(__file__), '..', '..')
-# Import the node's module, say so, then run its main (what the console script does).
+# What the console script does (impulse_ros.nodes.entry): the stop handlers first, then the
+# imports and the node's run; here the module is imported before the run, which says so.
+# (A stop before the handlers is Python's KeyboardInterrupt, in any program.)
 WRAPPER = ('import importlib, sys\n'
+           'from impulse_ros.nodes.signals import StopSignals\n'
+           'stop = StopSignals().install()\n'
            'module = importlib.import_module(sys.argv[1])\n'
+           'from impulse_ros.nodes.msgs import run\n'
            'print("imported", file=sys.stderr, flush=True)\n'
-           'sys.exit(module.main())\n')
+           'sys.exit(run(getattr(module, sys.argv[2]), None, stop))\n')
+NODE_CLASS = {'planner_node': 'PlannerNode', 'sim_puck_node': 'SimPuckNode'}
 BUILT = {'planner_node': 'planning for', 'sim_puck_node': 'simulating'}   #: its last line built
 SPIN = 'spin'   #: a delay: 0.2 s after the node said it was built
 TERM, INT = signal.SIGTERM, signal.SIGINT
@@ -46,7 +52,8 @@ class Case:
         self.lines, self.phase = [], None
         self.imported = threading.Event()
         self.proc = subprocess.Popen(
-            [sys.executable, '-c', WRAPPER, f'impulse_ros.nodes.{executable}'], cwd=ROOT,
+            [sys.executable, '-c', WRAPPER, f'impulse_ros.nodes.{executable}',
+             NODE_CLASS[executable]], cwd=ROOT,
             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
             preexec_fn=_default_sigint, env=dict(os.environ, PYTHONFAULTHANDLER='1'))
         threading.Thread(target=self._read, daemon=True).start()
