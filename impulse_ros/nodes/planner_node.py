@@ -286,7 +286,6 @@ class PlannerNode(Node):
             world=first.world, target=active.obj))
 
     def _publish_status(self, task):
-        self._log_status(task)
         fields = {'goal_id': task.id, 'object': task.subject, 'state': task.state.value,
                   'strike': task.strikes, 'reason': task.reason}
         if task.goal is not None:
@@ -318,6 +317,7 @@ class PlannerNode(Node):
                                   message=task.state.value, hardware_id='impulse_ros')
         status.values = [KeyValue(key=k, value=_text(v)) for k, v in fields.items()]
         self._publish_statuses([status])
+        self._log_status(task)   # after: a log line costs rclpy ~0.5 ms
 
     def destroy_node(self):
         """Drop the plans not started, let the one under way end, then destroy the node."""

@@ -182,21 +182,21 @@ class SimPuckNode(Node):
             self._refused(self.gate.refuse('physics', str(exc), request.stamp))
             return
         self.gate.accept()
-        self.get_logger().info(
+        self._publish_counts('accepted')
+        self.get_logger().info(   # after what it says is out: a line costs rclpy ~0.5 ms
             f'strike {self.puck.strikes} ({self.puck.last_struck}): v0={hit.speed:.4f} m/s '
             f'ω0={hit.omega:+.3f} rad/s ({"sticking" if hit.sticking else "slipping"}), '
             f'slide of {duration:.3f} s')
-        self._publish_counts('accepted')
 
     def _refused(self, refusal):
         """Log one refusal and publish it at once (message ``refused (<key>): <text>``)."""
         line = f'refused ({refusal.key}): {refusal.text}'
+        self._last_refusal = refusal
+        self._publish_counts(line)
         held = self._flood.admit(refusal.key)
         if held is not None:
             more = LogThrottle.said(held, ', each counted on diagnostics')
             self.get_logger().warning(f'strike {line}{more}')
-        self._last_refusal = refusal
-        self._publish_counts(line)
 
     def _publish_counts(self, last):
         """
@@ -259,9 +259,9 @@ class SimPuckNode(Node):
         for refusal in self.gate.expire(self._now()):
             self._refused(refusal)
         if self.puck.advance(self.sim_time):
+            self._publish()
             pose = self.puck.pose
             self.get_logger().info(f'at rest at ({pose.x:.4f}, {pose.y:.4f}, {pose.theta:.4f})')
-            self._publish()
 
     def _publish(self):
         now = self._now() * 1e-9   # the tracker counts seconds
