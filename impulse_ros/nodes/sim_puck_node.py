@@ -189,7 +189,7 @@ class SimPuckNode(Node):
             f'slide of {duration:.3f} s')
 
     def _refused(self, refusal):
-        """Log one refusal and publish it at once (message ``refused (<key>): <text>``)."""
+        """Publish one refusal at once (message ``refused (<key>): <text>``), then log it."""
         line = f'refused ({refusal.key}): {refusal.text}'
         self._last_refusal = refusal
         self._publish_counts(line)
