@@ -1,7 +1,6 @@
 """Conversions between messages and the mechanics' planar types; the executables' main."""
 from __future__ import annotations
 
-import gc
 import math
 import sys
 
@@ -116,17 +115,7 @@ def _run(node_factory, args, stop):
 
 
 def _spin(node, stop):
-    """
-    Spin ``node`` until the context is shut down; errors of a stop are the stop.
-
-    What start-up made (the imports' ~80 000 objects and the node's tables, ~20 000–40 000 more)
-    is first moved out of the cyclic collector's reach (``gc.freeze``): CPython collects it all
-    now and then, and that held the interpreter 14–33 ms while goals and poses waited
-    (``benchmarks/bench_heap.py``).  The process is the executable's own, so no one else's
-    garbage is kept; a reconfigured node's old models are freed by reference counting (a
-    hundred objects in cycles stay).
-    """
-    gc.freeze()
+    """Spin ``node`` until the context is shut down; errors of a stop are the stop."""
     try:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):

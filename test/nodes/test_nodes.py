@@ -278,28 +278,6 @@ def test_executable_exits_nonzero_on_invalid_file(tmp_path):
         assert len(lines) == 1 and 'object.mass' in lines[0], proc.stderr   # one line
 
 
-# A node that says how much of the heap is frozen once it spins, then stops its executable.
-PROBE = ('import gc, rclpy\n'
-         'from impulse_ros.nodes.msgs import run\n'
-         'from impulse_ros.nodes.sim_puck_node import SimPuckNode\n'
-         'class Probe(SimPuckNode):\n'
-         '    def __init__(self):\n'
-         '        super().__init__()\n'
-         '        self.create_timer(0.05, self.report)\n'
-         '    def report(self):\n'
-         '        print("frozen", gc.get_freeze_count(), flush=True)\n'
-         '        rclpy.try_shutdown()\n'
-         'raise SystemExit(run(Probe))\n')
-
-
-def test_an_executable_freezes_what_start_up_made_before_it_spins():
-    proc = subprocess.run([sys.executable, '-c', PROBE], capture_output=True, text=True,
-                          timeout=60, env=dict(os.environ))
-    assert proc.returncode == 0 and 'Traceback' not in proc.stderr, proc.stderr
-    (line,) = [ln for ln in proc.stdout.splitlines() if ln.startswith('frozen')]
-    assert int(line.split()[1]) > 50000, line    # the imports and the node's tables
-
-
 TRACKER = {'sim.pose_noise.position': 5e-4, 'sim.pose_noise.angle': 5e-3,
            'sim.pose_dropout': 0.05, 'surface.friction': 0.32, 'striker.restitution': 0.35,
            'striker.friction': 0.42}
