@@ -2,8 +2,8 @@
 Log lines held back in a flood, decided before the logger is called.
 
 rclpy's own ``throttle_duration_sec`` filters only after the logger has found its caller
-(``inspect.getframeinfo``, which reads the source file: ~0.5 ms a line, held back or not,
-where the rest of a refused command costs the sim ~0.7 ms, its DDS delivery included:
+(``inspect.getframeinfo``, which reads the source file: 0.4–0.6 ms a line, held back or not,
+about what the rest of a refused command costs the sim, its DDS delivery included:
 ``benchmarks/bench_flood.py``), so a throttled flood costs as much as a logged one.
 :class:`LogThrottle` decides first; what it holds back is counted and said with the next line
 of its key, and every refusal stays on the diagnostics it is reported on.
