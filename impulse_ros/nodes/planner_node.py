@@ -187,9 +187,9 @@ class PlannerNode(Node):
             pose = pose_from_msg(msg)
         except ValueError as exc:
             source = self.goals.logics[name].pose_source
-            held = self._flood.admit(source)
-            if held is not None:
-                self.get_logger().warning(f'{source} ignored: {exc}{LogThrottle.said(held)}')
+            text = self._flood.line(source, f'{source} ignored: {exc}')
+            if text:
+                self.get_logger().warning(text)
             return
         self.goals.on_pose(name, reception_seconds(self.get_clock(), info), pose)
 
@@ -265,9 +265,9 @@ class PlannerNode(Node):
         # rclpy pins one severity per call site, hence a call per kind of line.
         line = f'goal {task.id} ({task.subject}): {task.state.value}: {task.reason}'
         if task.state is GoalState.REJECTED:      # as many as a flood of goals: in part
-            held = self._flood.admit(f'rejected {task.subject}')
-            if held is not None:
-                self.get_logger().error(line + LogThrottle.said(held, ', each on diagnostics'))
+            text = self._flood.line(f'rejected {task.subject}', line, ', each on diagnostics')
+            if text:
+                self.get_logger().error(text)
         elif task.state is GoalState.FAILED:
             self.get_logger().error(line)
         else:

@@ -193,10 +193,9 @@ class SimPuckNode(Node):
         line = f'refused ({refusal.key}): {refusal.text}'
         self._last_refusal = refusal
         self._publish_counts(line)
-        held = self._flood.admit(refusal.key)
-        if held is not None:
-            more = LogThrottle.said(held, ', each counted on diagnostics')
-            self.get_logger().warning(f'strike {line}{more}')
+        text = self._flood.line(refusal.key, f'strike {line}', ', each counted on diagnostics')
+        if text:
+            self.get_logger().warning(text)
 
     def _publish_counts(self, last):
         """
@@ -241,10 +240,9 @@ class SimPuckNode(Node):
         self._publish()
 
     def _ignored(self, topic, why):
-        held = self._flood.admit(topic)
-        if held is not None:
-            more = LogThrottle.said(held)
-            self.get_logger().warning(f'{topic} ignored: {why}{more}')
+        text = self._flood.line(topic, f'{topic} ignored: {why}')
+        if text:
+            self.get_logger().warning(text)
 
     # -- simulation ------------------------------------------------------------------
     def _advance(self):

@@ -46,6 +46,16 @@ class LogThrottle:
         window[2] += 1
         return None
 
+    def line(self, key, text, note=''):
+        """
+        Return ``text`` to log, telling of the lines of ``key`` held back before it, or None.
+
+        ``note`` says where the held lines went.  The caller logs it at its own severity
+        (rclpy pins one severity per call site, so the logging stays there).
+        """
+        held = self.admit(key)
+        return None if held is None else text + self.said(held, note)
+
     @staticmethod
     def said(held, note=''):
         """Return the suffix telling of ``held`` lines held back (``note``: where they went)."""

@@ -41,6 +41,17 @@ def test_the_suffix_says_what_was_held_and_nothing_when_nothing_was():
         ' (7 more like it since the last such line, each on diagnostics)')
 
 
+def test_the_line_to_log_carries_what_was_held_or_is_none_while_held():
+    clock = Clock()
+    throttle = LogThrottle(period=1.0, burst=1, clock=clock)
+    assert throttle.line('frame', 'refused') == 'refused'
+    assert throttle.line('frame', 'refused') is None
+    assert throttle.line('frame', 'refused') is None
+    clock.t += 1.0
+    assert throttle.line('frame', 'refused', ', on diagnostics') == (
+        'refused (2 more like it since the last such line, on diagnostics)')
+
+
 @pytest.mark.parametrize('period, burst', [(0.0, 1), (-1.0, 1), (float('nan'), 1), (1.0, 0)])
 def test_a_throttle_that_would_pass_nothing_or_everything_is_refused(period, burst):
     with pytest.raises(ValueError, match='period > 0 and burst'):
