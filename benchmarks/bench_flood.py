@@ -62,7 +62,8 @@ def flood(count):
 
 def log_line(count, **kwargs):
     """[s] per rclpy warning line (``kwargs``: its filters), stderr to /dev/null."""
-    logger = Node('logger').get_logger()
+    node = Node('logger')
+    logger = node.get_logger()
     devnull, saved = os.open(os.devnull, os.O_WRONLY), os.dup(2)
     os.dup2(devnull, 2)
     try:
@@ -73,6 +74,7 @@ def log_line(count, **kwargs):
     finally:
         os.dup2(saved, 2)
         os.close(devnull)
+        node.destroy_node()
 
 
 def main(argv=None):
