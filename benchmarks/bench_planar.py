@@ -141,8 +141,9 @@ def main():
     box = PlanarObject.polygon(BOX, 0.2)
     box.table
     box.equivalent_disc()
-    print(f'box: far-field wrench table + equivalent disc built in '
-          f'{(time.perf_counter() - t0) * 1e3:.0f} ms (table max error {box.table.max_error:.1e})')
+    built = (time.perf_counter() - t0) * 1e3
+    print(f'box: far-field wrench table (its series; cells as they are met) + equivalent disc '
+          f'built in {built:.0f} ms (table max error {box.table.max_error:.1e}, every cell)')
     bar = PlanarObject.barbell(0.2, 0.12, 0.3)
     bar.equivalent_disc()
     ok = True

@@ -34,16 +34,16 @@ there the smooth integrand is integrated by Gauss–Legendre over fan triangles 
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 __all__ = [
     'point_wrench', 'polygon_wrench', 'polygon_wrench_exact', 'polygon_wrench_quadrature',
     'polygon_area', 'polygon_centroid', 'polygon_polar_moment', 'polygon_is_simple',
     'triangle_rule', 'polygon_edges', 'polygon_wrench1', 'WrenchTable', 'icr_integrals',
-    'far_field_residual', 'FAR_SERIES',
+    'far_field_residual', 'FAR_SERIES', 'hermite_cells', 'HERMITE', 'CELL_BLOCK',
 ]
 
 #: ICR distance, in bounding radii, beyond which polygons use quadrature (cancellation ≤ 16²).
@@ -376,41 +376,107 @@ def far_field_residual(vertices, rho, beta, gamma, order=FAR_SERIES):
     (r × e = a, r × q = b) and ψ = (|v|/A) ∫ (1 + 2ε a + ε² b) Σ ε^n L_n: polynomials in r,
     whose integrals are the polygon's area moments (exact: Gauss over its fan triangles).
     """
-    return _series_residual(_series_terms(vertices, order), rho, beta, gamma)
+    return _series_jet(_series_terms(vertices, order), rho, beta, gamma)[0]
 
 
 def _series_terms(vertices, order):
-    """Return the series' integrals in e (:func:`_moment_terms`), the area and the order."""
+    """
+    Return the series' integrals in e, the area and the order (:func:`_series_jet`'s input).
+
+    The integrals of :func:`_moment_terms` kept at the (j, m), m ≤ j, that occur, as a matrix
+    (5 (order + 1), pairs) with the pairs' index arrays j and m.
+    """
     pts, wts = triangle_rule(vertices, order // 2 + 4)       # exact to degree order + 6
     powers = np.arange(order + 3)
     xp, yp = pts[:, :1] ** powers, pts[:, 1:] ** powers
-    return _moment_terms((wts[:, None] * xp).T @ yp, order), float(np.sum(wts)), order
+    w = _moment_terms((wts[:, None] * xp).T @ yp, order)
+    j, m = np.tril_indices(order + 3)
+    return w[:, :, j, m].reshape(-1, len(j)), j, m, float(np.sum(wts)), order
 
 
-def _series_residual(series, rho, beta, gamma):
-    """:func:`far_field_residual` from the terms of :func:`_series_terms`."""
-    terms, area, order = series
+def _jet_mul(f, g):
+    """Product of two jets (value, ∂β, ∂γ, ∂β∂γ) (Leibniz)."""
+    return (f[0] * g[0], f[1] * g[0] + f[0] * g[1], f[2] * g[0] + f[0] * g[2],
+            f[3] * g[0] + f[1] * g[2] + f[2] * g[1] + f[0] * g[3])
+
+
+def _series_jet(series, rho, beta, gamma):
+    """
+    :func:`far_field_residual` and its derivatives on the grid ``beta`` × ``gamma`` (1-D).
+
+    Returns (4, len(beta), len(gamma), 4): the value, ∂/∂β, ∂/∂γ and ∂²/∂β∂γ of the
+    residual, exact (the series differentiated term by term).  ``series`` from
+    :func:`_series_terms`.
+    """
+    terms, j, m, area, order = series
     beta, gamma = np.asarray(beta, dtype=float), np.asarray(gamma, dtype=float)
     ex, ey = np.cos(gamma), np.sin(gamma)
-    size = order + 3
-    basis = np.zeros((len(gamma), size, size))
-    for j in range(size):
-        for m in range(j + 1):
-            basis[:, j, m] = ey ** m * (-ex) ** (j - m)
-    s0, sqx, sqy, sa, sb = np.einsum('gjm,snjm->sgn', basis, terms)     # (len(gamma), n)
-    sin_b = np.sin(beta)
-    eps = np.cos(beta) / (sin_b * rho)                         # ω/|v| = (ρω/|v|)/ρ
-    ep = eps[:, None] ** np.arange(order + 3)                  # ε^n, (len(beta), n)
-    lower = ep[:, 1:order + 1] @ s0[:, 1:].T                  # Σ_{n≥1} ε^n ∫ L_n (∫ L_0 = A)
-    qx, qy = ep[:, 1:order + 2] @ sqx.T, ep[:, 1:order + 2] @ sqy.T
-    ta, tb = ep[:, :order + 1] @ sa.T, ep[:, 1:order + 2] @ sb.T
-    out = np.empty((len(beta), len(gamma), 4))
-    out[..., 0] = -(ex * lower + qx) / area
-    out[..., 1] = -(ey * lower + qy) / area
-    out[..., 2] = -(ta + tb) / (area * rho)
-    out[..., 3] = sin_b[:, None] * (lower + 2.0 * (ep[:, 1:order + 2] @ sa.T)
-                                    + ep[:, 2:order + 3] @ sb.T) / area
+    # The polynomials in e: basis e_y^m (−e_x)^k, k = j − m, and its γ-derivative
+    # (d e_x/dγ = −e_y, d e_y/dγ = e_x): m e_x e_y^(m−1) (−e_x)^k + k e_y^(m+1) (−e_x)^(k−1).
+    k = j - m
+    powers = np.arange(order + 4)
+    eyp, mxp = ey[:, None] ** powers, (-ex[:, None]) ** powers
+    basis = eyp[:, m] * mxp[:, k]
+    dbasis = (m * ex[:, None] * eyp[:, np.maximum(m - 1, 0)] * mxp[:, k]
+              + k * eyp[:, m + 1] * mxp[:, np.maximum(k - 1, 0)])
+    n = order + 1
+    s, sg = (b @ terms.T for b in (basis, dbasis))             # (len(gamma), 5 n)
+    sin_b, cos_b = np.sin(beta), np.cos(beta)
+    eps = cos_b / (sin_b * rho)                                # ω/|v| = (ρω/|v|)/ρ
+    ep = eps[:, None] ** np.arange(order + 3)                  # ε^n, (len(beta), n + 2)
+    epb = np.zeros_like(ep)
+    epb[:, 1:] = np.arange(1, order + 3) * ep[:, :-1] * (-1.0 / (rho * sin_b * sin_b))[:, None]
+
+    def power_sum(first, q, skip=0):
+        """Jet of Σ_i ε^(first + i) S_q,i over the terms i ≥ ``skip``."""
+        cols = slice(q * n + skip, (q + 1) * n)
+        e = slice(first + skip, first + n)
+        return (ep[:, e] @ s[:, cols].T, epb[:, e] @ s[:, cols].T,
+                ep[:, e] @ sg[:, cols].T, epb[:, e] @ sg[:, cols].T)
+    lower = power_sum(0, 0, skip=1)                            # ∫ L_0 = A is pure translation
+    qx, qy, ta, tb = power_sum(1, 1), power_sum(1, 2), power_sum(0, 3), power_sum(1, 4)
+    qa, qb = power_sum(1, 3), power_sum(2, 4)
+    zero = np.zeros_like(ex)[None, :]
+    e_x = (ex[None, :], zero, -ey[None, :], zero)
+    e_y = (ey[None, :], zero, ex[None, :], zero)
+    zb = np.zeros_like(sin_b)[:, None]
+    sine = (sin_b[:, None], cos_b[:, None], zb, zb)
+    fx, fy = _jet_mul(e_x, lower), _jet_mul(e_y, lower)
+    power = _jet_mul(sine, tuple(a + 2.0 * b + c for a, b, c in zip(lower, qa, qb)))
+    out = np.empty((4, len(beta), len(gamma), 4))
+    for i in range(4):
+        out[i, ..., 0] = -(fx[i] + qx[i]) / area
+        out[i, ..., 1] = -(fy[i] + qy[i]) / area
+        out[i, ..., 2] = -(ta[i] + tb[i]) / (area * rho)
+        out[i, ..., 3] = power[i] / area
     return out
+
+
+#: Cells (in β, in γ) of :class:`WrenchTable` built together.
+CELL_BLOCK = (2, 8)
+#: Cubic Hermite basis: p(s) = [1 s s² s³] HERMITE [p(0) p(1) p'(0) p'(1)]ᵀ.
+HERMITE = np.array([[1.0, 0, 0, 0], [0, 0, 1.0, 0], [-3.0, 3, -2, -1], [2.0, -2, 1, 1]])
+
+
+def hermite_cells(jet, h_beta, h_gamma):
+    """
+    Bicubic Hermite coefficients of the cells between the nodes of a grid.
+
+    ``jet`` (4, nβ, nγ, k): value, ∂β, ∂γ and ∂²/∂β∂γ of k functions at the nodes, spaced
+    ``h_beta`` × ``h_gamma``.  Returns C (nβ − 1, nγ − 1, k, 4, 4), the function in cell
+    (i, j) being [1 s s² s³] C [1 t t² t³]ᵀ at (β_i + s h_β, γ_j + t h_γ), s, t ∈ [0, 1].
+    """
+    f, fb, fg, fbg = jet
+    big = np.empty(f[:-1, :-1].shape + (4, 4))
+    # Rows: value, then ∂β, at the cell's two β ends; columns likewise in γ.
+    for k, (arr, scale) in enumerate(((f, 1.0), (fg, h_gamma), (fb, h_beta),
+                                      (fbg, h_beta * h_gamma))):
+        r0, c0 = 2 * (k // 2), 2 * (k % 2)
+        big[..., r0, c0] = arr[:-1, :-1] * scale
+        big[..., r0, c0 + 1] = arr[:-1, 1:] * scale
+        big[..., r0 + 1, c0] = arr[1:, :-1] * scale
+        big[..., r0 + 1, c0 + 1] = arr[1:, 1:] * scale
+    return HERMITE @ big @ HERMITE.T
 
 
 class WrenchTable:
@@ -425,10 +491,12 @@ class WrenchTable:
     of directions whose ICR lies beyond ``icr`` bounding radii R is tabulated: there the
     wrench is analytic.  Tabulated is the residual from pure translation, a − (−v̂, 0) and
     ψ − |v|, which is O(ρ ω/|v|) small, on a uniform (β, γ) grid (β a few cells past the band
-    and past the equator, γ periodic) with bicubic Hermite interpolation (node derivatives
-    from cubic splines; O(h⁴) error).  The residual at the nodes is the far-field series
-    (:func:`far_field_residual`, exact to rounding there).  ``max_error`` is the largest
-    difference to it at the cell centres, measured at build time.
+    and past the equator, γ periodic) with bicubic Hermite interpolation (O(h⁴) error) of the
+    far-field series and its derivatives at the nodes (:func:`far_field_residual`, exact to
+    rounding there).  A cell is built when a direction first falls in it (with its block; a
+    slide visits at most a few dozen of the 7680), so a new object costs only the series'
+    terms.  ``max_error`` is the largest difference to the series at the cell centres
+    (computed when first read, by building every cell).
     """
 
     def __init__(self, vertices, rho, icr=25.0, n_beta=24, n_gamma=256):
@@ -443,45 +511,53 @@ class WrenchTable:
         #: |c| > icr R ⇔ ρ sin β > icr R cos β: the table's band.
         self.icr = float(icr)
         self.beta0 = math.atan2(self.icr * self.radius, self.rho)
-        pad = 3
         self.h_beta = (0.5 * math.pi - self.beta0) / n_beta
         self.h_gamma = 2.0 * math.pi / n_gamma
-        self.n_gamma, self.pad = n_gamma, pad
-        beta = self.beta0 + np.arange(-pad, n_beta + pad + 1) * self.h_beta
-        gamma = np.arange(n_gamma) * self.h_gamma
-        self._build(beta, gamma, self._residual(beta, gamma))
+        self.n_beta, self.n_gamma, self.pad = n_beta, n_gamma, 3
         self._cells = {}
-        bc = self.beta0 + (np.arange(n_beta) + 0.5) * self.h_beta
-        gc = (np.arange(n_gamma) + 0.5) * self.h_gamma
+
+    def _coefficients(self, i0, i1, j0, j1):
+        """Return the coefficients of cells i0 … i1 − 1 (β, from pad below) by j0 … j1 − 1 (γ)."""
+        beta = self.beta0 + (np.arange(i0, i1 + 1) - self.pad) * self.h_beta
+        gamma = np.arange(j0, j1 + 1) * self.h_gamma
+        return hermite_cells(_series_jet(self._series, self.rho, beta, gamma), self.h_beta,
+                             self.h_gamma)
+
+    def _cell(self, i, j):
+        """
+        Return the coefficient lists of cell (i, j), built on first use with its block.
+
+        A block (:data:`CELL_BLOCK`) costs about what one cell does (the series' setup), and a
+        slide that enters a cell goes on to its neighbours.
+        """
+        key = i * self.n_gamma + j
+        c = self._cells.get(key)
+        if c is None:
+            nb, ng = CELL_BLOCK
+            i0, j0 = i - i % nb, j - j % ng
+            i1 = min(i0 + nb, self.n_beta + 2 * self.pad)
+            j1 = min(j0 + ng, self.n_gamma)
+            block = self._coefficients(i0, i1, j0, j1).tolist()
+            for a, row in enumerate(block):
+                for b, cell in enumerate(row):
+                    self._cells[(i0 + a) * self.n_gamma + j0 + b] = cell
+            c = self._cells[key]
+        return c
+
+    @functools.cached_property
+    def coef(self):
+        """Every cell's coefficients (n_beta + 2 pad, n_gamma, 4, 4, 4), built at once."""
+        return self._coefficients(0, self.n_beta + 2 * self.pad, 0, self.n_gamma)
+
+    @functools.cached_property
+    def max_error(self):
+        """Largest difference of the table to the far-field series at the cell centres."""
+        bc = self.beta0 + (np.arange(self.n_beta) + 0.5) * self.h_beta
+        gc = (np.arange(self.n_gamma) + 0.5) * self.h_gamma
         bb, gg = np.meshgrid(bc, gc, indexing='ij')
         d = np.stack([np.sin(bb) * np.cos(gg), np.sin(bb) * np.sin(gg), np.cos(bb)], axis=-1)
-        self.max_error = float(np.max(np.abs(self.evaluate(d)
-                                             - self._residual(bc, gc) - _translation(d))))
-
-    def _residual(self, beta, gamma):
-        """Return the series' residual on the grid ``beta`` × ``gamma`` (1-D), (nβ, nγ, 4)."""
-        return _series_residual(self._series, self.rho, beta, gamma)
-
-    def _build(self, beta, gamma, f):
-        gp = np.append(gamma, 2.0 * math.pi)
-        fp = np.concatenate([f, f[:, :1]], axis=1)
-        fb = CubicSpline(beta, f, axis=0)(beta, 1)
-        fbp = np.concatenate([fb, fb[:, :1]], axis=1)
-        fg = CubicSpline(gp, fp, axis=1, bc_type='periodic')(gamma, 1)
-        fbg = CubicSpline(gp, fbp, axis=1, bc_type='periodic')(gamma, 1)
-        hb, hg = self.h_beta, self.h_gamma
-        j1 = (np.arange(len(gamma)) + 1) % len(gamma)
-        # Hermite data of each cell, F[k, l]: rows value/∂β at the β ends, columns likewise in γ.
-        big = np.empty((len(beta) - 1, len(gamma), 4, 4, 4))
-        for k, (arr, scale) in enumerate(((f, 1.0), (fg, hg), (fb, hb), (fbg, hb * hg))):
-            r0, c0 = 2 * (k // 2), 2 * (k % 2)
-            big[..., r0, c0] = arr[:-1, :] * scale
-            big[..., r0, c0 + 1] = arr[:-1, j1] * scale
-            big[..., r0 + 1, c0] = arr[1:, :] * scale
-            big[..., r0 + 1, c0 + 1] = arr[1:, j1] * scale
-        hermite = np.array([[1.0, 0, 0, 0], [0, 0, 1.0, 0], [-3.0, 3, -2, -1], [2.0, -2, 1, 1]])
-        # p(s, t) = [1 s s² s³] C [1 t t² t³]ᵀ with C = M F Mᵀ.
-        self.coef = hermite @ big @ hermite.T
+        ref = _series_jet(self._series, self.rho, bc, gc)[0]
+        return float(np.max(np.abs(self.evaluate(d) - ref - _translation(d))))
 
     def covers(self, d1, d2, d3):
         """Whether the direction's ICR is beyond ``icr`` R (the table's band)."""
@@ -518,10 +594,7 @@ class WrenchTable:
         w = math.atan2(d2, d1) / self.h_gamma
         i, jf = int(u), math.floor(w)
         j = jf % self.n_gamma
-        key = i * self.n_gamma + j
-        c = self._cells.get(key)
-        if c is None:
-            c = self._cells[key] = self.coef[i, j].tolist()
+        c = self._cell(i, j)
         s, t = u - i, w - jf
         out = []
         for r0, r1, r2, r3 in c:

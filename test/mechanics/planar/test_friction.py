@@ -81,6 +81,40 @@ def test_wrench_table_far_field_is_accurate():
         assert got[3] == pytest.approx(ref[3], abs=1e-9)
 
 
+@pytest.mark.parametrize('verts', [BOX, L_SHAPE], ids=['box', 'L'])
+def test_wrench_table_cells_are_hermite_data_of_the_series(verts):
+    """Each cell's corner value and slopes are the series' and its derivatives (differences)."""
+    tab = WrenchTable(verts, 0.03)
+    delta = 1e-5
+    for i, j in [(3, 0), (10, 77), (26, 255), (29, 128)]:
+        beta = tab.beta0 + (i - tab.pad) * tab.h_beta
+        gamma = j * tab.h_gamma
+        c = tab.coef[i, j]                      # (component, s power, t power) at s = t = 0
+        b3, g3 = [beta - delta, beta, beta + delta], [gamma - delta, gamma, gamma + delta]
+        f = far_field_residual(verts, 0.03, b3, g3)
+        assert c[:, 0, 0] == pytest.approx(f[1, 1], abs=1e-15)
+        d_beta = (f[2, 1] - f[0, 1]) / (2.0 * delta)
+        d_gamma = (f[1, 2] - f[1, 0]) / (2.0 * delta)
+        d_cross = (f[2, 2] - f[2, 0] - f[0, 2] + f[0, 0]) / (4.0 * delta * delta)
+        assert c[:, 1, 0] == pytest.approx(d_beta * tab.h_beta, abs=1e-10)
+        assert c[:, 0, 1] == pytest.approx(d_gamma * tab.h_gamma, abs=1e-10)
+        assert c[:, 1, 1] == pytest.approx(d_cross * tab.h_beta * tab.h_gamma, abs=1e-8)
+
+
+def test_wrench_table_built_cell_by_cell_is_the_whole_table():
+    """A fresh table's scalar lookups (cells built as they are met) equal the vectorised one."""
+    rng = np.random.default_rng(11)
+    d = rng.normal(size=(400, 3))
+    d[:, 2] *= 0.01
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    tab = WrenchTable(L_SHAPE, 0.03)
+    d = np.array([di for di in d if tab.covers(*di)])
+    assert len(d) > 300
+    got = np.array([tab.evaluate1(*di) for di in d])
+    whole = WrenchTable(L_SHAPE, 0.03).evaluate(d)
+    assert got == pytest.approx(whole, abs=1e-15)
+
+
 @pytest.mark.parametrize('verts', [BOX, L_SHAPE, [(x + 0.02, y - 0.01) for x, y in L_SHAPE]],
                          ids=['box', 'L', 'L off its centroid'])
 @pytest.mark.parametrize('icr, order', [(20.0, 10), (4.0, 30)])
