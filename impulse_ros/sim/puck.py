@@ -51,7 +51,7 @@ def warm_up(obj, striker):
     try:
         twist = surface.strike(striker, at, contact, normal, velocity).twist
         surface.trajectory_twist(*twist, n=SAMPLES)
-    except ValueError:   # a rehearsal the physics refuses has still built the tables
+    except (ValueError, ArithmeticError):   # a refused rehearsal has still built the tables
         pass
     return obj
 

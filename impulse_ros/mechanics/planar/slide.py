@@ -67,7 +67,7 @@ from ..body import Slide
 
 __all__ = ['PlanarSlide', 'RecentSlides', 'Stick', 'SlipResult', 'PivotResult', 'TranslateRecord',
            'SlipRecord', 'PivotRecord', 'slide', 'slip_phase', 'pivot_phase',
-           'reslip_direction', 'dense', 'sample', 'rest_jacobian', 'TOL', 'LOOSE']
+           'reslip_direction', 'dense', 'sample', 'rest_jacobian', 'TOL', 'LOOSE', 'MAX_STEPS']
 
 SIGMA_END = 14.0            #: e^{−2σ} = 7e-13 of the pose increments are left to the tail
 STICK = 1e-7                #: slip speed (in units of λ) below which a point is taken as stuck
@@ -78,6 +78,9 @@ GROW_TO = 1e-3              #: re-slip: integrate in ln|slip| until the slip spe
 NEAR_STICK = 0.05           #: stick approach: aim at the predicted stick below this slip speed
 STICK_MAX = 1e-4            #: largest slip speed ever taken as stuck (loose tolerances, late σ)
 RECENT = 8                  #: slides an object remembers (:class:`RecentSlides`)
+#: Integrator steps after which a slip phase is given up (ValueError): a slide of hundreds of
+#: turns takes a few thousand; only a flow the integrator cannot follow takes more.
+MAX_STEPS = 100_000
 
 
 # -- results and trace records -----------------------------------------------------------------
@@ -469,14 +472,23 @@ def _grow(err):
     return min(10.0, 0.9 * err ** (-1.0 / 8.0)) if err > 0.0 else 10.0
 
 
-def _past_kink(edge, y1, f1, h):
-    """Return a longer step when a cut step landed short of its kink (Newton on G), else None."""
+def _past_kink(edge, y1, f1, h, h_full):
+    """
+    Return a longer step when a cut step landed short of its kink (Newton on G), else None.
+
+    Only a step longer than ``h`` and no longer than ``h_full``, the step the kink was found
+    in: a Newton step that G's slope sends backwards or beyond (G nearly flat at the
+    crossing) is no better guess than the cut itself.
+    """
     n1, n2, n3, side = edge
     g = n1 * y1[0] + n2 * y1[1] + n3 * y1[2]
     if (g > 0.0) == side:
         return None
     slope = n1 * f1[0] + n2 * f1[1] + n3 * f1[2]
-    return None if slope == 0.0 else h + (-g / slope + 1e-6 * h)
+    if slope == 0.0:
+        return None
+    longer = h + (-g / slope + 1e-6 * h)
+    return longer if h < longer <= h_full else None
 
 
 # -- the slip phase: the integration -----------------------------------------------------------
@@ -514,6 +526,10 @@ class _Slip:
     def run(self):
         """Integrate to σ = SIGMA_END or to a stick (``self.stuck`` ≥ 0)."""
         while self.sg < SIGMA_END:
+            if self.steps >= MAX_STEPS:
+                raise ValueError(f'slide given up: {MAX_STEPS} integrator steps reached only '
+                                 f'σ = {self.sg:.6g} of {SIGMA_END:g} (an object this small '
+                                 f'or this fast turns more than the integrator can follow)')
             if self.mode is not None:
                 if self.eta_stage():
                     break
@@ -599,7 +615,7 @@ class _Slip:
             bad = bool(self.pts) and _crossed(self.pts, y, y1, self.skip)
             if (err <= 1.0 and not bad) or h < 1e-13:
                 if edge is not None and tries < 4:
-                    longer = _past_kink(edge, y1, f1, h)
+                    longer = _past_kink(edge, y1, f1, h, h_full)
                     tries += 1
                     if longer is not None:
                         h = longer

@@ -29,10 +29,13 @@ from .. import validate as check
 from ..body import Circle, Polygon
 
 __all__ = ['Support', 'PointSupport', 'PolygonSupport', 'Dynamics', 'PointDynamics',
-           'PolygonDynamics', 'DiscFeature', 'EdgeFeature', 'EDGE_END']
+           'PolygonDynamics', 'DiscFeature', 'EdgeFeature', 'EDGE_END', 'SMALLEST_POLYGON']
 
 _TWO_PI = 2.0 * math.pi
 EDGE_END = 0.04             #: edge strikes stay this fraction of the edge length off vertices
+#: [m] least reach of a polygon's vertices from its centre (``object.radius``'s floor): a
+#: strike spins a smaller body so fast that its slide is millions of integrator steps.
+SMALLEST_POLYGON = 1e-3
 
 
 # -- strike features ---------------------------------------------------------------------------
@@ -349,8 +352,8 @@ class PolygonSupport(Support):
         """
         Validate body-frame vertices [m] (either orientation) and build the support.
 
-        Rejects fewer than 3 vertices, self-intersection, zero area and a centroid off the
-        origin (the centre of mass).
+        Rejects fewer than 3 vertices, self-intersection, zero area, a centroid off the
+        origin (the centre of mass) and a polygon within :data:`SMALLEST_POLYGON` of it.
         """
         pts = _parse_vertices(vertices)
         p = np.array(pts)
@@ -361,6 +364,9 @@ class PolygonSupport(Support):
                              'repeats a vertex)')
         if size == 0.0 or abs(area) <= 1e-12 * size * size:
             raise ValueError('vertices must enclose a non-zero area')
+        if size < SMALLEST_POLYGON:
+            raise ValueError(f'vertices must reach at least {SMALLEST_POLYGON:g} m from the '
+                             f'centre of mass; the farthest is {size:.6g} m')
         if area < 0.0:
             p = p[::-1].copy()
         cx, cy = polygon_centroid(p)

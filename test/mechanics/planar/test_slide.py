@@ -121,6 +121,22 @@ def test_loose_tolerance_slides_stay_close(shape, twist, tol, bound):
     assert got.duration == pytest.approx(ref.duration, rel=1e3 * bound)
 
 
+def test_sliver_slides_like_the_converged_reference():
+    """A 1 m × 1 mm rectangle: its ICR meets an edge almost tangentially (G nearly flat)."""
+    obj = PlanarObject.polygon([(-0.5, -5e-4), (0.5, -5e-4), (0.5, 5e-4), (-0.5, 5e-4)], 0.2)
+    twist = (0.33679961286132765, -0.18135363769456103, 1.0860999423902558)  # sim warm-up's
+    got = slider.slide(obj, *twist)
+    assert got.steps < 1000
+    ref = _converged_reference(obj, *twist)
+    assert (got.x, got.y, got.theta) == pytest.approx(tuple(ref), abs=1e-10)
+
+
+def test_a_slide_the_integrator_cannot_follow_is_given_up(monkeypatch):
+    monkeypatch.setattr(slider, 'MAX_STEPS', 5)
+    with pytest.raises(ValueError, match='slide given up: 5 integrator steps'):
+        slider.slide(PlanarObject.polygon(BOX, 0.2), 0.5, 0.1, 20.0)
+
+
 @pytest.mark.parametrize('obj', [PlanarObject.barbell(0.2, 0.12, 0.3),
                                  PlanarObject.polygon(L_SHAPE, 0.3)])
 def test_pure_translation_is_straight(obj):
@@ -288,6 +304,8 @@ def test_bad_shapes_are_rejected():
         PlanarObject.polygon([(-1, -1), (1, 1), (1, -1), (-1, 1)], 1.0)
     with pytest.raises(ValueError, match='centroid'):
         PlanarObject.polygon([(0, 0), (1, 0), (1, 1), (0, 1)], 1.0)
+    with pytest.raises(ValueError, match=r'at least 0\.001 m .* farthest is 0\.000707'):
+        PlanarObject.polygon([(-5e-4, -5e-4), (5e-4, -5e-4), (5e-4, 5e-4), (-5e-4, 5e-4)], 1.0)
     with pytest.raises(ValueError, match='mass_ratio'):
         PlanarObject.barbell(1.0, 0.1, mass_ratio=1.0)
     with pytest.raises(ValueError, match='end_radius'):
