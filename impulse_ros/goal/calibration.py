@@ -8,17 +8,22 @@ contacts its learnt contacts started from: a file for other contacts loads witho
 atomically (a temporary file in the same directory, then ``os.replace``), so a
 crash mid-write leaves the old file.  Loading checks every value (finite, in
 range, σ above a floor: :meth:`TableEstimator.load_dict`) and that the file is
-for this object, surface and striker; anything else is ignored with one line.
+for this object, surface and striker; anything else (a device or a pipe too, never
+read) is ignored with one line.
 """
 from __future__ import annotations
 
+import errno
 import json
 import math
 import os
+import stat
 import tempfile
 
-__all__ = ['load_calibration', 'save_calibration']
+__all__ = ['load_calibration', 'save_calibration', 'MAX_BYTES']
 
+#: [characters] longest calibration file read (one is a few thousand; /dev/zero never ends)
+MAX_BYTES = 1 << 24
 SAME_VALUE = 1e-9   #: relative difference below which two calibrated-for values agree
 #: what the learnt contacts were learnt against: a file for other ones keeps its table
 CONTACT_KEYS = ('table.restitution', 'table.friction', 'scene.restitution', 'scene.friction')
@@ -34,8 +39,15 @@ def load_calibration(path, estimator, subject=None):
     configured values) and says why; it never raises.
     """
     try:
+        if not stat.S_ISREG(os.stat(path).st_mode):
+            return (f'calibration file {path} is not a regular file (a device, a pipe or a '
+                    'folder); using the configured values')
         with open(path, encoding='utf-8') as fh:
-            data = json.load(fh, parse_constant=_no_constant)
+            text = fh.read(MAX_BYTES + 1)
+        if len(text) > MAX_BYTES:
+            return (f'calibration file {path} is longer than {MAX_BYTES} characters, so no '
+                    'calibration; using the configured values')
+        data = json.loads(text, parse_constant=_no_constant)
         state, note = data['state'], ''
         if subject is not None:
             table = {k: v for k, v in subject.items() if k not in CONTACT_KEYS}
@@ -63,7 +75,13 @@ def load_calibration(path, estimator, subject=None):
 
 
 def save_calibration(path, estimator, subject=None):
-    """Write ``estimator`` (for ``subject``) to ``path`` atomically; OSError propagates."""
+    """
+    Write ``estimator`` (for ``subject``) to ``path`` atomically; OSError propagates.
+
+    A ``path`` that is there and is not a regular file (a device, a pipe) is not replaced.
+    """
+    if os.path.lexists(path) and not stat.S_ISREG(os.stat(path).st_mode):
+        raise OSError(errno.EEXIST, 'there and not a regular file: not replaced', path)
     data = {'values': estimator.estimate().as_values(), 'state': estimator.to_dict(),
             'calibrates': subject}
     folder = os.path.dirname(os.path.abspath(path))

@@ -1,8 +1,10 @@
 """The calibration file: round trip, atomic write, and files that must not be believed."""
 import json
 import math
+import os
+import stat
 
-from impulse_ros.goal import load_calibration, save_calibration, TableEstimator
+from impulse_ros.goal import calibration, load_calibration, save_calibration, TableEstimator
 from impulse_ros.mechanics.scene import Table, World
 import pytest
 
@@ -99,6 +101,31 @@ def test_a_file_for_something_else_is_ignored_with_one_line(tmp_path, other):
 def test_a_missing_file_starts_from_the_configured_values(tmp_path):
     fresh = TableEstimator(0.25, 0.5, 0.3)
     assert 'no calibration file' in load_calibration(str(tmp_path / 'none.json'), fresh)
+
+
+@pytest.mark.parametrize('kind', ['fifo', 'device', 'folder'])
+def test_a_path_that_is_no_regular_file_is_never_read_nor_replaced(tmp_path, kind):
+    """A pipe would block the read, /dev/zero never end it: neither is opened."""
+    path = {'fifo': tmp_path / 'pipe', 'device': '/dev/zero', 'folder': tmp_path}[kind]
+    if kind == 'fifo':
+        os.mkfifo(path)
+    fresh = TableEstimator(0.25, 0.5, 0.3)
+    assert 'is not a regular file' in load_calibration(str(path), fresh, SUBJECT)
+    assert fresh.estimate() == TableEstimator(0.25, 0.5, 0.3).estimate()
+    with pytest.raises(OSError, match='not a regular file: not replaced'):
+        save_calibration(str(path), learnt(), SUBJECT)
+    if kind == 'fifo':
+        assert stat.S_ISFIFO(os.stat(path).st_mode)
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith('.calibration-')]
+
+
+def test_a_file_too_long_to_be_a_calibration_is_refused(tmp_path, monkeypatch):
+    path = tmp_path / 'table.json'
+    save_calibration(str(path), learnt(), SUBJECT)
+    monkeypatch.setattr(calibration, 'MAX_BYTES', len(path.read_text()) - 1)
+    fresh = TableEstimator(0.25, 0.5, 0.3)
+    assert 'longer than' in load_calibration(str(path), fresh, SUBJECT)
+    assert fresh.estimate() == TableEstimator(0.25, 0.5, 0.3).estimate()
 
 
 def test_contacts_learnt_for_other_cushions_are_not_loaded_and_the_table_is(tmp_path):
