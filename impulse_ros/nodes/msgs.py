@@ -11,6 +11,7 @@ from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValu
 from rclpy.executors import ExternalShutdownException
 
 from .signals import StopSignals
+from ..goal.logic import ANGLE_LIMIT, WORKSPACE_LIMIT
 from ..mechanics import Pose2D
 
 CONFIGURATION_ERRORS = (ValueError, TypeError, InvalidParameterValueException,
@@ -23,8 +24,19 @@ def yaw_to_quaternion(yaw):
 
 
 def pose_from_msg(msg: Pose2DMsg) -> Pose2D:
-    """Convert a Pose2D message; ValueError for NaN/Inf fields."""
-    return Pose2D(float(msg.x), float(msg.y), float(msg.theta))
+    """
+    Convert a Pose2D message; ValueError for NaN/Inf fields and for poses beyond the workspace.
+
+    The workspace is a goal's (|x|, |y| ≤ WORKSPACE_LIMIT, |θ| ≤ ANGLE_LIMIT): a pose farther
+    is no tracker's reading of an object on a table, and taken as one it moves the rest
+    detector and the estimators by amounts that overflow.
+    """
+    pose = Pose2D(float(msg.x), float(msg.y), float(msg.theta))
+    if max(abs(pose.x), abs(pose.y)) > WORKSPACE_LIMIT or abs(pose.theta) > ANGLE_LIMIT:
+        raise ValueError(f'({pose.x:.6g}, {pose.y:.6g}, {pose.theta:.6g}) is outside the '
+                         f'workspace (|x|, |y| ≤ {WORKSPACE_LIMIT:g} m, |θ| ≤ {ANGLE_LIMIT:g} '
+                         f'rad)')
+    return pose
 
 
 def pose_to_msg(pose: Pose2D) -> Pose2DMsg:
@@ -56,7 +68,14 @@ def reception_seconds(clock, info):
 
 
 def stamp_nanoseconds(stamp):
-    """Convert a builtin_interfaces/Time to integer nanoseconds (exact, unlike float seconds)."""
+    """
+    Convert a builtin_interfaces/Time to integer nanoseconds (exact, unlike float seconds).
+
+    ValueError for a nanosec field of a second or more: such a stamp is malformed (the
+    message type keeps nanosec below 10⁹), and read as it is it would name another time.
+    """
+    if int(stamp.nanosec) >= 1_000_000_000:
+        raise ValueError(f'stamp nanosec {int(stamp.nanosec)} is not below 1e9')
     return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
 
 

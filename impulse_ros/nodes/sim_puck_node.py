@@ -28,7 +28,6 @@ from rclpy.node import Node
 from . import params
 from .msgs import pose_from_msg, pose_to_msg, run, stamp_nanoseconds, yaw_to_quaternion
 from .throttle import LogThrottle
-from ..goal.logic import ANGLE_LIMIT, WORKSPACE_LIMIT
 from ..mechanics import Pose2D, rotate
 from ..sim import CommandGate, SimulatedPuck, Tracker
 from ..sim.puck import place_scene
@@ -143,6 +142,17 @@ class SimPuckNode(Node):
         place_scene(table, values['scene.restitution'], values['scene.friction'],
                     {'puck': (obj, pose), **neighbours})
 
+    def _check_teleport(self, name, pose):
+        """Refuse (ValueError) a teleport off the table or onto another object."""
+        table, neighbours = self.puck.table, self.puck.neighbours
+        if table is None and not neighbours:
+            return
+        objects = {'puck': (self.puck.obj, self.puck.pose),
+                   **{n: (body, at) for n, (body, at) in neighbours.items()}}
+        objects[name] = (objects[name][0], pose)
+        values = self.setup.values
+        place_scene(table, values['scene.restitution'], values['scene.friction'], objects)
+
     def _place_surroundings(self, setup):
         """Give the sim its table and neighbours (where they are now, or where they start)."""
         table, neighbours = self._surroundings(setup.values, setup.neighbours)
@@ -157,18 +167,32 @@ class SimPuckNode(Node):
         return self.get_clock().now().nanoseconds
 
     def _on_strike_pose(self, msg):
+        stamp = self._stamp(msg, 'strike_pose')
+        if stamp is None:
+            return
         p, q = msg.pose.position, msg.pose.orientation
         request, refusals = self.gate.offer_pose(
-            self._now(), stamp_nanoseconds(msg.header.stamp), msg.header.frame_id, (p.x, p.y),
-            (q.x, q.y, q.z, q.w), self.puck.inward_normal)
+            self._now(), stamp, msg.header.frame_id, (p.x, p.y), (q.x, q.y, q.z, q.w),
+            self.puck.inward_normal)
         self._handle(request, refusals)
 
     def _on_cmd_vel(self, msg):
+        stamp = self._stamp(msg, 'cmd_vel')
+        if stamp is None:
+            return
         lin, ang = msg.twist.linear, msg.twist.angular
         request, refusals = self.gate.offer_velocity(
-            self._now(), stamp_nanoseconds(msg.header.stamp), msg.header.frame_id,
-            (lin.x, lin.y, lin.z), (ang.x, ang.y, ang.z))
+            self._now(), stamp, msg.header.frame_id, (lin.x, lin.y, lin.z),
+            (ang.x, ang.y, ang.z))
         self._handle(request, refusals)
+
+    def _stamp(self, msg, half):
+        """Return the half's stamp [ns], or None when it is malformed (then refused as such)."""
+        try:
+            return stamp_nanoseconds(msg.header.stamp)
+        except ValueError as exc:
+            self._refused(self.gate.refuse('malformed', f'{half} {exc}'))
+            return None
 
     def _handle(self, request, refusals):
         for refusal in refusals:
@@ -178,7 +202,7 @@ class SimPuckNode(Node):
         self._advance()
         try:
             hit, duration = self.puck.strike(self.sim_time, request.contact, request.velocity)
-        except ValueError as exc:
+        except (ValueError, ArithmeticError) as exc:   # a slide the physics cannot play
             self._refused(self.gate.refuse('physics', str(exc), request.stamp))
             return
         self.gate.accept()
@@ -225,13 +249,9 @@ class SimPuckNode(Node):
         topic = 'sim/set_pose' if name == 'puck' else f'neighbours/{name}/set_pose'
         try:
             pose = pose_from_msg(msg)
+            self._check_teleport(name, pose)
         except ValueError as exc:
             self._ignored(topic, str(exc))
-            return
-        if max(abs(pose.x), abs(pose.y)) > WORKSPACE_LIMIT or abs(pose.theta) > ANGLE_LIMIT:
-            self._ignored(topic, f'({pose.x:.6g}, {pose.y:.6g}, {pose.theta:.6g}) is outside '
-                          f'the workspace (|x|, |y| ≤ {WORKSPACE_LIMIT:g} m, |θ| ≤ '
-                          f'{ANGLE_LIMIT:g} rad)')
             return
         self.puck.teleport(pose, name)
         (self.tracker if name == 'puck' else self.neighbour_trackers[name]).clear()

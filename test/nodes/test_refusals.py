@@ -15,6 +15,7 @@ import subprocess
 import sys
 import time
 
+from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import Pose2D as Pose2DMsg
 from geometry_msgs.msg import PoseStamped
@@ -153,6 +154,20 @@ def test_stale_or_future_stamp_is_refused(rig, offset, key):
     _at_rest_where_it_was(rig, pose)
 
 
+@pytest.mark.parametrize('half', ['pose', 'vel'])
+def test_stamp_with_a_nanosec_of_a_second_or_more_is_refused_as_malformed(rig, half):
+    """Read as it is, sec of 4 s ago plus 4.2 s of nanosec names now: it must not pass."""
+    now = rig.now_ns()
+    bad = Time(sec=int(now // NS) - 4, nanosec=4_200_000_000)
+    good = stamp_of(now)
+    pose = _rogue(rig, speed=1.0, stamp=good, **{f'{half}_stamp': bad})
+    counts = _refused(rig, 'malformed')
+    assert counts['refused_malformed'] >= 1
+    assert any('nanosec 4200000000 is not below 1e9' in m for m in rig.messages()), \
+        rig.messages()
+    _at_rest_where_it_was(rig, pose)
+
+
 def test_replayed_stamp_is_refused(rig):
     stamp = rig.strike(speed=0.5, stamp=rig.stamp(0.2))
     assert rig.spin_until(lambda: rig.count('accepted') == 1, 2.0)
@@ -224,8 +239,13 @@ def test_a_flood_of_malformed_goals_is_rejected_whole_and_logged_in_part(rig, ca
 
 
 @pytest.mark.parametrize('rig', [{'planner': True}], indirect=True)
-def test_floods_of_malformed_poses_are_ignored_and_logged_in_part(rig, capfd):
-    bad = Pose2DMsg(x=math.inf, y=0.0, theta=0.0)
+@pytest.mark.parametrize('bad, says', [
+    ((math.inf, 0.0, 0.0), 'finite'), ((1e308, 0.0, 0.0), 'outside the workspace'),
+    ((0.0, -1001.0, 0.0), 'outside the workspace'), ((0.0, 0.0, 1e9), 'outside the workspace')],
+    ids=['inf', '1e308', 'beyond 1 km', 'yaw 1e9'])
+def test_floods_of_malformed_poses_are_ignored_and_logged_in_part(rig, capfd, bad, says):
+    """Non-finite or beyond any table: no tracker's reading, never taken as one."""
+    bad = Pose2DMsg(x=bad[0], y=bad[1], theta=bad[2])
     start = rig.sim.puck.pose
     for _ in range(40):                          # what DDS would deliver: the nodes' callbacks
         rig.sim._on_set_pose(bad)
@@ -235,8 +255,10 @@ def test_floods_of_malformed_poses_are_ignored_and_logged_in_part(rig, capfd):
     lines = (out.out + out.err).splitlines()
     burst = LogThrottle().burst
     for topic in ('sim/set_pose', 'puck/pose'):
-        assert len([ln for ln in lines if f'{topic} ignored' in ln]) == burst, (topic, lines)
+        said = [ln for ln in lines if f'{topic} ignored' in ln]
+        assert len(said) == burst and says in said[0], (topic, lines)
     assert rig.sim.puck.pose == start
+    assert 'RuntimeWarning' not in out.err
 
 
 def _rejected(rig):

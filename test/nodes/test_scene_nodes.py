@@ -90,6 +90,23 @@ def test_a_moved_neighbour_is_where_the_planner_plans_around(loop):
     assert loop.sim.puck.state_of('ring')[0].distance_to(Pose2D(0.0, 0.3, 0.0)) < 1e-9
 
 
+@pytest.mark.parametrize('name, pose, says', [
+    ('ring', (0.01, 0.0), 'overlaps'),
+    ('puck', (5.0, 3.0), 'beyond the table edge'),
+    ('puck', (0.28, 0.0), 'overlaps')])
+def test_a_teleport_off_the_table_or_onto_another_object_is_ignored(loop, capfd, name,
+                                                                    pose, says):
+    """As the sim refuses such a scene as parameters, it refuses it as a set_pose."""
+    sim = loop.sim
+    topic = 'sim/set_pose' if name == 'puck' else f'neighbours/{name}/set_pose'
+    before = sim.puck.state_of(name)[0]
+    sim._on_set_pose(Pose2DMsg(x=pose[0], y=pose[1], theta=0.0), name)
+    out = capfd.readouterr()
+    said = [ln for ln in (out.out + out.err).splitlines() if f'{topic} ignored' in ln]
+    assert said and says in said[0], out
+    assert sim.puck.state_of(name)[0] == before
+
+
 def test_a_neighbour_name_that_is_no_ros_name_is_refused_at_start():
     from impulse_ros.nodes.planner_node import PlannerNode
     with pytest.raises((ValueError, InvalidParameterValueException), match='neighbours.names'):
