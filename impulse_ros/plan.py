@@ -14,6 +14,7 @@ import sys
 
 from . import config
 from .cli import OneLineParser
+from .goal.logic import goal_problem
 from .mechanics import InfeasibleStrike, Pose2D
 from .mechanics.shapes import execute_for, plan_goal_for
 
@@ -163,6 +164,10 @@ def main(argv=None):
             values['sim.initial_y'],
             values['sim.initial_theta'],
         ]
+        for what, pose in (('start', s), ('goal', args.goal)):
+            problem = goal_problem(*pose, what=what)
+            if problem:
+                raise ValueError(f'--{what}: {problem}')
         start, goal = Pose2D(*s), Pose2D(*args.goal)
         plan = build_plan(values, start, goal)
     except (ValueError, InfeasibleStrike) as exc:

@@ -148,3 +148,14 @@ def test_bad_arguments_are_one_line_errors(tmp_path):
     assert p.returncode == 2 and 'step > 0' in p.stderr
     p = atlas('--goals', str(tmp_path / 'missing.txt'), '--out', str(tmp_path / 'x'))
     assert p.returncode == 2 and 'cannot read --goals' in p.stderr
+    files = {'empty.txt': ('', 'holds no goal'),
+             'short.txt': ('# x y theta\n0.1 0.2 0\n0.1 0\n', 'line 3: must be x y theta'),
+             'far.txt': ('0.1 0.2 1e9\n', 'line 1: goal theta = 1e+09 rad is too large')}
+    for name, (text, says) in files.items():
+        (tmp_path / name).write_text(text)
+        p = atlas('--goals', str(tmp_path / name), '--out', str(tmp_path / 'x'))
+        assert p.returncode == 2 and says in p.stderr and 'Traceback' not in p.stderr, p.stderr
+    p = atlas('--step', '1e-9', '--out', str(tmp_path / 'x'))
+    assert p.returncode == 2 and 'more than 2000000' in p.stderr
+    p = atlas('--scheduler', 'bogus', '--out', str(tmp_path / 'x'))
+    assert p.returncode == 2 and '--scheduler bogus' in p.stderr and 'Traceback' not in p.stderr

@@ -72,6 +72,8 @@ def test_plan_cli_json_resimulates_to_goal(goal):
         (('--goal', '1', '2'), 'expected 3'),
         (('--params-file', '/nonexistent.yaml', '--goal', '1', '1', '1'), 'cannot read'),
         (('--goal', '900', '0', '0'), 'not reachable'),
+        (('--goal', '0.1', '0', '1e300'), '--goal: goal theta = 1e+300 rad is too large'),
+        (('--goal', '0.1', '0', '0', '--start', '2000', '0', '0'), '--start: start x = 2000'),
     ],
 )
 @pytest.mark.slow

@@ -24,6 +24,7 @@ import time
 from .goals import chunks, default_region, grid, world_of
 from .. import config
 from ..cli import OneLineParser
+from ..goal.logic import goal_problem
 from ..mechanics import Pose2D
 
 __all__ = ['main']
@@ -55,16 +56,38 @@ def _parser():
 
 def _goals(args, values, start):
     if args.goals:
+        goals = _goal_file(args.goals)
+    else:
+        region = tuple(args.region) if args.region else default_region(values, start)
+        goals = grid(region, args.step, args.angles)
+    if not goals:
+        raise ValueError(f'--goals {args.goals} holds no goal' if args.goals else
+                         'the grid holds no goal')
+    return goals
+
+
+def _goal_file(path):
+    """Return the goals of a file: x y theta per line (commas allowed, # comments)."""
+    try:
+        with open(path) as fh:
+            lines = list(fh)
+    except OSError as exc:
+        raise ValueError(f'cannot read --goals {path}: {exc.strerror}') from None
+    goals = []
+    for number, line in enumerate(lines, 1):
+        row = line.replace(',', ' ').split()
+        if not row or row[0].startswith('#'):
+            continue
         try:
-            with open(args.goals) as fh:
-                rows = [line.replace(',', ' ').split() for line in fh]
-            return [Pose2D(*map(float, r)) for r in rows if r and not r[0].startswith('#')]
-        except OSError as exc:
-            raise ValueError(f'cannot read --goals {args.goals}: {exc.strerror}') from None
-        except TypeError:
-            raise ValueError(f'--goals {args.goals}: each line must be x y theta') from None
-    region = tuple(args.region) if args.region else default_region(values, start)
-    return grid(region, args.step, args.angles)
+            x, y, theta = map(float, row)
+        except ValueError:
+            raise ValueError(f'--goals {path} line {number}: must be x y theta (three '
+                             f'numbers); got {line.strip()!r}') from None
+        problem = goal_problem(x, y, theta)
+        if problem:
+            raise ValueError(f'--goals {path} line {number}: {problem}')
+        goals.append(Pose2D(x, y, theta))
+    return goals
 
 
 def _check(args):
@@ -79,7 +102,7 @@ def summary(columns, seconds, workers):
     multi = collections.Counter(columns['multi'])
 
     def shares(counter, names):
-        return ', '.join(f'{name} {100 * counter[name] / n:.0f} %' for name in names)
+        return ', '.join(f'{name} {100 * counter[name] / max(n, 1):.0f} %' for name in names)
     return (f'atlas: {n} goals in {seconds:.1f} s ({n / seconds:.1f} goals/s, {workers} '
             f'workers); one strike: {shares(single, ("yes", "maybe", "no"))}; several: '
             f'{shares(multi, ("yes", "eventually", "maybe", "no"))}')
@@ -101,7 +124,11 @@ def main(argv=None):
     settings = {'values': values, 'start': list(start), 'goals': [list(g) for g in goals],
                 'mc': args.mc, 'seed': args.seed, 'chunk': args.chunk}
     t0 = time.perf_counter()
-    client = make_client(args.scheduler, args.workers)
+    try:
+        client = make_client(args.scheduler, args.workers)
+    except (ValueError, OSError) as exc:     # an address it cannot parse, or cannot reach
+        print(f'impulse-atlas: error: --scheduler {args.scheduler}: {exc}', file=sys.stderr)
+        return 2
     try:
         workers = len(client.scheduler_info()['workers'])
         columns = run(client, values, start, chunks(goals, args.chunk), args.out, settings,

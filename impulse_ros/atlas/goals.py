@@ -21,7 +21,7 @@ from ..mechanics.shapes import prepare_plans
 from ..sim import SimulatedPuck
 from ..sim.puck import PUCK
 
-__all__ = ['COLUMNS', 'chunks', 'default_region', 'evaluate_chunk', 'grid', 'warm_up',
+__all__ = ['COLUMNS', 'MAX_GOALS', 'chunks', 'default_region', 'evaluate_chunk', 'grid', 'warm_up',
            'world_of']
 
 #: The atlas's columns, in order, with their types ('f' float, 'i' int, 's' text).
@@ -30,6 +30,9 @@ COLUMNS = (('goal', 'i'), ('x_m', 'f'), ('y_m', 'f'), ('theta_rad', 'f'),
            ('expected_strikes', 'f'), ('strikes_p99', 'i'), ('strikes', 'i'),
            ('striker_speed_mps', 'f'), ('mode', 's'), ('success', 'f'), ('reason', 's'))
 SQUARE = 1.2   #: [m] side of the default region on an endless table, centred on the start
+#: Most goals a grid may hold (the shipped table at 2 cm × 16 yaws is 81 536; each goal costs
+#: memory before the first is planned).
+MAX_GOALS = 2_000_000
 
 
 def default_region(values, start: Pose2D):
@@ -53,6 +56,10 @@ def grid(region, step, angles):
         raise ValueError(f'the grid needs step > 0, a region of positive size and angles ≥ 1; '
                          f'got step {step}, region {region}, angles {angles}')
     nx, ny = max(int((x1 - x0) / step + 1e-9), 1), max(int((y1 - y0) / step + 1e-9), 1)
+    if nx * ny * angles > MAX_GOALS:
+        raise ValueError(f'the grid (step {step:g} m, {angles} angles over {region}) holds '
+                         f'{nx * ny * angles:.3g} goals, more than {MAX_GOALS}: a coarser '
+                         f'step, fewer angles or a smaller region')
     xs = x0 + 0.5 * (x1 - x0 - (nx - 1) * step) + step * np.arange(nx)
     ys = y0 + 0.5 * (y1 - y0 - (ny - 1) * step) + step * np.arange(ny)
     yaws = [wrap_angle(2.0 * math.pi * k / angles) for k in range(angles)]

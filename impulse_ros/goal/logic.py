@@ -58,7 +58,7 @@ from ..mechanics.scene import Blocked, plan_goal_in_world, World
 from ..mechanics.shapes import prepare_plans, progress_trajectory
 
 __all__ = ['GoalConfig', 'GoalLogic', 'GoalTask', 'StrikeCommand', 'ANGLE_LIMIT',
-           'WORKSPACE_LIMIT']
+           'WORKSPACE_LIMIT', 'goal_problem']
 
 WORKSPACE_LIMIT = 1e3   #: [m] largest |x|, |y| of a goal: farther than any table
 ANGLE_LIMIT = 1e6       #: [rad] larger yaws lose the precision that wrapping needs (ulp > 1e-10)
@@ -358,7 +358,7 @@ class GoalLogic:
         rejected with a reason; the yaw is wrapped to (−π, π].  ``why`` (say, a goal
         struck again) leads its first status.
         """
-        reason = _goal_problem(x, y, theta)
+        reason = goal_problem(x, y, theta)
         if reason:
             task = GoalTask(goal_id, None, t, GoalState.REJECTED, reason=reason,
                             subject=self.name)
@@ -859,18 +859,18 @@ def _round_up(value):
     return next(m * decade for m in E12 if m * decade >= value)
 
 
-def _goal_problem(x, y, theta):
-    """Why a goal cannot be accepted, or '' when it can."""
+def goal_problem(x, y, theta, what='goal'):
+    """Return why a ``what`` pose (x, y [m], θ [rad]) cannot be accepted, or '' when it can."""
     values = {'x': x, 'y': y, 'theta': theta}
     for name, value in values.items():
         if not math.isfinite(value):
-            return f'malformed goal: {name} must be finite; got {value!r}'
+            return f'malformed {what}: {name} must be finite; got {value!r}'
     for name in ('x', 'y'):
         if abs(values[name]) > WORKSPACE_LIMIT:
-            return (f'goal {name} = {values[name]:.6g} m is outside the workspace '
+            return (f'{what} {name} = {values[name]:.6g} m is outside the workspace '
                     f'(|{name}| ≤ {WORKSPACE_LIMIT:g} m)')
     if abs(theta) > ANGLE_LIMIT:
-        return (f'goal theta = {theta:.6g} rad is too large to wrap to (−π, π] meaningfully '
+        return (f'{what} theta = {theta:.6g} rad is too large to wrap to (−π, π] meaningfully '
                 f'(|theta| ≤ {ANGLE_LIMIT:g} rad; float spacing there is '
                 f'{math.ulp(theta):.3g} rad)')
     return ''
