@@ -16,12 +16,12 @@ node translates messages, parameters and timers.
 """
 from __future__ import annotations
 
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 import functools
 import itertools
 import os
 import sys
+import threading
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -33,6 +33,7 @@ from visualization_msgs.msg import MarkerArray
 from . import markers, params
 from .msgs import pose_from_msg, reception_seconds, run, stamp_nanoseconds, yaw_to_quaternion
 from .throttle import LogThrottle
+from .worker import Worker
 from ..config import FIRST_OBJECT
 from ..goal import (
     GoalConfig,
@@ -87,11 +88,14 @@ class PlannerNode(Node):
         # none delays a pose, a timer or a status; a finished plan wakes the executor (a guard
         # condition) to be taken at once.
         sys.setswitchinterval(min(sys.getswitchinterval(), SWITCH_INTERVAL))
-        self._planner = ThreadPoolExecutor(max_workers=1, thread_name_prefix='impulse_plan')
+        self._planner = Worker('impulse_plan')
         # What the next plans will need is prepared on a thread of its own: no plan waits
         # behind it (each object's models are prepared after every update of the table).
-        self._preparer = ThreadPoolExecutor(max_workers=1, thread_name_prefix='impulse_prepare')
+        self._preparer = Worker('impulse_prepare')
         self._plan_done = self.create_guard_condition(self._tick)
+        # A plan that ends after the node is destroyed must not trigger its guard condition.
+        self._wake_lock = threading.Lock()
+        self._destroyed = False
         self._strike_stamp = None            #: [ns] stamp of the last strike sent
         self._refusals_seen = {}             #: driver status name → its refused count
         self.strike_pose_pub = self.create_publisher(PoseStamped, 'striker/strike_pose', 10)
@@ -163,7 +167,7 @@ class PlannerNode(Node):
                              self._log, estimator, clock=self._now, name=name,
                              pose_source=source, planner=self._planner,
                              preparer=self._preparer,
-                             wake=self._plan_done.trigger)
+                             wake=self._wake)
         logics = {FIRST_OBJECT: logic(FIRST_OBJECT, setup.obj, 'puck/pose')}
         for name, body in setup.neighbours.items():
             logics[name] = logic(name, body, f'neighbours/{name}/pose')
@@ -319,10 +323,18 @@ class PlannerNode(Node):
         self._publish_statuses([status])
         self._log_status(task)   # after: a log line costs rclpy ~0.5 ms
 
+    def _wake(self):
+        """Wake the executor for a finished plan (from the planner's thread), unless destroyed."""
+        with self._wake_lock:
+            if not self._destroyed:
+                self._plan_done.trigger()
+
     def destroy_node(self):
-        """Drop the plans not started, let the one under way end, then destroy the node."""
-        self._planner.shutdown(wait=True, cancel_futures=True)
-        self._preparer.shutdown(wait=True, cancel_futures=True)
+        """Drop the plans not started, abandon the one under way, then destroy the node."""
+        with self._wake_lock:
+            self._destroyed = True
+        self._planner.shutdown()
+        self._preparer.shutdown()
         super().destroy_node()
 
     def _publish_statuses(self, statuses):
