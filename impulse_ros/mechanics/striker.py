@@ -22,6 +22,7 @@ class Infeasibility(enum.Enum):
     OUTSIDE_CONE = 'the velocities lie outside the friction cone'
     NO_FRICTION = 'the striker has no friction to turn the object'
     MISSES = 'the line of action misses the object'
+    BLOCKED = 'the object itself blocks the striker from every contact'
     COINCIDE = 'start and goal coincide'
     TOO_FAR = 'the goal is too far away to plan for'
     NO_SINGLE = 'no single strike reaches the goal'

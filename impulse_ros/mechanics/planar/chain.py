@@ -58,6 +58,7 @@ from .slide import rest_jacobian, slide, TOL
 from .support import EDGE_END
 from ..body import kinetic_energy
 from ..geometry import wrap
+from ..striker import Infeasibility, InfeasibleStrike
 
 __all__ = ['StrikeTable', 'features', 'leg_geometry', 'leg_twist', 'solve_legs', 'strike_table',
            'table_friction', 'FRICTION_STEP',
@@ -118,7 +119,8 @@ class StrikeTable:
 
     ``friction`` is the striker's μ_s (it sets the cone, hence the grid).  Attributes: ``feat``
     (feature index per entry), ``u`` (n, 3) strike parameters, ``twist`` (n, 3), ``pose``
-    (n, 3) body-frame rest poses, ``tree`` the k-d tree of the pair compositions.
+    (n, 3) body-frame rest poses, ``tree`` the k-d tree of the pair compositions.  Raises
+    :class:`InfeasibleStrike` (``BLOCKED``) for an object that no strike can reach.
     """
 
     def __init__(self, obj, friction):
@@ -138,6 +140,11 @@ class StrikeTable:
                 for lam in SPEEDS:
                     feat.append(k)
                     us.append((u1, u2, lam / lam1))
+        if not feat:
+            # A star with thin spikes: every edge's approach crosses another spike.
+            raise InfeasibleStrike('no contact of the object can be struck: on every edge and '
+                                   'end the approach of the striker crosses the object '
+                                   'itself', Infeasibility.BLOCKED)
         self.feat = np.array(feat)
         self.u = np.array(us)
         self.twist = np.array([leg_twist(obj, self.features[k], u, self.phi_max)

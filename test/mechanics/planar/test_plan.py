@@ -131,6 +131,18 @@ def test_closed_loop_with_a_perturbed_striker_reaches_goals(bar, box):
             assert _reached(pose, goal, 5e-3, 0.05), (obj.kind, goal)
 
 
+def test_an_object_blocking_every_approach_to_it_fails_naming_why():
+    """A 15-pointed star with thin spikes: each edge's approach crosses another spike."""
+    n, outer, inner = 15, 0.06, 0.01
+    star = [(r * math.cos(math.pi * k / n), r * math.sin(math.pi * k / n))
+            for k, r in zip(range(2 * n), [outer, inner] * n)]
+    obj = PlanarObject.polygon(star, 0.2)       # regular: its centroid is the origin
+    with pytest.raises(InfeasibleStrike, match='approach of the striker crosses') as err:
+        plan_planar_strikes(obj, Striker(0.3, 0.5, 3.0), Pose2D(0.0, 0.0, 0.0),
+                            Pose2D(0.3, 0.1, 0.5), max_strikes=4, tolerance=(5e-3, 0.05))
+    assert Infeasibility.BLOCKED in err.value.causes
+
+
 @pytest.mark.parametrize('kind, rel', [
     ('bar', (0.0046, 0.0, -0.084)), ('bar', (0.003, -0.003, 0.07)), ('bar', (0.02, 0.005, 0.03)),
     ('bar', (-0.01, 0.01, -0.14)), ('box', (0.012, -0.004, 0.008)), ('box', (0.0, 0.02, -0.1))])
