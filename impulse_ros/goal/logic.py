@@ -29,7 +29,8 @@ it is done unless the estimator has changed since (then it is learnt again from 
 as it is); the next plan waits for it.  A plan's report (the first
 strike's error bounds, the verdict) is no part of the strike: the strike is sent first, the
 planner then computes the report, and the STRIKING status says it once it is in (the goal
-moves on after; a status due before, say a preemption, says the strike without it).
+moves on after; a status due before, say a preemption, says the strike without it, and so does
+a report not in within ``REPORT_WAIT``: the goal is never left unwatched behind one).
 Without a planner, plans are made at once, in the step (the ROS-free loop and most tests).
 
 Time is honest: a strike's clock starts when it is sent, read from ``clock``
@@ -57,7 +58,7 @@ from ..mechanics import ErrorModel, InfeasibleStrike, Pose2D, wrap_angle
 from ..mechanics.scene import Blocked, plan_goal_in_world, World
 from ..mechanics.shapes import prepare_plans, progress_trajectory
 
-__all__ = ['GoalConfig', 'GoalLogic', 'GoalTask', 'StrikeCommand', 'ANGLE_LIMIT',
+__all__ = ['GoalConfig', 'GoalLogic', 'GoalTask', 'StrikeCommand', 'ANGLE_LIMIT', 'REPORT_WAIT',
            'WORKSPACE_LIMIT', 'goal_problem']
 
 WORKSPACE_LIMIT = 1e3   #: [m] largest |x|, |y| of a goal: farther than any table
@@ -74,6 +75,9 @@ LEARN_AFTER = 0.3          #: [s] at rest before a slide is learnt from: a bump 
 STILL_SIGMAS = 6.0         #: a rest this close to the start (in σ, + 0.5 mm) moved nothing
 SAME_STRIKE = (2e-3, 0.02)  #: [m], relative speed: a strike this close repeats another
 PLAN_WAIT = 0.01           #: [s] a plan made elsewhere this quickly is struck in the same step
+#: [s] longest the goal waits for its strike's report (a box's takes 0.3–0.7 s): then the
+#: strike is said without it and the goal goes on (a many-sided polygon's takes 7–57 s)
+REPORT_WAIT = 1.5
 
 
 @dataclass(frozen=True)
@@ -418,6 +422,9 @@ class GoalLogic:
         if t - self._last_step > STALL:   # the planner itself was busy: poses are queued
             self._resumed = t
         self._last_step = t
+        pending = self._reporting
+        if pending is not None and t - pending.task.strike_time > REPORT_WAIT:
+            self._collect_report(drop=f'not in within {REPORT_WAIT:g} s')
         if not self._collect_report():
             return   # the strike's status (with its report) goes first
         self._collect_lesson()

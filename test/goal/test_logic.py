@@ -4,6 +4,7 @@ import math
 from impulse_ros import config
 from impulse_ros.goal import GoalConfig, GoalLogic, GoalState
 from impulse_ros.goal import logic as logic_module
+from impulse_ros.goal.logic import REPORT_WAIT
 from impulse_ros.mechanics import Pose2D, SlidingObject, Striker
 from impulse_ros.mechanics.planning import GoalPlan
 from impulse_ros.mechanics.shapes import plan_goal_for
@@ -434,6 +435,29 @@ def test_a_goal_preempted_before_its_report_is_in_still_says_its_strike_first():
     held.finish()                                # the dropped report lands: nothing is said
     r.logic.tick(t + 0.05)
     assert [s for i, s, _ in r.statuses if i == 'a'][-1] is GoalState.PREEMPTED
+
+
+def test_a_report_not_in_within_its_wait_leaves_the_goal_watched():
+    """A many-sided polygon's report takes seconds: the goal must not go unwatched behind it."""
+    r, held = held_recorder()
+    t = r.still(0.0, 0.5)
+    task = r.logic.on_goal(t, 'a', 0.3, 0.1, 0.5)
+    held.finish()                                # the plan; its report is held from now on
+    r.logic.tick(t)
+    sent = task.strike_time
+    r.still(t, sent + REPORT_WAIT - 0.05)
+    assert GoalState.STRIKING not in [s for _, s, _ in r.statuses]
+    r.still(sent + REPORT_WAIT - 0.05, sent + REPORT_WAIT + 0.05)
+    said = [reason for _, s, reason in r.statuses if s is GoalState.STRIKING]
+    assert len(said) == 1 and f'error report left out: not in within {REPORT_WAIT:g} s' in \
+        said[0]
+    silent = sent + REPORT_WAIT + 0.05           # no pose from now on: the stream fell silent
+    for k in range(1, int((GoalConfig().pose_timeout + 0.2) / 0.05)):   # the 20 Hz timer
+        r.logic.tick(silent + 0.05 * k)
+    assert task.state is GoalState.FAILED and 'fell silent' in task.reason, task
+    held.finish()                                # the report lands late: nothing more is said
+    r.logic.tick(silent + GoalConfig().pose_timeout + 0.2)
+    assert [s for _, s, _ in r.statuses][-1] is GoalState.FAILED
 
 
 @pytest.mark.parametrize('preempted', [False, True])
