@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 import math
 import os
+import re
 
 import yaml
 
@@ -225,11 +226,17 @@ def neighbours_specs(names):
     return tuple(s for name in names for s in neighbour_specs(name))
 
 
+#: A neighbour's name: one token of a ROS topic name (rcl refuses a leading digit, non-ASCII)
+NEIGHBOUR_NAME = re.compile(r'[A-Za-z][A-Za-z0-9_]*')
+LONGEST_NAME = 64           #: characters of a neighbour's name (its topics stay short)
+
+
 def neighbour_specs(name):
     """Return the read-only parameter specs of neighbour ``name`` (``neighbours.<name>.*``)."""
-    if not name or not all(c.isalnum() or c == '_' for c in name):
-        raise ValueError(f'neighbours.names: {name!r} must be letters, digits and _ (a ROS '
-                         'name part)')
+    if not NEIGHBOUR_NAME.fullmatch(name) or len(name) > LONGEST_NAME:
+        raise ValueError(f'neighbours.names: {name!r} must be an ASCII letter, then letters, '
+                         f'digits and _, at most {LONGEST_NAME} in all (a token of its topics '
+                         f'neighbours/<name>/…)')
     if name == FIRST_OBJECT:
         raise ValueError(f"neighbours.names: {FIRST_OBJECT!r} is the first object's name "
                          '(object.*, puck/*)')

@@ -107,10 +107,16 @@ def test_a_teleport_off_the_table_or_onto_another_object_is_ignored(loop, capfd,
     assert sim.puck.state_of(name)[0] == before
 
 
-def test_a_neighbour_name_that_is_no_ros_name_is_refused_at_start():
-    from impulse_ros.nodes.planner_node import PlannerNode
+@pytest.mark.parametrize('name', ['bad name', '1', 'é', 'x²', 'n' * 65, '_x'])
+@pytest.mark.parametrize('node', ['planner', 'sim'])
+def test_a_neighbour_name_that_is_no_ros_name_is_refused_at_start(name, node):
+    """Every name rcl would refuse in neighbours/<name>/… is refused first, as configuration."""
+    if node == 'planner':
+        from impulse_ros.nodes.planner_node import PlannerNode as Node
+    else:
+        from impulse_ros.nodes.sim_puck_node import SimPuckNode as Node
     with pytest.raises((ValueError, InvalidParameterValueException), match='neighbours.names'):
-        PlannerNode(parameter_overrides=[Parameter('neighbours.names', value=['bad name'])])
+        Node(parameter_overrides=[Parameter('neighbours.names', value=[name])])
 
 
 def test_an_object_out_of_the_striker_s_reach_is_moved_by_a_carom():
