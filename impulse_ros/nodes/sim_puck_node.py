@@ -134,24 +134,24 @@ class SimPuckNode(Node):
             n: (body, now.get(n) or params.neighbour_start(values, n))
             for n, body in bodies.items()}
 
-    def _check_surroundings(self, values, obj, bodies):
-        """Refuse (ValueError) a table or neighbours the objects overlap or lie off."""
+    def _check_surroundings(self, values, obj, bodies, moved=None):
+        """
+        Refuse (ValueError) a table or neighbours the objects overlap or lie off.
+
+        Each object where it is (or starts); ``moved`` ({name: pose}) puts some elsewhere.
+        """
         table, neighbours = self._surroundings(values, bodies)
         pose = self.puck.pose if self.puck is not None else Pose2D(
             values['sim.initial_x'], values['sim.initial_y'], values['sim.initial_theta'])
-        place_scene(table, values['scene.restitution'], values['scene.friction'],
-                    {'puck': (obj, pose), **neighbours})
+        objects = {'puck': (obj, pose), **neighbours}
+        for name, at in (moved or {}).items():
+            objects[name] = (objects[name][0], at)
+        place_scene(table, values['scene.restitution'], values['scene.friction'], objects)
 
     def _check_teleport(self, name, pose):
         """Refuse (ValueError) a teleport off the table or onto another object."""
-        table, neighbours = self.puck.table, self.puck.neighbours
-        if table is None and not neighbours:
-            return
-        objects = {'puck': (self.puck.obj, self.puck.pose),
-                   **{n: (body, at) for n, (body, at) in neighbours.items()}}
-        objects[name] = (objects[name][0], pose)
-        values = self.setup.values
-        place_scene(table, values['scene.restitution'], values['scene.friction'], objects)
+        setup = self.setup
+        self._check_surroundings(setup.values, setup.obj, setup.neighbours, {name: pose})
 
     def _place_surroundings(self, setup):
         """Give the sim its table and neighbours (where they are now, or where they start)."""
