@@ -11,7 +11,7 @@ from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValu
 from rclpy.executors import ExternalShutdownException
 
 from .signals import StopSignals
-from ..goal.logic import ANGLE_LIMIT, WORKSPACE_LIMIT
+from ..goal.logic import goal_problem
 from ..mechanics import Pose2D
 
 CONFIGURATION_ERRORS = (ValueError, TypeError, InvalidParameterValueException,
@@ -27,16 +27,15 @@ def pose_from_msg(msg: Pose2DMsg) -> Pose2D:
     """
     Convert a Pose2D message; ValueError for NaN/Inf fields and for poses beyond the workspace.
 
-    The workspace is a goal's (|x|, |y| ≤ WORKSPACE_LIMIT, |θ| ≤ ANGLE_LIMIT): a pose farther
-    is no tracker's reading of an object on a table, and taken as one it moves the rest
-    detector and the estimators by amounts that overflow.
+    The workspace is a goal's (:func:`goal_problem`): a pose farther is no tracker's reading
+    of an object on a table, and taken as one it moves the rest detector and the estimators
+    by amounts that overflow.
     """
-    pose = Pose2D(float(msg.x), float(msg.y), float(msg.theta))
-    if max(abs(pose.x), abs(pose.y)) > WORKSPACE_LIMIT or abs(pose.theta) > ANGLE_LIMIT:
-        raise ValueError(f'({pose.x:.6g}, {pose.y:.6g}, {pose.theta:.6g}) is outside the '
-                         f'workspace (|x|, |y| ≤ {WORKSPACE_LIMIT:g} m, |θ| ≤ {ANGLE_LIMIT:g} '
-                         f'rad)')
-    return pose
+    x, y, theta = float(msg.x), float(msg.y), float(msg.theta)
+    problem = goal_problem(x, y, theta, what='pose')
+    if problem:
+        raise ValueError(problem)
+    return Pose2D(x, y, theta)
 
 
 def pose_to_msg(pose: Pose2D) -> Pose2DMsg:

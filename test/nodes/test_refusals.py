@@ -241,7 +241,7 @@ def test_a_flood_of_malformed_goals_is_rejected_whole_and_logged_in_part(rig, ca
 @pytest.mark.parametrize('rig', [{'planner': True}], indirect=True)
 @pytest.mark.parametrize('bad, says', [
     ((math.inf, 0.0, 0.0), 'finite'), ((1e308, 0.0, 0.0), 'outside the workspace'),
-    ((0.0, -1001.0, 0.0), 'outside the workspace'), ((0.0, 0.0, 1e9), 'outside the workspace')],
+    ((0.0, -1001.0, 0.0), 'outside the workspace'), ((0.0, 0.0, 1e9), 'too large to wrap')],
     ids=['inf', '1e308', 'beyond 1 km', 'yaw 1e9'])
 def test_floods_of_malformed_poses_are_ignored_and_logged_in_part(rig, capfd, bad, says):
     """Non-finite or beyond any table: no tracker's reading, never taken as one."""
