@@ -423,9 +423,8 @@ class GoalLogic:
             self._resumed = t
         self._last_step = t
         pending = self._reporting
-        if pending is not None and t - pending.task.strike_time > REPORT_WAIT:
-            self._collect_report(drop=f'not in within {REPORT_WAIT:g} s')
-        if not self._collect_report():
+        overdue = pending is not None and t - pending.task.strike_time > REPORT_WAIT
+        if not self._collect_report(f'not in within {REPORT_WAIT:g} s' if overdue else ''):
             return   # the strike's status (with its report) goes first
         self._collect_lesson()
         self._finish_experiment(t)
