@@ -350,15 +350,16 @@ class SlideTable:
         return np.full(sigma.shape, float(beta0))  # a fixed point: the angle never changes
 
     def _first_reliable(self, point, toward):
-        """Nearest offset from a fixed point where B can be trusted."""
+        """Nearest offset from a fixed point where B can be trusted (at most half-way)."""
         sign = 1.0 if toward > point else -1.0
-        for off in np.geomspace(1e-10, 1e-1, 91):
-            x = point + sign * off
-            if abs(off) >= abs(toward - point) / 2:
-                return point + sign * abs(toward - point) / 2
-            if self._reliable(x)[0]:
-                return x
-        return point + sign * 0.1
+        half = abs(toward - point) / 2
+        off = np.geomspace(1e-10, 1e-1, 91)
+        off = off[off < half]
+        # All offsets in one call: a support's factors cost about as much for one as for 91.
+        good = np.nonzero(self._reliable(point + sign * off))[0] if off.size else []
+        if len(good):
+            return point + sign * float(off[good[0]])
+        return point + sign * (half if off.size < 91 else 0.1)
 
     def _approach(self, p, x, y_p):
         """

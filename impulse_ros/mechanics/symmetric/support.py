@@ -28,6 +28,17 @@ where ``G(n) = K(n) − (K(n) − E(n))/n``.  These are free of cancellation at
 both ends and never evaluate K at a parameter that rounds to 1: the
 complementary parameter ``1 − e²`` is formed as ``(a − b)(a + b)/a²`` from
 the two velocity components.
+
+A uniform disc has closed forms too.  With W(c) the mean distance of the disc's points from
+the instantaneous centre of rotation at distance c R from its centre, φ = W'(c) and
+τ = W − c W' (the slip directions are ∇ of the distance), and ΔW is the disc's potential of
+1/r, which is classical; so with m = c² (ICR inside, c ≤ 1) or n = 1/c² (outside)::
+
+    φ = 4 [(1+m) E(m) − (1−m) K(m)] / (3π c),   τ = 4 [(4−2m) E(m) − (1−m) K(m)] / (9π)
+    φ = 4 [(1+n) E(n) − (1−n) K(n)] / (3π n),   τ = 4 [(4n−2) E(n) + (1−n)(2−3n) K(n)] / (9π c⁻³)
+
+(:func:`disc_factors`; at c = 1 both give φ = 8/(3π), τ = 8/(9π)).  The brackets cancel to
+O(m), O(m⁰) and O(n²) at the ends, so there their power series are summed instead.
 """
 
 from __future__ import annotations
@@ -36,11 +47,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.polynomial import chebyshev as npcheb
+from numpy.polynomial import polynomial as npoly
 from scipy import special
 
 from .. import validate as check
 
 __all__ = [
+    'disc_factors',
     'ring_factors',
     'SupportDistribution',
     'Ring',
@@ -112,6 +125,79 @@ def ring_factors(a, b):
     return f, t
 
 
+def _disc_series(n):
+    """
+    Power-series coefficients (per π/2) of the disc's three brackets (module docstring).
+
+    With K = (π/2) Σ k_j m^j and E = (π/2) Σ e_j m^j: P(m) = (1+m)E − (1−m)K from m¹ on,
+    Q(m) = (4−2m)E − (1−m)K from m⁰ and S(n) = (4n−2)E + (1−n)(2−3n)K from n² on, so that
+    each array is the series of P/m, Q and S/n².
+    """
+    e, _ = _series_coefficients(n + 2)
+    k = np.empty(n + 3)
+    k[0] = 1.0
+    for j in range(1, n + 3):
+        k[j] = k[j - 1] * ((2 * j - 1) / (2 * j)) ** 2
+
+    def shift(x, j):
+        return np.concatenate([np.zeros(j), x[:x.size - j]])
+    p = e + shift(e, 1) - k + shift(k, 1)
+    q = 4.0 * e - 2.0 * shift(e, 1) - k + shift(k, 1)
+    s = 4.0 * shift(e, 1) - 2.0 * e + 2.0 * k - 5.0 * shift(k, 1) + 3.0 * shift(k, 2)
+    return p[1:n + 1], q[:n], s[2:n + 2]
+
+
+_DISC_SMALL = 0.25   # parameter below which the disc's brackets are summed as series
+
+
+def disc_factors(a, b):
+    """
+    Force and torque factors of a uniform disc, in closed form (module docstring).
+
+    Parameters
+    ----------
+    a, b : array_like
+        Non-negative translational speed ``v`` and rim speed ``ω R`` (any common unit; only
+        their ratio matters: the ICR lies ``a/b`` radii from the centre).
+
+    Returns
+    -------
+    f, t : ndarray
+        ``F = μ N f`` along ``-v`` and ``T = μ N R t`` against ``ω`` for a disc of radius R
+        carrying normal load ``N`` uniformly.  ``f = 1, t = 0`` at ``b = 0``; ``f = 0``,
+        ``t = 2/3`` at ``a = 0``.
+
+    """
+    a = check.real_array('a', a, low=0.0)
+    b = check.real_array('b', b, low=0.0)
+    try:
+        a, b = np.broadcast_arrays(a, b)
+    except ValueError as exc:
+        raise ValueError(f'a and b must broadcast together: {exc}') from None
+    inside = a <= b  # ICR within the disc: c = a/b ≤ 1
+    big = np.where(inside, b, a)
+    small = np.where(inside, a, b)
+    with np.errstate(invalid='ignore', divide='ignore'):
+        r = np.where(big > 0.0, small / big, 0.0)
+        p = np.where(big > 0.0, (big - small) * (big + small) / (big * big), 1.0)
+    m = r * r
+    p_m, q, s_n = np.empty(m.shape), np.empty(m.shape), np.empty(m.shape)
+    low = m <= _DISC_SMALL
+    ml = m[low]
+    for out, series in zip((p_m, q, s_n), _DISC_SERIES):
+        out[low] = npoly.polyval(ml, series)
+    mh, ph = m[~low], p[~low]
+    ell_e = special.ellipe(mh)
+    with np.errstate(invalid='ignore'):     # (1 − m) K from 1 − m itself; 0 on the rim
+        pk = np.where(ph > 0.0, ph * special.ellipkm1(ph), 0.0)
+    p_m[~low] = _TWO_OVER_PI * ((1.0 + mh) * ell_e - pk) / mh
+    q[~low] = _TWO_OVER_PI * ((4.0 - 2.0 * mh) * ell_e - pk)
+    s_n[~low] = _TWO_OVER_PI * ((4.0 * mh - 2.0) * ell_e + (2.0 - 3.0 * mh) * pk) / (mh * mh)
+    f = np.where(inside, r * p_m, p_m) * (2.0 / 3.0)
+    t = np.where(inside, q, r * s_n) * (2.0 / 9.0)
+    return f, t
+
+
 # -- exact radial integrals of piecewise-polynomial loads -------------------------------------
 #
 # For a support whose load density is polynomial on ring intervals, φ and τ are sums of
@@ -140,6 +226,9 @@ def _series_coefficients(n):
     d = np.zeros(n + 1)
     d[1:] = a[1:] - c2[1:] + c2[:-1]
     return a, d
+
+
+_DISC_SERIES = _disc_series(_SERIES_TERMS)
 
 
 def _ring_pair(u, x):
@@ -463,7 +552,12 @@ def _int_pow(a, b, j):
 
 
 class Annulus(_Segments):
-    """Uniform pressure between ρ = inner and ρ = 1 (a disc when inner = 0)."""
+    """
+    Uniform pressure between ρ = inner and ρ = 1 (a disc when inner = 0).
+
+    Its factors are the whole disc's less the hole's (a disc of radius ρ_i carrying ρ_i² of
+    the load, its torque arm ρ_i), both in closed form (:func:`disc_factors`).
+    """
 
     def __init__(self, inner=0.0):
         inner = check.real('inner', inner, 'R', 0.0, 1.0, high_open=True)
@@ -472,6 +566,17 @@ class Annulus(_Segments):
     @property
     def inner(self):
         return self.nodes[0]
+
+    def force_torque(self, beta):
+        beta = _check_beta(beta)
+        c, s = np.cos(beta), np.sin(beta)
+        phi, tau = disc_factors(c, s)
+        ri = self.inner
+        if ri > 0.0:
+            phi_i, tau_i = disc_factors(c, ri * s)
+            phi = (phi - ri * ri * phi_i) / (1.0 - ri * ri)
+            tau = (tau - ri ** 3 * tau_i) / (1.0 - ri * ri)
+        return phi, tau
 
 
 class Disc(Annulus):

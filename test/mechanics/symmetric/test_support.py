@@ -2,6 +2,7 @@ import math
 
 from brute_force import friction_by_points, support_points
 from impulse_ros.mechanics import Annulus, Disc, RadialProfile, Ring, ring_factors
+from impulse_ros.mechanics.symmetric.support import disc_factors
 import numpy as np
 import pytest
 from scipy import integrate
@@ -100,6 +101,34 @@ def test_disc_quadrature_matches_adaptive_quad():
         phi, tau = d.force_torque(beta)
         assert phi == pytest.approx(fq, abs=1e-12)
         assert tau == pytest.approx(tq, abs=1e-12)
+
+
+@pytest.mark.parametrize('inner', [0.0, 0.4, 0.95])
+def test_disc_closed_form_matches_the_radial_integrals(inner):
+    # The same uniform load as a tabulated profile goes through the ring-factor integrals.
+    beta = np.concatenate([np.linspace(0.0, math.pi / 2, 4001),
+                           math.pi / 4 + np.array([-1e-12, 0.0, 1e-12]), [1e-9, 1.5707963]])
+    closed = Annulus(inner) if inner else Disc()
+    phi, tau = closed.force_torque(beta)
+    phi_r, tau_r = RadialProfile([inner, 1.0], [1.0, 1.0]).force_torque(beta)
+    assert np.max(np.abs(phi - phi_r)) < 2e-14 and np.max(np.abs(tau - tau_r)) < 2e-14
+
+
+def test_disc_factors_limits_and_branch_joins():
+    assert disc_factors(1.0, 0.0) == (1.0, 0.0)
+    f, t = disc_factors(0.0, 1.0)
+    assert f == 0.0 and t == pytest.approx(2 / 3, rel=1e-15)
+    f, t = disc_factors(1.0, 1.0)           # ICR on the rim
+    assert f == pytest.approx(8 / (3 * math.pi), rel=1e-15)
+    assert t == pytest.approx(8 / (9 * math.pi), rel=1e-15)
+    # Near pure slide τ ≈ R ω/(4 v); near pure spin φ ≈ v/(R ω) (the brackets' series).
+    assert disc_factors(1.0, 1e-8)[1] == pytest.approx(0.25e-8, rel=1e-12)
+    assert disc_factors(1e-8, 1.0)[0] == pytest.approx(1e-8, rel=1e-12)
+    # Series and elliptic forms meet at parameter 1/4 (ICR at R/2 and 2R).
+    for a, b in ((0.5, 1.0), (1.0, 0.5)):
+        lo = np.array(disc_factors(a * (1 - 1e-15), b))
+        hi = np.array(disc_factors(a * (1 + 1e-15), b))
+        assert np.max(np.abs(lo - hi)) < 1e-14
 
 
 @pytest.mark.parametrize(
