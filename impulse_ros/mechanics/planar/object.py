@@ -26,6 +26,7 @@ from .. import validate as check
 from ..body import Body, Motion, StrikeOutcome, Trajectory
 from ..geometry import Pose2D, rotate
 from ..striker import ImpactResult
+from ..symmetric.slide_table import GUESS_GRID
 from ..symmetric.sliding import SlidingObject
 
 __all__ = ['PlanarObject', 'PlanarSlide', 'LateralFriction']
@@ -280,12 +281,15 @@ class PlanarObject(Body):
         Return the symmetric disc with this mass, inertia, friction and mean support radius.
 
         Disc support of radius R = 1.5 r̄ (so ∫|r| dm matches: same pure spin, eq. 28; pure
-        slides agree for every object).  Built lazily (a table of ~0.3 s, cached per κ).
+        slides agree for every object).  Built lazily, on a table that seeds the inverse
+        (:data:`GUESS_GRID`, ~1e-7: the disc is a model of the object to some per cent; ~10 ms,
+        cached per κ).
         """
         if self._disc is None:
             self._disc = SlidingObject(self.mass, 1.5 * self.mean_support_radius,
                                        support='disc', inertia=self.inertia,
-                                       friction=self.friction, gravity=self.gravity)
+                                       friction=self.friction, gravity=self.gravity,
+                                       grid=GUESS_GRID)
         return self._disc
 
     def solve_inverse(self, x, y, theta, branches=True):

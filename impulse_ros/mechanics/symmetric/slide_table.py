@@ -45,10 +45,16 @@ from scipy import interpolate, optimize
 from .support import SupportDistribution
 from .. import validate as check
 
-__all__ = ['SlideTable', 'HALF_PI']
+__all__ = ['SlideTable', 'HALF_PI', 'EXACT_GRID', 'GUESS_GRID']
 
 HALF_PI = 0.5 * math.pi
 FLOW_RATIO = 1.003  #: growth of the flow grid's steps away from a special point
+#: (largest step [rad], growth of the steps away from a singular point) of a table's grid:
+#: exact to ~1e-10 (every slide of a symmetric object) ...
+EXACT_GRID = (2.5e-3, 1.03)
+#: ... or to ~1e-7 on ~10x fewer nodes, for a table that only seeds an iteration (the
+#: equivalent disc of a non-symmetric object, whose own slides are another model anyway).
+GUESS_GRID = (2e-2, 1.3)
 FLOW_LOG = math.log(FLOW_RATIO)
 # Four-point Gauss–Lobatto on [0, 1] (exact to degree 5): the ends are the grid's own nodes.
 _LOBATTO_X = np.array([0.5 - 0.5 / math.sqrt(5.0), 0.5 + 0.5 / math.sqrt(5.0)])
@@ -69,19 +75,23 @@ class SlideTable:
     """
     Dimensionless X(β), Θ(β), T(β) for one support and κ = M R²/I.
 
-    Built once (``SlideTable.for_shape`` caches it; 0.02–0.5 s, depending on the
-    support's quadrature); evaluation is a binary search and a cubic.
-    ``error_estimate`` is the largest difference between the table and the same
-    table built on every other node (an upper bound of the interpolation error,
+    Built once (``SlideTable.for_shape`` caches it; 0.02–0.1 s on :data:`EXACT_GRID`,
+    depending on the support's quadrature, ~10 ms on :data:`GUESS_GRID`); evaluation is a
+    binary search and a cubic.  ``grid`` is (largest step [rad], growth of the steps away
+    from a singular point).  ``error_estimate`` is the largest difference between the table
+    and the same table built on every other node (an upper bound of the interpolation error,
     which shrinks ~16× per halving).
     """
 
-    def __init__(self, support: SupportDistribution, kappa: float, max_step=2.5e-3):
+    def __init__(self, support: SupportDistribution, kappa: float, grid=EXACT_GRID):
         self.support = check.instance('support', support, SupportDistribution)
         self.kappa = check.real('kappa', kappa, '', 1e-3 * (1 - 1e-12), 1e3 * (1 + 1e-12))
-        max_step = check.real('max_step', max_step, 'rad', 1e-5, 0.1)
+        if isinstance(grid, (str, bytes)) or len(grid) != 2:
+            raise TypeError(f'grid must be (largest step [rad], growth); got {grid!r}')
+        max_step = check.real('grid largest step', grid[0], 'rad', 1e-5, 0.1)
+        growth = check.real('grid growth', grid[1], '', 1.001, 2.0)
         self.mean_radius = support.moment(1)
-        self._build(max_step)
+        self._build(max_step, growth)
 
     # -- flow -------------------------------------------------------------
     def coefficients(self, beta):
@@ -107,7 +117,8 @@ class SlideTable:
         """Zeros of B in [0, π/2] with the flow direction between them."""
         grid = np.linspace(0.0, HALF_PI, 2049)[1:-1]
         _, b = self.coefficients_unchecked(grid)
-        roots = [0.0]
+        # A root may fall on a grid node exactly (the disc at κ = 3: B(π/4) = 0 in closed form).
+        roots = [0.0] + grid[b == 0.0].tolist()
         for i in np.nonzero(np.sign(b[:-1]) * np.sign(b[1:]) < 0)[0]:
             roots.append(
                 optimize.brentq(
@@ -118,7 +129,7 @@ class SlideTable:
                     rtol=1e-15,
                 )
             )
-        roots.append(HALF_PI)
+        roots = sorted(roots) + [HALF_PI]
         signs = []
         for lo, hi in zip(roots[:-1], roots[1:]):
             mid = grid[(grid > lo) & (grid < hi)]
@@ -129,14 +140,14 @@ class SlideTable:
     _K = np.array([2.0, 2.0, 1.0])
 
     @staticmethod
-    def _graded(c0, c1, g0, g1, h_max, ratio=1.03, kinks=(False, False)):
+    def _graded(c0, c1, g0, g1, h_max, ratio, kinks=(False, False)):
         """
         Nodes from c0 to c1 whose steps grow with the distance to the nearest singular point.
 
         The singular points lie ``g0`` before c0 and ``g1`` beyond c1 (a fixed
         point next to a reliable start, or 0 at a breakpoint); steps are capped
-        at ``h_max``.  Next to a breakpoint the steps start at 1e-13 and grow
-        geometrically (a C⁰ or C¹ point of the coefficients).  At a *kink*
+        at ``h_max``; they grow by ``ratio`` a step.  Next to a breakpoint they start at
+        1e-13 and grow geometrically (a C⁰ or C¹ point of the coefficients).  At a *kink*
         (``kinks[0]`` / ``kinks[1]`` for the ends c0 / c1: A and B are C² with a
         (Δβ)³ log|Δβ| term) a cubic on a step h at distance x errs by about
         h⁴/(64 x), so the steps are h = min(h_max, c x^¼) with h = h_max at
@@ -194,7 +205,7 @@ class SlideTable:
         a, _ = self.coefficients_unchecked(p)
         return np.array([math.cos(p), math.sin(p), 1.0]) / (self._K * float(a))
 
-    def _build(self, max_step):
+    def _build(self, max_step, growth):
         roots, signs = self.fixed_points()
         self.stable_points = [
             r
@@ -232,6 +243,7 @@ class SlideTable:
                     abs(b0 - start) if i == 0 else 0.0,
                     abs(end - b1) if i == len(cuts) - 2 else 0.0,
                     max_step,
+                    growth,
                     kinks=(c0 in kinks, c1 in kinks),
                 )
                 ys = self._collocate(grid, y)
@@ -467,6 +479,6 @@ class SlideTable:
 
     @staticmethod
     @functools.lru_cache(maxsize=64)
-    def for_shape(support: SupportDistribution, kappa: float) -> 'SlideTable':
-        """Shared table for a support shape and κ (cached: built once per shape)."""
-        return SlideTable(support, kappa)
+    def for_shape(support: SupportDistribution, kappa: float, grid=EXACT_GRID) -> 'SlideTable':
+        """Shared table for a support shape, κ and grid (cached: built once per shape)."""
+        return SlideTable(support, kappa, grid)

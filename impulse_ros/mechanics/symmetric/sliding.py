@@ -14,7 +14,7 @@ import numpy as np
 from scipy import integrate
 
 from .impact import cone_limit, impact, strike_for
-from .slide_table import HALF_PI, SlideTable
+from .slide_table import EXACT_GRID, HALF_PI, SlideTable
 from .support import make_support, SupportDistribution
 from .. import validate as check
 from ..body import Body, Circle, Slide, StrikeOutcome, Trajectory
@@ -59,6 +59,8 @@ class SlidingObject(Body):
     support_inner_radius : m, inner edge of an annulus support.
     support_profile : (radii [m], pressures) for ``support='profile'``.
     friction : surface Coulomb coefficient μ.  gravity : m/s².
+    grid : the slide table's grid (:data:`.slide_table.EXACT_GRID`, or
+        :data:`.slide_table.GUESS_GRID` for a model that only seeds an iteration).
     """
 
     def __init__(
@@ -71,6 +73,7 @@ class SlidingObject(Body):
         friction=0.25,
         gravity=9.81,
         support_profile=None,
+        grid=EXACT_GRID,
     ):
         self.mass = check.positive('mass', mass, 'kg')
         self.radius = check.positive('radius', radius, 'm')
@@ -129,7 +132,7 @@ class SlidingObject(Body):
             raise ValueError("support='profile' needs support_profile=(radii [m], pressures)")
         self.support = make_support(support, inner / self.radius, profile)
         self.kappa = kappa
-        self.table = SlideTable.for_shape(self.support, self.kappa)
+        self.table = SlideTable.for_shape(self.support, self.kappa, tuple(grid))
 
     def __repr__(self):
         return (

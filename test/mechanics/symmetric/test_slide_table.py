@@ -1,8 +1,8 @@
-"""The flow of the velocity angle (SlideTable.angle_path) against a direct integration."""
+"""SlideTable: its fixed points and grids, and its flow (angle_path) against direct integration."""
 import math
 
-from impulse_ros.mechanics import SlidingObject
-from impulse_ros.mechanics.symmetric.slide_table import HALF_PI
+from impulse_ros.mechanics import Disc, SlidingObject
+from impulse_ros.mechanics.symmetric.slide_table import GUESS_GRID, HALF_PI, SlideTable
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
@@ -63,3 +63,31 @@ def test_a_puck_s_spin_dies_first_algebraically():
     assert math.isclose(puck.table.angle_path(1.0, np.array([0.0]))[0], 1.0, abs_tol=1e-14)
     for root in (0.0, HALF_PI):                      # pure slide, pure spin: they never change
         assert np.all(puck.table.angle_path(root, SIGMA) == root)
+
+
+def test_a_fixed_point_on_a_grid_node_is_found():
+    # The disc at κ = 3 has its attractor exactly at the rim breakpoint π/4, where B = 0 in
+    # closed form: the scan for sign changes alone missed it (and the table had no attractor).
+    table = SlideTable(Disc(), 3.0)
+    assert table.stable_points == [math.pi / 4]
+    near = SlideTable(Disc(), 3.0 * (1 + 1e-9))
+    beta = np.linspace(0.0, HALF_PI, 501)
+    assert np.max(np.abs(table.evaluate(beta) - near.evaluate(beta))) < 1e-7
+
+
+@pytest.mark.parametrize('kappa', [0.5, 2.0, 3.0, 5.0])
+def test_a_guess_grid_table_is_within_its_accuracy(kappa):
+    exact, guess = SlideTable(Disc(), kappa), SlideTable(Disc(), kappa, GUESS_GRID)
+    beta = np.linspace(0.0, HALF_PI, 3001)
+    ref = exact.evaluate(beta)
+    err = np.max(np.abs(guess.evaluate(beta) - ref) / np.abs(ref).max(axis=0))
+    assert err < 1e-6 and guess.x.size < exact.x.size / 5
+
+
+def test_a_table_refuses_a_bad_grid():
+    with pytest.raises(ValueError, match='grid largest step'):
+        SlideTable(Disc(), 2.0, (0.5, 1.03))
+    with pytest.raises(ValueError, match='grid growth'):
+        SlideTable(Disc(), 2.0, (0.01, 1.0))
+    with pytest.raises(TypeError, match='grid must be'):
+        SlideTable(Disc(), 2.0, 'fine')
