@@ -335,27 +335,44 @@ def _moment_terms(moments, order):
     With e = (cos γ, sin γ), q(r) = ẑ × r = (−y, x), a = e · q and b = |r|², term n of the
     series needs ∫ L_n, ∫ q_x L_n, ∫ q_y L_n, ∫ a L_n and ∫ b L_n over the polygon, where
     L_n = Σ_k c_k (−a)^(n−2k) b^k (:func:`_legendre`).  Each is a polynomial in e:
-    Σ_{j,m} W[·, n, j, m] e_y^m (−e_x)^(j−m), from the area moments ``moments[p, q]`` = ∫ x^p y^q.
+    Σ_{j,m} W[·, n, j, m] e_y^m (−e_x)^(j−m), from the area moments ``moments[p, q]`` = ∫ x^p y^q
+    (shape (J + 1, J + 1)), by the linear map of :func:`_moment_map`.
     """
     size = order + 3
-    w = np.zeros((5, order + 1, size, size))
+    rows, cols, coefs = _moment_map(order)
+    w = np.bincount(rows, weights=coefs * moments.ravel()[cols],
+                    minlength=5 * (order + 1) * size * size)
+    return w.reshape(5, order + 1, size, size)
 
-    def add(out, c, j, k, px, py):
-        # ∫ a^j b^k x^px y^py, a^j = Σ_m C(j, m) e_y^m (−e_x)^(j−m) x^m y^(j−m)
+
+@functools.lru_cache(maxsize=None)
+def _moment_map(order):
+    """
+    The linear map from area moments to :func:`_moment_terms`: (rows, columns, coefficients).
+
+    W.ravel()[rows] += coefficients · moments.ravel()[columns], summed; it depends on the order
+    alone (a pure memo).  The terms: ∫ a^j b^k x^px y^py with
+    a^j = Σ_m C(j, m) e_y^m (−e_x)^(j−m) x^m y^(j−m) and b^k = Σ_l C(k, l) x^2l y^(2k−2l).
+    """
+    size = order + 3
+    rows, cols, coefs = [], [], []
+
+    def add(t, n, c, j, k, px, py):
         for m in range(j + 1):
-            total = sum(math.comb(k, ell) * moments[m + 2 * ell + px, j - m + 2 * (k - ell) + py]
-                        for ell in range(k + 1))
-            out[j, m] += c * math.comb(j, m) * total
+            for ell in range(k + 1):
+                rows.append(((t * (order + 1) + n) * size + j) * size + m)
+                cols.append((m + 2 * ell + px) * size + j - m + 2 * (k - ell) + py)
+                coefs.append(c * math.comb(j, m) * math.comb(k, ell))
     for n in range(order + 1):
         for k, c in enumerate(_legendre(n)):
             j = n - 2 * k
             c *= (-1) ** j
-            add(w[0, n], c, j, k, 0, 0)
-            add(w[1, n], -c, j, k, 0, 1)        # q_x = −y
-            add(w[2, n], c, j, k, 1, 0)         # q_y = x
-            add(w[3, n], c, j + 1, k, 0, 0)     # a L_n
-            add(w[4, n], c, j, k + 1, 0, 0)     # b L_n
-    return w
+            add(0, n, c, j, k, 0, 0)
+            add(1, n, -c, j, k, 0, 1)       # q_x = −y
+            add(2, n, c, j, k, 1, 0)        # q_y = x
+            add(3, n, c, j + 1, k, 0, 0)    # a L_n
+            add(4, n, c, j, k + 1, 0, 0)    # b L_n
+    return np.array(rows), np.array(cols), np.array(coefs)
 
 
 def far_field_residual(vertices, rho, beta, gamma, order=FAR_SERIES):
