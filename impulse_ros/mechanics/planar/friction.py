@@ -348,7 +348,7 @@ def _moment_terms(moments, order):
 @functools.lru_cache(maxsize=None)
 def _moment_map(order):
     """
-    The linear map from area moments to :func:`_moment_terms`: (rows, columns, coefficients).
+    Return the linear map from area moments to :func:`_moment_terms`: (rows, columns, coefs).
 
     W.ravel()[rows] += coefficients · moments.ravel()[columns], summed; it depends on the order
     alone (a pure memo).  The terms: ∫ a^j b^k x^px y^py with
