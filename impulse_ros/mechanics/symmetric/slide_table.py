@@ -45,7 +45,7 @@ from scipy import interpolate, optimize
 from .support import SupportDistribution
 from .. import validate as check
 
-__all__ = ['SlideTable', 'HALF_PI', 'EXACT_GRID', 'GUESS_GRID']
+__all__ = ['SlideTable', 'HALF_PI', 'EXACT_GRID', 'GUESS_GRID', 'check_grid']
 
 HALF_PI = 0.5 * math.pi
 FLOW_RATIO = 1.003  #: growth of the flow grid's steps away from a special point
@@ -55,6 +55,19 @@ EXACT_GRID = (2.5e-3, 1.03)
 #: ... or to ~1e-7 on ~10x fewer nodes, for a table that only seeds an iteration (the
 #: equivalent disc of a non-symmetric object, whose own slides are another model anyway).
 GUESS_GRID = (2e-2, 1.3)
+
+
+def check_grid(grid):
+    """Return a table grid (largest step [rad] in [1e-5, 0.1], growth in [1.001, 2]) as floats."""
+    try:
+        if isinstance(grid, (str, bytes)):
+            raise TypeError
+        max_step, growth = grid
+    except (TypeError, ValueError):
+        raise TypeError(f'grid must be (largest step [rad], growth); got {grid!r}') from None
+    return (check.real('grid largest step', max_step, 'rad', 1e-5, 0.1),
+            check.real('grid growth', growth, '', 1.001, 2.0))
+
 FLOW_LOG = math.log(FLOW_RATIO)
 # Four-point Gauss–Lobatto on [0, 1] (exact to degree 5): the ends are the grid's own nodes.
 _LOBATTO_X = np.array([0.5 - 0.5 / math.sqrt(5.0), 0.5 + 0.5 / math.sqrt(5.0)])
@@ -86,10 +99,7 @@ class SlideTable:
     def __init__(self, support: SupportDistribution, kappa: float, grid=EXACT_GRID):
         self.support = check.instance('support', support, SupportDistribution)
         self.kappa = check.real('kappa', kappa, '', 1e-3 * (1 - 1e-12), 1e3 * (1 + 1e-12))
-        if isinstance(grid, (str, bytes)) or len(grid) != 2:
-            raise TypeError(f'grid must be (largest step [rad], growth); got {grid!r}')
-        max_step = check.real('grid largest step', grid[0], 'rad', 1e-5, 0.1)
-        growth = check.real('grid growth', grid[1], '', 1.001, 2.0)
+        max_step, growth = check_grid(grid)
         self.mean_radius = support.moment(1)
         self._build(max_step, growth)
 

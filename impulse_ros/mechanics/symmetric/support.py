@@ -35,7 +35,7 @@ the instantaneous centre of rotation at distance c R from its centre, φ = W'(c)
 1/r, which is classical; so with m = c² (ICR inside, c ≤ 1) or n = 1/c² (outside)::
 
     φ = 4 [(1+m) E(m) − (1−m) K(m)] / (3π c),   τ = 4 [(4−2m) E(m) − (1−m) K(m)] / (9π)
-    φ = 4 [(1+n) E(n) − (1−n) K(n)] / (3π n),   τ = 4 [(4n−2) E(n) + (1−n)(2−3n) K(n)] / (9π c⁻³)
+    φ = 4 [(1+n) E(n) − (1−n) K(n)] / (3π n),   τ = 4 c³ [(4n−2) E(n) + (1−n)(2−3n) K(n)] / (9π)
 
 (:func:`disc_factors`; at c = 1 both give φ = 8/(3π), τ = 8/(9π)).  The brackets cancel to
 O(m), O(m⁰) and O(n²) at the ends, so there their power series are summed instead.

@@ -89,5 +89,11 @@ def test_a_table_refuses_a_bad_grid():
         SlideTable(Disc(), 2.0, (0.5, 1.03))
     with pytest.raises(ValueError, match='grid growth'):
         SlideTable(Disc(), 2.0, (0.01, 1.0))
+    for bad in ('fine', 0.01, (0.01,), (0.01, 1.03, 2.0), None):
+        with pytest.raises(TypeError, match='grid must be'):
+            SlideTable(Disc(), 2.0, bad)
+    # A list is taken as the pair it holds, by the object too (its table cache needs a tuple).
+    obj = SlidingObject(0.2, 0.05, grid=[0.02, 1.3])
+    assert obj.table is SlideTable.for_shape(obj.support, obj.kappa, GUESS_GRID)
     with pytest.raises(TypeError, match='grid must be'):
-        SlideTable(Disc(), 2.0, 'fine')
+        SlidingObject(0.2, 0.05, grid=0.02)
