@@ -49,6 +49,7 @@ __all__ = ['SlideTable', 'HALF_PI', 'EXACT_GRID', 'GUESS_GRID', 'check_grid']
 
 HALF_PI = 0.5 * math.pi
 FLOW_RATIO = 1.003  #: growth of the flow grid's steps away from a special point
+FLOW_LOG = math.log(FLOW_RATIO)
 #: (largest step [rad], growth of the steps away from a singular point) of a table's grid:
 #: exact to ~1e-10 (every slide of a symmetric object) ...
 EXACT_GRID = (2.5e-3, 1.03)
@@ -68,7 +69,7 @@ def check_grid(grid):
     return (check.real('grid largest step', max_step, 'rad', 1e-5, 0.1),
             check.real('grid growth', growth, '', 1.001, 2.0))
 
-FLOW_LOG = math.log(FLOW_RATIO)
+
 # Four-point Gauss–Lobatto on [0, 1] (exact to degree 5): the ends are the grid's own nodes.
 _LOBATTO_X = np.array([0.5 - 0.5 / math.sqrt(5.0), 0.5 + 0.5 / math.sqrt(5.0)])
 _LOBATTO_W = np.array([1.0 / 12.0, 5.0 / 12.0, 5.0 / 12.0])
