@@ -386,7 +386,9 @@ def integrate_slide(obj: SlidingObject, v0, omega0, n=400, rtol=1e-11, s_end=40.
 
     Used for trajectories, the paper's bisection baseline and to check the
     tables.  σ = −ln(λ/λ0) runs over [0, s_end] (default 40, after which
-    λ ≤ 4e-18 λ0); ``n`` ≥ 4 samples, ``rtol`` in (0, 0.1].
+    λ ≤ 4e-18 λ0); ``n`` ≥ 4 samples, ``rtol`` in (0, 0.1].  Raises ArithmeticError when the
+    integrator cannot reach ``s_end`` (its step below the spacing of floats: a support or κ
+    this extreme is stiffer than DOP853 follows).
     """
     check.instance('obj', obj, SlidingObject)
     n = check.count('n', n, low=4)
@@ -416,6 +418,10 @@ def integrate_slide(obj: SlidingObject, v0, omega0, n=400, rtol=1e-11, s_end=40.
         atol=1e-14,
         dense_output=True,
     )
+    if sol.status != 0:   # its dense output past where it stopped would be extrapolation
+        raise ArithmeticError(f'the integration of the slide (v0={v0!r} m/s, '
+                              f'omega0={omega0!r} rad/s) stopped at σ = {sol.t[-1]:.6g} of '
+                              f'{s_end:g}: {sol.message}')
     s_mid = min(6.0, 0.5 * s_end)
     s = np.concatenate(
         [np.linspace(0.0, s_mid, n - n // 4), np.linspace(s_mid, s_end, n // 4 + 1)[1:]]

@@ -3,7 +3,7 @@ import math
 from brute_force import slide_by_points, support_points
 from hypothesis import given, HealthCheck, settings
 from hypothesis import strategies as st
-from impulse_ros.mechanics import integrate_slide, RadialProfile, SlideTable, SlidingObject
+from impulse_ros.mechanics import integrate_slide, RadialProfile, Ring, SlideTable, SlidingObject
 import numpy as np
 import pytest
 
@@ -249,3 +249,11 @@ def test_random_profile_table_matches_every_sample_a_breakpoint():
     a, b = fast.evaluate(beta), ref.evaluate(beta)
     scale = np.max(np.abs(b), axis=0)
     assert np.max(np.abs(a - b) / scale) < 1e-10
+
+
+def test_an_integration_that_stops_short_is_refused():
+    # A rim of 1e-8 R at κ = 2: DOP853's step falls below the spacing of floats near σ = 0.35,
+    # and the dense output past it was extrapolated to x ~ −8e99 m.
+    obj = SlidingObject(1.0, 1.0, support=Ring(1e-8), friction=1.0, gravity=1.0)
+    with pytest.raises(ArithmeticError, match='stopped at σ'):
+        integrate_slide(obj, 1.0, 1.0)
