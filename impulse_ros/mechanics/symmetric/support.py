@@ -87,6 +87,31 @@ def _g_of_parameter(n, p):
     return out
 
 
+def _speed_ratio(a, b):
+    """
+    Return (b ≤ a, r, 1 − r²) for speeds a, b ≥ 0, r the smaller over the larger (0 at rest).
+
+    Both speeds are first scaled by the same power of two (exactly), so that neither the
+    complement (big − small)(big + small)/big², free of cancellation, nor r overflows or
+    underflows whatever their size.
+    """
+    a = check.real_array('a', a, low=0.0)
+    b = check.real_array('b', b, low=0.0)
+    try:
+        a, b = np.broadcast_arrays(a, b)
+    except ValueError as exc:
+        raise ValueError(f'a and b must broadcast together: {exc}') from None
+    slow = b <= a
+    big = np.where(slow, a, b)
+    small = np.where(slow, b, a)
+    _, exponent = np.frexp(big)
+    big, small = np.ldexp(big, -exponent), np.ldexp(small, -exponent)
+    with np.errstate(invalid='ignore', divide='ignore'):
+        r = np.where(big > 0.0, small / big, 0.0)
+        p = np.where(big > 0.0, (big - small) * (big + small) / (big * big), 1.0)
+    return slow, r, p
+
+
 def ring_factors(a, b):
     """
     Force and torque factors of a thin ring.
@@ -105,18 +130,7 @@ def ring_factors(a, b):
         ``f = t = 2/π`` at ``a = b`` and ``f → 0``, ``t → 1`` as ``a/b → 0``.
 
     """
-    a = check.real_array('a', a, low=0.0)
-    b = check.real_array('b', b, low=0.0)
-    try:
-        a, b = np.broadcast_arrays(a, b)
-    except ValueError as exc:
-        raise ValueError(f'a and b must broadcast together: {exc}') from None
-    slow = b <= a  # e = b/a ≤ 1
-    big = np.where(slow, a, b)
-    small = np.where(slow, b, a)
-    with np.errstate(invalid='ignore', divide='ignore'):
-        r = np.where(big > 0.0, small / big, 0.0)
-        p = np.where(big > 0.0, (big - small) * (big + small) / (big * big), 1.0)
+    slow, r, p = _speed_ratio(a, b)  # slow: e = b/a ≤ 1
     n = r * r
     e_part = _TWO_OVER_PI * special.ellipe(n)
     g_part = _TWO_OVER_PI * r * _g_of_parameter(n, p)
@@ -164,22 +178,12 @@ def disc_factors(a, b):
     -------
     f, t : ndarray
         ``F = μ N f`` along ``-v`` and ``T = μ N R t`` against ``ω`` for a disc of radius R
-        carrying normal load ``N`` uniformly.  ``f = 1, t = 0`` at ``b = 0``; ``f = 0``,
-        ``t = 2/3`` at ``a = 0``.
+        carrying normal load ``N`` uniformly.  ``f = 1, t = 0`` at ``b = 0`` (at rest too, as
+        :func:`ring_factors`); ``f = 0``, ``t = 2/3`` at ``a = 0 < b``.
 
     """
-    a = check.real_array('a', a, low=0.0)
-    b = check.real_array('b', b, low=0.0)
-    try:
-        a, b = np.broadcast_arrays(a, b)
-    except ValueError as exc:
-        raise ValueError(f'a and b must broadcast together: {exc}') from None
-    inside = a <= b  # ICR within the disc: c = a/b ≤ 1
-    big = np.where(inside, b, a)
-    small = np.where(inside, a, b)
-    with np.errstate(invalid='ignore', divide='ignore'):
-        r = np.where(big > 0.0, small / big, 0.0)
-        p = np.where(big > 0.0, (big - small) * (big + small) / (big * big), 1.0)
+    outside, r, p = _speed_ratio(a, b)  # ICR outside the disc (or on its rim): c = a/b ≥ 1
+    inside = ~outside
     m = r * r
     p_m, q, s_n = np.empty(m.shape), np.empty(m.shape), np.empty(m.shape)
     low = m <= _DISC_SMALL

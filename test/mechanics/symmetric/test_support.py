@@ -114,6 +114,16 @@ def test_disc_closed_form_matches_the_radial_integrals(inner):
     assert np.max(np.abs(phi - phi_r)) < 2e-14 and np.max(np.abs(tau - tau_r)) < 2e-14
 
 
+@pytest.mark.parametrize('factors', [disc_factors, ring_factors], ids=['disc', 'ring'])
+def test_factors_depend_on_the_speed_ratio_alone(factors):
+    # Speeds near overflow or subnormal: (a − b)(a + b)/a² overflowed or underflowed.
+    ref = np.array(factors(1.7, 1.0) + factors(1.0, 2.0))
+    for scale in (1e-310 / 1.7, 1e160, 1e308 / 1.7):
+        got = np.array(factors(1.7 * scale, scale) + factors(scale, 2.0 * scale))
+        assert np.allclose(got, ref, rtol=1e-14, atol=0.0)
+    assert factors(0.0, 0.0) == (1.0, 0.0)      # at rest: as a pure slide, for both
+
+
 def test_disc_factors_limits_and_branch_joins():
     assert disc_factors(1.0, 0.0) == (1.0, 0.0)
     f, t = disc_factors(0.0, 1.0)
