@@ -158,6 +158,7 @@ OUT_OF_RANGE = [
     ('SlidingObject', 'inertia', 1e-12),  # κ = M R²/I = 2e8: outside the built range
     ('SlidingObject', 'support', 'square'),
     ('SlidingObject-annulus', 'support_inner_radius', 0.04),
+    ('SlidingObject-annulus', 'support_inner_radius', 0.04 * (1 - 1e-7)),   # a ring
     ('SlidingObject-annulus', 'support_inner_radius', -0.01),
     ('slide', 'v0', -1.0),
     ('slide_full', 'v0', -1e-9),

@@ -15,7 +15,7 @@ from scipy import integrate
 
 from .impact import cone_limit, impact, strike_for
 from .slide_table import check_grid, EXACT_GRID, HALF_PI, SlideTable
-from .support import make_support, SupportDistribution
+from .support import make_support, NARROWEST_ANNULUS, SupportDistribution
 from .. import validate as check
 from ..body import Body, Circle, Slide, StrikeOutcome, Trajectory
 from ..geometry import Pose2D, rotate, TWO_PI
@@ -104,9 +104,11 @@ class SlidingObject(Body):
                 raise ValueError(f'support must be one of {_SUPPORTS}; got {support!r}')
         inner = check.nonnegative('support_inner_radius', support_inner_radius, 'm')
         if support == 'annulus':
-            if not inner < self.radius:
+            thinnest = self.radius * (1.0 - NARROWEST_ANNULUS)
+            if not inner <= thinnest:
                 raise ValueError(
-                    f'support_inner_radius must be in [0, radius={self.radius}) for an annulus; '
+                    f'support_inner_radius must be in [0, (1 − {NARROWEST_ANNULUS:g}) × '
+                    f"radius = {thinnest!r}] for an annulus (a thinner rim: support='ring'); "
                     f'got {inner!r}'
                 )
         elif inner != 0.0:

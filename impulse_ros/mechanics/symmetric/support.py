@@ -53,6 +53,8 @@ from scipy import special
 from .. import validate as check
 
 __all__ = [
+    'NARROWEST_ANNULUS',
+    'NARROWEST_SEGMENT',
     'disc_factors',
     'ring_factors',
     'SupportDistribution',
@@ -64,6 +66,12 @@ __all__ = [
 ]
 
 _TWO_OVER_PI = 2.0 / np.pi
+#: Narrowest annulus [units of R]: its factors are the disc's less the hole's, which lose
+#: ~1e-16/width to cancellation (5e-11 here); a thinner rim is a :class:`Ring`.
+NARROWEST_ANNULUS = 1e-6
+#: Narrowest segment between a profile's samples [units of R]: its exact sums lose
+#: ~(1e-8/width)² to cancellation (~1e-10 here; a 1e-8-wide band of load was 360 % off).
+NARROWEST_SEGMENT = 1e-3
 # Gauss–Legendre nodes on [0, 1] used on each side of the singular radius.
 _GL_N = 48
 _gl_x, _gl_w = np.polynomial.legendre.leggauss(_GL_N)
@@ -564,7 +572,7 @@ class Annulus(_Segments):
     """
 
     def __init__(self, inner=0.0):
-        inner = check.real('inner', inner, 'R', 0.0, 1.0, high_open=True)
+        inner = check.real('inner', inner, 'R', 0.0, 1.0 - NARROWEST_ANNULUS)
         super().__init__(nodes=(inner, 1.0), pressures=(1.0, 1.0))
 
     @property
@@ -611,6 +619,14 @@ class RadialProfile(_Segments):
         if r[0] < 0.0 or r[-1] > 1.0 or np.any(np.diff(r) <= 0.0):
             raise ValueError(
                 'support profile: radii must increase strictly within [0, 1] (units of radius)'
+            )
+        gap = np.diff(r)
+        if np.any(gap < NARROWEST_SEGMENT):
+            i = int(np.argmin(gap))
+            raise ValueError(
+                f'support profile: radii must be at least {NARROWEST_SEGMENT:g} of the radius '
+                f'apart (a narrower segment is beyond the exact sums); got {gap[i]:.3g} after '
+                f'{r[i]:.6g}'
             )
         if np.any(p < 0.0) or not np.any(p > 0.0):
             raise ValueError('support profile: pressures must be ≥ 0 and not all zero')

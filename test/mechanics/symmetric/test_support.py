@@ -165,6 +165,18 @@ def test_profile_validation():
             RadialProfile(radii, press)
 
 
+def test_supports_narrower_than_their_sums_resolve_are_refused():
+    # A band of load 1e-8 R wide was 360 % off (its segment sums cancel like (1e-8/width)²),
+    # and an annulus 1e-14 R wide was its hole's difference to the disc at rounding.
+    with pytest.raises(ValueError, match='at least 0.001 of the radius apart'):
+        RadialProfile([0.0, 1.0 - 1e-4, 1.0], [0.0, 0.0, 1.0])
+    RadialProfile([0.0, 1.0 - 1e-3, 1.0], [0.0, 0.0, 1.0])
+    with pytest.raises(ValueError, match='inner must be in'):
+        Annulus(1.0 - 1e-9)
+    thin = Annulus(1.0 - 1e-6).force_torque(1.0)     # within 1e-9 of the ring it tends to
+    assert np.allclose(thin, Ring(1.0).force_torque(1.0), rtol=0.0, atol=1e-6)
+
+
 def _profile(n, seed):
     rng = np.random.default_rng(seed)
     return np.linspace(0.0, 1.0, n), rng.uniform(0.0, 1.0, n)
