@@ -431,7 +431,10 @@ class SlideTable:
         q[0] = 0.0
         q[-1] = np.inf
         if not np.all(np.diff(q[:-1]) > 0):
-            raise RuntimeError('θ_f/x_f is not monotone in the velocity angle for this object')
+            # Seen only where the support or κ is extreme enough to defeat the table's grid.
+            raise ValueError(f'θ_f/x_f is not monotone in the velocity angle for the support '
+                             f'{self.support!r} at κ = M R²/I = {self.kappa:.6g}: no slide table '
+                             f'for this support and inertia')
         self._ratiol = q.tolist()
 
     # -- evaluation --------------------------------------------------------

@@ -1,7 +1,7 @@
 """SlideTable: its fixed points and grids, and its flow (angle_path) against direct integration."""
 import math
 
-from impulse_ros.mechanics import Disc, SlidingObject
+from impulse_ros.mechanics import Disc, Ring, SlidingObject
 from impulse_ros.mechanics.symmetric.slide_table import GUESS_GRID, HALF_PI, SlideTable
 import numpy as np
 import pytest
@@ -97,3 +97,9 @@ def test_a_table_refuses_a_bad_grid():
     assert obj.table is SlideTable.for_shape(obj.support, obj.kappa, GUESS_GRID)
     with pytest.raises(TypeError, match='grid must be'):
         SlidingObject(0.2, 0.05, grid=0.02)
+
+
+def test_a_support_beyond_the_tables_is_refused_naming_it():
+    # A rim 1e-9 R across at κ = 1e-3: the ratio θ_f/x_f comes out non-monotone.
+    with pytest.raises(ValueError, match=r'Ring\(radius=1e-09\) at κ = M R²/I = 0.001'):
+        SlideTable(Ring(1e-9), 1e-3)
