@@ -98,6 +98,14 @@ def _fd_jacobian(obj, u, goal, r, slide_tol):
                            [obj.rho, obj.rho, 1.0]])
 
 
+def _first_jacobian(obj, u, goal, r, slide_tol):
+    """The equivalent disc's Jacobian, or finite differences where the object has no disc."""
+    try:
+        return disc_jacobian(obj, u)
+    except ValueError:      # κ of the disc beyond the symmetric tables (a barbell's q ≲ 1e-4)
+        return _fd_jacobian(obj, u, goal, r, slide_tol)
+
+
 def _line_search(obj, u, step, goal, nr, slide_tol):
     """Return (u, residual, |residual|) of the first halving of ``step`` that descends, or None."""
     lam = 1.0
@@ -142,7 +150,7 @@ def newton(obj, u, goal, scale, bound=math.inf, max_iter=40, admissible=None):
             if nr <= target:
                 break
             if jac is None and not tried_disc:
-                jac, fresh, tried_disc = disc_jacobian(obj, u), False, True
+                jac, fresh, tried_disc = _first_jacobian(obj, u, goal, r, slide_tol), False, True
             elif jac is None:
                 jac, fresh = _fd_jacobian(obj, u, goal, r, slide_tol), True
             else:

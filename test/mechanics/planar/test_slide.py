@@ -327,3 +327,12 @@ def test_object_attributes_for_the_nodes():
     box = PlanarObject.polygon(BOX, 0.2)
     assert box.outline()[0] == box.outline()[-1] and len(box.outline()) == 5
     assert box.radius == pytest.approx(math.hypot(0.06, 0.02))
+
+
+def test_inverse_of_an_object_without_an_equivalent_disc():
+    # Mass ratio 1e-5: the disc's κ = 9 q (1 − q) is below the symmetric tables' range, so
+    # the first Jacobian is finite differences (it was a ValueError about an inertia).
+    bar = PlanarObject.barbell(0.2, 0.12, mass_ratio=1e-5, end_radius=0.02)
+    goal = bar.slide(1.0, 0.0, 2.0)
+    tw = bar.solve_inverse(*goal)
+    assert bar.slide(*tw) == pytest.approx(goal, abs=1e-9)
