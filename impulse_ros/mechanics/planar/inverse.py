@@ -99,7 +99,7 @@ def _fd_jacobian(obj, u, goal, r, slide_tol):
 
 
 def _first_jacobian(obj, u, goal, r, slide_tol):
-    """The equivalent disc's Jacobian, or finite differences where the object has no disc."""
+    """Return the equivalent disc's Jacobian, or finite differences where there is no disc."""
     try:
         return disc_jacobian(obj, u)
     except ValueError:      # κ of the disc beyond the symmetric tables (a barbell's q ≲ 1e-4)
