@@ -114,34 +114,62 @@ def polygon_polar_moment(vertices):
     return float(np.sum(cross * (x * x + x * x1 + x1 * x1 + y * y + y * y1 + y1 * y1))) / 12.0
 
 
-def _segments_cross(p1, p2, q1, q2):
-    """Whether closed segments p1p2 and q1q2 intersect (orientation test with collinear cases)."""
+def _crossings(p1, p2, q1, q2):
+    """
+    Whether segment p1p2 meets each of the segments q1q2 (closed; collinear touches count).
+
+    All (k, 2) arrays (or p1, p2 one point each, (2,)): the orientation test, vectorised.
+    """
     def orient(a, b, c):
-        return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+        return (b[..., 0] - a[..., 0]) * (c[..., 1] - a[..., 1]) \
+            - (b[..., 1] - a[..., 1]) * (c[..., 0] - a[..., 0])
 
     def on_segment(a, b, c):
-        return (min(a[0], b[0]) <= c[0] <= max(a[0], b[0])
-                and min(a[1], b[1]) <= c[1] <= max(a[1], b[1]))
+        return ((np.minimum(a[..., 0], b[..., 0]) <= c[..., 0])
+                & (c[..., 0] <= np.maximum(a[..., 0], b[..., 0]))
+                & (np.minimum(a[..., 1], b[..., 1]) <= c[..., 1])
+                & (c[..., 1] <= np.maximum(a[..., 1], b[..., 1])))
     d1, d2 = orient(q1, q2, p1), orient(q1, q2, p2)
     d3, d4 = orient(p1, p2, q1), orient(p1, p2, q2)
-    if ((d1 > 0) != (d2 > 0)) and ((d3 > 0) != (d4 > 0)) and d1 * d2 < 0 and d3 * d4 < 0:
-        return True
-    return ((d1 == 0 and on_segment(q1, q2, p1)) or (d2 == 0 and on_segment(q1, q2, p2))
-            or (d3 == 0 and on_segment(p1, p2, q1)) or (d4 == 0 and on_segment(p1, p2, q2)))
+    proper = (d1 * d2 < 0) & (d3 * d4 < 0)
+    touch = (((d1 == 0) & on_segment(q1, q2, p1)) | ((d2 == 0) & on_segment(q1, q2, p2))
+             | ((d3 == 0) & on_segment(p1, p2, q1)) | ((d4 == 0) & on_segment(p1, p2, q2)))
+    return proper | touch
 
 
 def polygon_is_simple(vertices):
-    """Whether the closed polygon has no self-intersection and no repeated vertex."""
-    p = [tuple(map(float, v)) for v in vertices]
+    """
+    Whether the closed polygon has no self-intersection and no repeated vertex.
+
+    Only edge pairs whose x-extents overlap are tested (a sweep over the edges sorted by
+    their left end, in blocks of ~1e6 pairs), so a contour of thousands of vertices costs
+    milliseconds where all n²/2 pairs would cost seconds.
+    """
+    p = np.asarray(vertices, dtype=float).reshape(-1, 2)
     n = len(p)
-    for i in range(n):
-        for j in range(i + 1, n):
-            if j == i + 1 or (i == 0 and j == n - 1):
-                if p[i] == p[j]:
-                    return False
-                continue
-            if _segments_cross(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n]):
-                return False
+    q = np.roll(p, -1, axis=0)
+    if np.any(np.all(p == q, axis=1)):
+        return False            # a repeated neighbour (a zero-length edge)
+    lo, hi = np.minimum(p, q), np.maximum(p, q)
+    order = np.argsort(lo[:, 0], kind='stable')
+    left = lo[order, 0]
+    # Sorted edge a overlaps the sorted edges a + 1 … last[a] − 1 in x (and maybe in y).
+    last = np.searchsorted(left, hi[order, 0], side='right')
+    counts = np.maximum(last - np.arange(n) - 1, 0)
+    start = 0
+    while start < n:
+        stop = start + 1 + int(np.searchsorted(np.cumsum(counts[start:]), 1_000_000))
+        c = counts[start:stop]
+        a = np.repeat(np.arange(start, min(stop, n)), c)
+        b = a + 1 + np.arange(a.size) - np.repeat(np.cumsum(c) - c, c)
+        i, j = order[a], order[b]
+        near = np.all((lo[i] <= hi[j]) & (lo[j] <= hi[i]), axis=1)
+        gap = np.abs(i - j)
+        near &= (gap != 1) & (gap != n - 1)       # neighbours share a vertex
+        i, j = i[near], j[near]
+        if i.size and np.any(_crossings(p[i], q[i], p[j], q[j])):
+            return False
+        start = stop
     return True
 
 

@@ -2,8 +2,8 @@
 import math
 
 from impulse_ros.mechanics.planar.friction import (
-    far_field_residual, point_wrench, polygon_area, polygon_wrench, polygon_wrench1,
-    polygon_wrench_quadrature, triangle_rule, WrenchTable)
+    far_field_residual, point_wrench, polygon_area, polygon_is_simple, polygon_wrench,
+    polygon_wrench1, polygon_wrench_quadrature, triangle_rule, WrenchTable)
 from impulse_ros.mechanics.planar.object import PlanarObject
 import numpy as np
 from planar_brute_force import barbell_support, grid_wrench, rectangle_grid
@@ -176,3 +176,45 @@ def test_wrench_is_homogeneous_of_degree_zero():
     b = np.array(obj.wrench(2.0, 1.0, 30.0))
     assert a == pytest.approx(b, abs=1e-14)
     assert math.isfinite(float(obj.wrench(0.0, 0.0, 0.0)[2]))
+
+
+def _pairs_reference(vertices):
+    """Every pair of non-adjacent edges by the orientation test, one at a time (brute force)."""
+    p = [tuple(map(float, v)) for v in vertices]
+    n = len(p)
+
+    def orient(a, b, c):
+        return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+    def on(a, b, c):
+        return min(a[0], b[0]) <= c[0] <= max(a[0], b[0]) and \
+            min(a[1], b[1]) <= c[1] <= max(a[1], b[1])
+    for i in range(n):
+        if p[i] == p[(i + 1) % n]:
+            return False
+        for j in range(i + 2, n - (i == 0)):
+            a, b, c, d = p[i], p[(i + 1) % n], p[j], p[(j + 1) % n]
+            d1, d2, d3, d4 = orient(c, d, a), orient(c, d, b), orient(a, b, c), orient(a, b, d)
+            if (d1 * d2 < 0 and d3 * d4 < 0) or (d1 == 0 and on(c, d, a)) or \
+                    (d2 == 0 and on(c, d, b)) or (d3 == 0 and on(a, b, c)) or \
+                    (d4 == 0 and on(a, b, d)):
+                return False
+    return True
+
+
+def test_polygon_is_simple_agrees_with_every_pair():
+    rng = np.random.default_rng(7)
+    for trial in range(600):
+        n = int(rng.integers(3, 9))
+        # Lattice points: collinear edges, touching vertices and repeats are common.
+        v = rng.integers(0, 3 + trial % 3, (n, 2)) if trial % 2 else rng.uniform(-1, 1, (n, 2))
+        assert polygon_is_simple(v) == _pairs_reference(v), v.tolist()
+
+
+def test_polygon_is_simple_on_a_long_contour():
+    t = np.linspace(0.0, 2.0 * np.pi, 4000, endpoint=False)
+    ring = np.c_[np.cos(t), np.sin(t)]
+    assert polygon_is_simple(ring)
+    crossed = ring.copy()
+    crossed[[100, 2100]] = crossed[[2100, 100]]   # two far vertices swapped: edges cross
+    assert not polygon_is_simple(crossed)
