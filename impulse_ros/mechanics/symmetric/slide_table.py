@@ -59,15 +59,20 @@ GUESS_GRID = (2e-2, 1.3)
 
 
 def check_grid(grid):
-    """Return a table grid (largest step [rad] in [1e-5, 0.1], growth in [1.001, 2]) as floats."""
+    """
+    Return a table grid (largest step [rad] in [1e-4, 0.1], growth in [1.01, 2]) as floats.
+
+    The finest (1e-4, 1.01): ~5e4 nodes, 3.5 s and 0.25 GB for a 40-sample profile, exact to
+    ~1e-14; (1e-5, 1.001) took 42 s and 1.7 GB, and rounding made it no better than the default.
+    """
     try:
         if isinstance(grid, (str, bytes)):
             raise TypeError
         max_step, growth = grid
     except (TypeError, ValueError):
         raise TypeError(f'grid must be (largest step [rad], growth); got {grid!r}') from None
-    return (check.real('grid largest step', max_step, 'rad', 1e-5, 0.1),
-            check.real('grid growth', growth, '', 1.001, 2.0))
+    return (check.real('grid largest step', max_step, 'rad', 1e-4, 0.1),
+            check.real('grid growth', growth, '', 1.01, 2.0))
 
 
 # Four-point Gauss–Lobatto on [0, 1] (exact to degree 5): the ends are the grid's own nodes.

@@ -89,6 +89,10 @@ def test_a_table_refuses_a_bad_grid():
         SlideTable(Disc(), 2.0, (0.5, 1.03))
     with pytest.raises(ValueError, match='grid growth'):
         SlideTable(Disc(), 2.0, (0.01, 1.0))
+    with pytest.raises(ValueError, match='grid largest step'):   # 1.7 GB for nothing
+        SlideTable(Disc(), 2.0, (1e-5, 1.03))
+    with pytest.raises(ValueError, match='grid growth'):
+        SlideTable(Disc(), 2.0, (2.5e-3, 1.001))
     for bad in ('fine', 0.01, (0.01,), (0.01, 1.03, 2.0), None):
         with pytest.raises(TypeError, match='grid must be'):
             SlideTable(Disc(), 2.0, bad)
