@@ -23,6 +23,8 @@ from impulse_ros.mechanics import (
     Striker,
     wrap_angle,
 )
+from impulse_ros.mechanics.planar.object import PlanarObject
+from impulse_ros.mechanics.planar.plan import plan_planar_strike, plan_planar_strikes
 import pytest
 
 PUCK = {'mass': 0.17, 'radius': 0.038, 'support': 'ring', 'friction': 0.25}
@@ -332,3 +334,26 @@ def test_planner_treats_near_pure_spin_as_a_cone_problem():
     # |α| R / d = 4e8: beyond the solver's range, but the planner never asks (cone first).
     plans = plan_strikes(OBJ, STRIKER, START, Pose2D(1e-10, 0.0, 1.0))
     assert len(plans) == 2
+
+
+BOX = [(-0.06, -0.02), (0.06, -0.02), (0.06, 0.02), (-0.06, 0.02)]
+
+
+@pytest.mark.parametrize('call, error, text', [
+    # Raw Python errors before: AttributeError (a tuple for a pose), OverflowError (R²),
+    # True taken as 1 strike, and a 10 kg m² box giving up after 1e5 integrator steps.
+    (lambda box: plan_planar_strike(box, STRIKER, (0, 0, 0), Pose2D(0.3, 0.1, 0.5)),
+     TypeError, 'start must be a Pose2D'),
+    (lambda box: box.strike(STRIKER, (0, 0, 0), (-0.06, 0.0), 0.0, (1.0, 0.0)),
+     TypeError, 'pose must be a Pose2D'),
+    (lambda box: OBJ.strike(STRIKER, (0, 0, 0), (-0.038, 0.0), 0.0, (1.0, 0.0)),
+     TypeError, 'pose must be a Pose2D'),
+    (lambda box: plan_planar_strikes(box, STRIKER, START, Pose2D(0.3, 0.1, 0.5), True),
+     TypeError, 'max_strikes must be an integer'),
+    (lambda box: SlidingObject(1.0, 1e200), ValueError, 'radius 1e.200 m overflows'),
+    (lambda box: PlanarObject.polygon(BOX, 0.2, inertia=10.0), ValueError,
+     'radius of gyration 7.07 m, more than 31.6'),
+])
+def test_library_misuse_gets_a_named_error(call, error, text):
+    with pytest.raises(error, match=text):
+        call(PlanarObject.polygon(BOX, 0.2))

@@ -27,7 +27,7 @@ from ..body import Body, Motion, StrikeOutcome, Trajectory
 from ..geometry import Pose2D, rotate
 from ..striker import ImpactResult
 from ..symmetric.slide_table import GUESS_GRID
-from ..symmetric.sliding import SlidingObject
+from ..symmetric.sliding import KAPPA_RANGE, SlidingObject
 
 __all__ = ['PlanarObject', 'PlanarSlide', 'LateralFriction']
 
@@ -58,6 +58,14 @@ class PlanarObject(Body):
         self.friction = check.positive('friction', friction)
         self.gravity = check.positive('gravity', gravity)
         self.rho = math.sqrt(self.inertia / self.mass)
+        kappa = (support.radius / self.rho) ** 2
+        if not kappa >= KAPPA_RANGE[0]:
+            # All the mass within R gives ρ ≤ R; far beyond, the body turns too little for its
+            # slide's steps (a 12 x 4 cm box of 10 kg m² gave up after 1e5 of them).
+            raise ValueError(f'inertia {self.inertia:g} kg m² gives a radius of gyration '
+                             f'{self.rho:.3g} m, more than {KAPPA_RANGE[0] ** -0.5:.3g} × the '
+                             f"object's radius {support.radius:.3g} m (κ = M R²/I = "
+                             f'{kappa:.3g} < {KAPPA_RANGE[0]:g})')
         self.mu_g = self.friction * self.gravity
         self.support = support
         self.dynamics = support.dynamics(self.rho)
@@ -264,6 +272,7 @@ class PlanarObject(Body):
 
     def strike(self, striker, pose, contact, normal_yaw, velocity) -> StrikeOutcome:
         """Strike at rest at ``pose`` (world frame): its Routh impact, then its slide."""
+        check.instance('pose', pose, Pose2D)
         vx, vy, omega, impulse, sticking = planar_impact_at(self, striker, pose, contact,
                                                             normal_yaw, velocity)
         r = self.slide_full(vx, vy, omega)

@@ -101,6 +101,8 @@ class _Strikable:
 
 def _single(obj, striker, start_pose, goal_pose):
     """(single-strike plans, reasons of failure) over the rotation branches (see below)."""
+    check.instance('start', start_pose, Pose2D)
+    check.instance('goal', goal_pose, Pose2D)
     gx, gy, gth = _relative_goal(start_pose, goal_pose)
     base = wrap(gth)
     if gx == 0.0 and gy == 0.0 and base == 0.0:
@@ -308,9 +310,7 @@ def plan_planar_strikes(obj: Body, striker: Striker, start, goal, max_strikes=4,
     imperfect strike the exact remaining strike may no longer exist, and exact re-planning
     would then go on prepending small correcting strikes.
     """
-    max_strikes = int(max_strikes)
-    if max_strikes < 1:
-        raise ValueError(f'max_strikes must be ≥ 1; got {max_strikes}')
+    max_strikes = check.count('max_strikes', max_strikes)
     tol_pair = _check_tolerance(tolerance)
     plans, reasons = _single(obj, striker, start, goal)
     if plans:

@@ -20,7 +20,7 @@ from .. import validate as check
 from ..body import Body, Circle, Slide, StrikeOutcome, Trajectory
 from ..geometry import Pose2D, rotate, TWO_PI
 
-__all__ = ['SlidingObject', 'SlideResult', 'Trajectory', 'integrate_slide']
+__all__ = ['KAPPA_RANGE', 'SlidingObject', 'SlideResult', 'Trajectory', 'integrate_slide']
 
 
 #: Largest |α| R / d the inverse solves to its documented accuracy (1e-9 relative, checked
@@ -81,12 +81,12 @@ class SlidingObject(Body):
         self.gravity = check.positive('gravity', gravity, 'm/s²')
         self.mu_g = mu_g_of(self.friction, self.gravity)
         if inertia is None:
-            inertia = check.finite_result(
-                'radius', self.radius, 'm', 0.5 * self.mass * self.radius**2, 'the inertia M R²/2'
-            )
+            r2 = self.radius * self.radius      # not **2, which raises OverflowError
+            inertia = check.finite_result('radius', self.radius, 'm', 0.5 * self.mass * r2,
+                                          'the inertia M R²/2')
         self.inertia = check.positive('inertia', inertia, 'kg m²')
         kappa = check.finite_result(
-            'inertia', self.inertia, 'kg m²', self.mass * self.radius**2 / self.inertia,
+            'inertia', self.inertia, 'kg m²', self.mass * self.radius * self.radius / self.inertia,
             'κ = M R²/I',
         )
         if not KAPPA_RANGE[0] * (1 - 1e-12) <= kappa <= KAPPA_RANGE[1] * (1 + 1e-12):
@@ -330,6 +330,7 @@ class SlidingObject(Body):
         ``normal_yaw`` is accepted for the interface and not needed: on a disc the rim point
         fixes the normal.  ``rim_tolerance`` [m] as in :func:`impact`.
         """
+        check.instance('pose', pose, Pose2D)
         hit = impact(self, striker, (pose.x, pose.y), contact, velocity,
                      rim_tolerance=rim_tolerance)
         r = self.slide_full(hit.speed, hit.omega)
