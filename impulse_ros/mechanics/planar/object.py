@@ -58,7 +58,7 @@ class PlanarObject(Body):
         self.friction = check.positive('friction', friction)
         self.gravity = check.positive('gravity', gravity)
         self.rho = math.sqrt(self.inertia / self.mass)
-        kappa = (support.radius / self.rho) ** 2
+        kappa = (support.radius / self.rho) * (support.radius / self.rho)   # ** can raise
         if not kappa >= KAPPA_RANGE[0]:
             # All the mass within R gives ρ ≤ R; far beyond, the body turns too little for its
             # slide's steps (a 12 x 4 cm box of 10 kg m² gave up after 1e5 of them).
