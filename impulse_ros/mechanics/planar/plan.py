@@ -124,7 +124,7 @@ def _single(obj, striker, start_pose, goal_pose):
         except ValueError as exc:
             reasons += strikable.reasons or [str(exc)]
             break               # every turn solved was refused, or none converged
-    return plans, reasons
+    return plans, list(dict.fromkeys(reasons))     # each reason once (both turns may give it)
 
 
 def plan_planar_strike(obj: Body, striker: Striker, start_pose, goal_pose):

@@ -272,6 +272,13 @@ def test_single_strike_limit_raises_with_a_reason(bar):
     assert same.value.reason is Infeasibility.COINCIDE
 
 
+def test_a_reason_both_turns_give_is_said_once(box):
+    # 1 km away: both rotation branches need the same 46.7 m/s (it was said twice).
+    with pytest.raises(InfeasibleStrike, match='max_speed') as far:
+        plan_planar_strike(box, STRIKER, Pose2D(0.0, 0.0, 0.0), Pose2D(1000.0, 0.0, 0.1))
+    assert str(far.value).count('above striker.max_speed') == 1
+
+
 # -- re-slip -----------------------------------------------------------------
 def test_reslip_after_a_stick_matches_brute_force():
     # Three support points; the light one sticks, its static force then saturates and it
