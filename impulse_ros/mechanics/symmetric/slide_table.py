@@ -66,8 +66,8 @@ def check_grid(grid):
     ~1e-14; (1e-5, 1.001) took 42 s and 1.7 GB, and rounding made it no better than the default.
     """
     try:
-        if isinstance(grid, (str, bytes)):
-            raise TypeError
+        if not isinstance(grid, (tuple, list, np.ndarray)):
+            raise TypeError     # a string, or a set (whose order is arbitrary)
         max_step, growth = grid
     except (TypeError, ValueError):
         raise TypeError(f'grid must be (largest step [rad], growth); got {grid!r}') from None

@@ -93,7 +93,7 @@ def test_a_table_refuses_a_bad_grid():
         SlideTable(Disc(), 2.0, (1e-5, 1.03))
     with pytest.raises(ValueError, match='grid growth'):
         SlideTable(Disc(), 2.0, (2.5e-3, 1.001))
-    for bad in ('fine', 0.01, (0.01,), (0.01, 1.03, 2.0), None):
+    for bad in ('fine', 0.01, (0.01,), (0.01, 1.03, 2.0), None, {0.02, 1.3}):
         with pytest.raises(TypeError, match='grid must be'):
             SlideTable(Disc(), 2.0, bad)
     # A list is taken as the pair it holds, by the object too (its table cache needs a tuple).
