@@ -19,6 +19,7 @@ import numpy as np
 
 from .gap import place, primitive_gap, signed_distance
 from .table import Table
+from .. import validate as check
 from ..body import Body, Circle
 from ..geometry import Pose2D, rotate
 
@@ -59,6 +60,37 @@ class World:
     contact_errors: tuple = ((0.0, 0.0), (0.0, 0.0))
     goals: dict = None
 
+    def __post_init__(self):
+        # Every field is checked here: a bad one used to surface deep in a plan, or not at all
+        # (a negative margin planned a strike straight through a neighbour).
+        if self.table is not None:
+            check.instance('table', self.table, Table)
+        for name, (body, pose) in _named_pairs('neighbours', self.neighbours):
+            check.instance(f'neighbour {name!r}', body, Body)
+            check.instance(f'pose of neighbour {name!r}', pose, Pose2D)
+        check.positive('striker_radius', self.striker_radius, 'm')
+        if self.reach is not None:
+            if isinstance(self.reach, (str, bytes)):
+                raise TypeError(f'reach must be a polygon ((x, y), …) [m]; got {self.reach!r}')
+            for k, point in enumerate(self.reach):
+                check.point(f'reach vertex {k}', point)
+        check.nonnegative('margin', self.margin, 'm')
+        check.real('restitution', self.restitution, '', 0.0, 1.0)
+        check.nonnegative('friction', self.friction)
+        if isinstance(self.placed, (str, bytes)) or not all(
+                isinstance(n, str) for n in self.placed):
+            raise TypeError(f'placed must be a set of neighbour names; got {self.placed!r}')
+        try:
+            (de_c, dm_c), (de_o, dm_o) = self.contact_errors
+        except (TypeError, ValueError):
+            raise TypeError('contact_errors must be ((Δe, Δμ) of the cushions, (Δe, Δμ) between '
+                            f'objects); got {self.contact_errors!r}') from None
+        for what, value in (('cushion Δe', de_c), ('cushion Δμ', dm_c), ('object Δe', de_o),
+                            ('object Δμ', dm_o)):
+            check.nonnegative(f'contact_errors {what}', value)
+        for name, pose in _named_pairs('goals', self.goals, pairs=False):
+            check.instance(f'goal of neighbour {name!r}', pose, Pose2D)
+
     def with_contacts(self, cushion, objects, errors=((0.0, 0.0), (0.0, 0.0))):
         """
         Return this world with other contact parameters: (e, μ) of ``cushion`` and ``objects``.
@@ -79,6 +111,21 @@ class World:
         """Yield (name, [placed primitives]) of every neighbour."""
         for name, (body, pose) in (self.neighbours or {}).items():
             yield name, [place(sh, pose) for sh in body.contact_shapes()]
+
+
+def _named_pairs(field, mapping, pairs=True):
+    """Yield the items of a World field that maps names to (body, pose) or to a pose."""
+    if mapping is None:
+        return
+    if not hasattr(mapping, 'items'):
+        raise TypeError(f'{field} must map names to {"(body, pose)" if pairs else "poses"}; '
+                        f'got {type(mapping).__name__}')
+    for name, value in mapping.items():
+        if pairs:
+            if isinstance(value, (str, bytes)) or not hasattr(value, '__len__') \
+                    or len(value) != 2:
+                raise TypeError(f'{field}[{name!r}] must be (body, Pose2D); got {value!r}')
+        yield name, value
 
 
 @dataclass(frozen=True)

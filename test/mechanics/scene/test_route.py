@@ -163,3 +163,26 @@ def test_a_probe_needs_room_for_its_whole_region():
     with pytest.raises(Blocked):
         plan_goal_in_world(PUCK, STRIKER, START, Pose2D(0.6, 0.0, 0.0), WIDE, w, probe=True,
                            **TOL)
+
+
+@pytest.mark.parametrize('fields, error, text', [
+    # A negative margin planned a strike straight through a neighbour; a zero striker radius
+    # raised ZeroDivisionError; the rest were AttributeErrors or unpacking errors deep in a plan.
+    ({'margin': -1.0}, ValueError, 'margin must be a finite number ≥ 0'),
+    ({'margin': math.nan}, ValueError, 'margin'),
+    ({'striker_radius': 0.0}, ValueError, 'striker_radius must be a finite number > 0'),
+    ({'restitution': 2.0}, ValueError, 'restitution must be in'),
+    ({'neighbours': [(PUCK, START)]}, TypeError, 'neighbours must map names'),
+    ({'neighbours': {'post': (PUCK, (0.15, 0.0, 0.0))}}, TypeError,
+     "pose of neighbour 'post' must be a Pose2D"),
+    ({'neighbours': {'post': ('x', START)}}, TypeError, "neighbour 'post' must be a Body"),
+    ({'table': (-0.98, -0.52, 0.98, 0.52)}, TypeError, 'table must be a Table'),
+    ({'reach': [1, 2, 3]}, TypeError, 'reach vertex 0 must be a pair'),
+    ({'contact_errors': (1, 2)}, TypeError, 'contact_errors must be'),
+    ({'placed': 'post'}, TypeError, 'placed must be a set of neighbour names'),
+    ({'goals': {'post': (0.1, 0.0, 0.0)}}, TypeError, "goal of neighbour 'post'"),
+])
+def test_a_world_refuses_bad_fields_naming_them(fields, error, text):
+    args = {'table': TABLE, 'neighbours': {'post': (PUCK, Pose2D(0.15, 0.0, 0.0))}, **fields}
+    with pytest.raises(error, match=text):
+        World(**args)
