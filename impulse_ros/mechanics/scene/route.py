@@ -24,6 +24,7 @@ import math
 import numpy as np
 
 from .clearance import check_start, check_strike, World
+from .scene import OVERLAP
 from .shots import plan_bank_shots, plan_caroms, ShotRefused
 from ..errors import ErrorModel
 from ..geometry import Pose2D, segment_distance
@@ -73,7 +74,8 @@ def _check_ends(obj, start, goal, world):
         x0, y0, x1, y1 = world.table.bounds
         if not (x0 <= goal.x <= x1 and y0 <= goal.y <= y1):
             raise Blocked('the goal is off the table', 'table')
-    if check_start(obj, goal, world) < 0.0:
+    # Touching is allowed, to the scene's own tolerance (a goal against a cushion: −4e-17 m).
+    if check_start(obj, goal, world) < -OVERLAP:
         raise Blocked('the goal overlaps a neighbour or a cushion', 'goal')
 
 

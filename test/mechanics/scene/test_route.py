@@ -186,3 +186,11 @@ def test_a_world_refuses_bad_fields_naming_them(fields, error, text):
     args = {'table': TABLE, 'neighbours': {'post': (PUCK, Pose2D(0.15, 0.0, 0.0))}, **fields}
     with pytest.raises(error, match=text):
         World(**args)
+
+
+def test_a_goal_touching_a_cushion_is_planned():
+    # Its gap to x_max is −4e-17 m by rounding; Scene.add takes the same pose (OVERLAP).
+    goal = Pose2D(TABLE.bounds[2] - PUCK.radius, 0.2, 0.0)
+    plan = plan_goal_in_world(PUCK, STRIKER, START, goal, EXACT, world(),
+                              position_tolerance=0.02, angle_tolerance=0.2, max_strikes=3)
+    assert plan.strikes
