@@ -97,6 +97,9 @@ class TableGoals:
         It replaces ``name``'s own goal and is kept beside the other objects' goals, placed
         in its turn (see the module).
         """
+        if name not in self.logics:
+            raise ValueError(f'no object named {name!r} on this table (its objects: '
+                             f'{", ".join(self.logics)})')
         self._now = max(self._now, t)
         return self.logics[name].on_goal(t, goal_id, x, y, theta)
 
