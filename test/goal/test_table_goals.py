@@ -247,6 +247,6 @@ def test_an_object_a_hand_moves_while_nothing_is_struck_is_left_where_it_was_put
 
 
 def test_a_goal_for_an_object_not_on_the_table_is_refused_naming_them(table):
-    with pytest.raises(ValueError, match=r"no object named 'nope' on this table \(its objects: "
-                                         r"puck, ring, post\)"):
+    with pytest.raises(ValueError, match="no object named 'nope' on this table "
+                                         r'\(its objects: puck, ring, post\)'):
         table.goals.on_goal('nope', 1.0, 'g1', 0.5, 0.2, 0.0)
