@@ -237,7 +237,13 @@ class Scene:
             for n in key:
                 if n in tracks:
                     history[n].append((t, tracks[n].pose, tracks[n].motion))
-        raise ValueError(f'more than {MAX_EVENTS} contacts: a resting contact chatters')
+        pairs = {}
+        for event in events:
+            pairs[event.names] = pairs.get(event.names, 0) + 1
+        busiest = max(pairs, key=pairs.get)
+        raise ValueError(f'more than {MAX_EVENTS} contacts in one simulation, {pairs[busiest]} of '
+                         f'them between {" and ".join(busiest)}, the last at t = {t:.6g} s: a '
+                         f'resting contact that chatters, or a strike too fast for this table')
 
     def _candidates(self, tracks, names):
         """Yield (key, search) for every pair that may meet: objects, then cushions."""

@@ -395,3 +395,13 @@ def test_non_finite_velocities_are_refused(velocity, word):
     scene = make_scene([('a', PUCK, Pose2D(0.0, 0.0, 0.0))], 0.9, 0.1, TABLE)
     with pytest.raises(ValueError, match=word):
         scene.simulate({'a': velocity})
+
+
+def test_too_many_contacts_name_the_busiest_pair():
+    # A puck at 20 m/s in a 0.4 m box of elastic cushions: nothing rests, yet the message
+    # said "a resting contact chatters".
+    sc = Scene(Table((-0.2, -0.2, 0.2, 0.2), 1.0, 0.0), 1.0, 0.0)
+    sc.add('a', PUCK, Pose2D(0.0, 0.0, 0.0))
+    with pytest.raises(ValueError, match=r'more than 200 contacts in one simulation, \d+ of '
+                                         r'them between a and x_max.*or a strike too fast'):
+        sc.simulate({'a': (20.0, 3.0, 0.0)})
