@@ -5,8 +5,12 @@ A primitive is a :class:`~..body.Circle` or a :class:`~..body.Polygon` (body fra
 a world pose.  A *gap* is a signed distance [m]: > 0 apart, 0 touching, < 0 overlapping, and
 continuous along a motion, so the first contact is its first root.  With it come the contact
 point (world) and the unit normal pointing from the first body into the second.  Between two
-polygons the first contact is always a vertex on an edge, so the gap is the least signed
-distance of a vertex of one to the other's boundary.
+polygons the first contact is a vertex on an edge, so the gap is the least signed distance of
+a vertex of one to the other's boundary, and of its edges' midpoints: two faces in line (boxes
+end to end) keep every vertex on the other's boundary while they overlap, and only the
+midpoints then go inside.  Where several points tie at the least gap (a face flat on a face or
+on a cushion) the contact point is their mean, the middle of the touching segment, and the
+normal a face's, so that a square hit is pushed, not spun.
 """
 from __future__ import annotations
 
@@ -18,6 +22,10 @@ import numpy as np
 from ..body import Circle
 
 __all__ = ['Gap', 'place', 'primitive_gap', 'wall_gap', 'signed_distance']
+
+
+#: [m] Points within this of the least gap touch together (a face against a face or a wall).
+TIE = 1e-12
 
 
 class Gap(NamedTuple):
@@ -88,7 +96,7 @@ def _circle_circle(ca, ra, cb, rb):
 
 def point_to_polygon(verts, px, py):
     """
-    Return (signed distance, nearest point, outward unit normal) of one point to a polygon.
+    Return (signed distance, nearest point, outward unit normal, nearest is a vertex).
 
     ``verts`` a sequence of (x, y) counter-clockwise.  The normal is the nearest edge's
     outward normal, or at a nearest vertex the direction from the polygon to the point
@@ -113,23 +121,39 @@ def point_to_polygon(verts, px, py):
     if at_vertex and best > 0.0:
         sign = -1.0 if inside else 1.0
         normal = (sign * (px - near[0]) / best, sign * (py - near[1]) / best)
-    return (-best if inside else best), near, normal
+    return (-best if inside else best), near, normal, at_vertex
 
 
 def _circle_polygon(c, r, verts):
     """Gap from a circle to a polygon; the normal points from the circle into the polygon."""
-    d, near, out = point_to_polygon(verts, c[0], c[1])
+    d, near, out, _ = point_to_polygon(verts, c[0], c[1])
     return Gap(d - r, near, (-out[0], -out[1]))
 
 
+def _with_midpoints(verts):
+    """Return a polygon's vertices followed by its edges' midpoints."""
+    n = len(verts)
+    return list(verts) + [(0.5 * (verts[k][0] + verts[(k + 1) % n][0]),
+                           0.5 * (verts[k][1] + verts[(k + 1) % n][1])) for k in range(n)]
+
+
 def _polygon_polygon(va, vb):
-    best = None
+    found = []          # (gap, point, normal from a into b, nearest feature is an edge)
     for verts, others, sign in ((va, vb, 1.0), (vb, va, -1.0)):
-        for px, py in others:        # a vertex of one against the other's boundary
-            d, _, out = point_to_polygon(verts, px, py)
-            if best is None or d < best[0]:
-                best = (d, (px, py), (sign * out[0], sign * out[1]))
-    return Gap(*best)
+        for px, py in _with_midpoints(others):   # a point of one against the other's boundary
+            d, _, out, at_vertex = point_to_polygon(verts, px, py)
+            found.append((d, (px, py), (sign * out[0], sign * out[1]), not at_vertex))
+    return _tied(found)
+
+
+def _tied(found):
+    """Return the :class:`Gap` of the least of ``found``, over every point that ties with it."""
+    least = min(f[0] for f in found)
+    tied = [f for f in found if f[0] <= least + TIE]
+    x = sum(f[1][0] for f in tied) / len(tied)
+    y = sum(f[1][1] for f in tied) / len(tied)
+    normal = next((f[2] for f in tied if f[3]), tied[0][2])      # a face's normal if any
+    return Gap(least, (x, y), normal)
 
 
 def primitive_gap(pa, pb):
@@ -151,7 +175,7 @@ def wall_gap(prim, wall):
     kind, geom, r = prim
     pts = np.asarray(geom, dtype=float).reshape(-1, 2)
     g = wall.gap(pts)
-    i = int(np.argmin(g))
+    least = float(np.min(g))
+    x, y = pts[g <= least + TIE].mean(axis=0)    # a face flat on the wall: its middle
     ox, oy = wall.normal
-    return Gap(float(g[i]) - r, (float(pts[i, 0]) + r * ox, float(pts[i, 1]) + r * oy),
-               (ox, oy))
+    return Gap(least - r, (float(x) + r * ox, float(y) + r * oy), (ox, oy))

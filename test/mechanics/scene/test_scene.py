@@ -405,3 +405,37 @@ def test_too_many_contacts_name_the_busiest_pair():
     with pytest.raises(ValueError, match=r'more than 200 contacts in one simulation, \d+ of '
                                          r'them between a and x_max.*or a strike too fast'):
         sc.simulate({'a': (20.0, 3.0, 0.0)})
+
+
+def _box_overlap(pa, pb, half=(0.07, 0.03)):
+    """Overlap area [m²] of two unturned boxes (independent of the scene's gaps)."""
+    wx = min(pa.x, pb.x) + 2 * half[0] - max(pa.x, pb.x)
+    wy = min(pa.y, pb.y) + 2 * half[1] - max(pa.y, pb.y)
+    return max(wx, 0.0) * max(wy, 0.0)
+
+
+@pytest.mark.parametrize('gap', [0.0, 1e-3])
+def test_a_box_pushes_a_box_end_to_end_and_does_not_spin_it(gap):
+    # Touching end to end with their long edges in line, every vertex stayed on the other's
+    # boundary: no event, and the struck box slid 14 cm² into the other.  Face on, the impulse
+    # went through one corner: equal boxes (e = 1, μ = 0) left at 0.18 and 0.60 m/s, ±9 rad/s.
+    sc = Scene(None, 1.0, 0.0)
+    sc.add('a', BOX, Pose2D(0.0, 0.0, 0.0))
+    sc.add('b', BOX, Pose2D(0.14 + gap, 0.0, 0.0))
+    out = sc.simulate({'a': (1.0, 0.0, 0.0)})
+    assert [c.names for c in out.events] == [('a', 'b')]
+    c = out.events[0]
+    assert c.point[1] == pytest.approx(0.0, abs=1e-12)       # the middle of the faces
+    assert out.poses['a'].x == pytest.approx(gap, abs=1e-9)    # an elastic swap: a stops
+    assert out.poses['a'].theta == 0.0 and out.poses['b'].theta == 0.0
+    assert _box_overlap(out.poses['a'], out.poses['b']) == 0.0
+
+
+def test_a_box_flat_on_a_cushion_bounces_without_spin():
+    bounds, e = (-0.6, -0.35, 0.6, 0.35), 1.0
+    sc = Scene(Table(bounds, e, 0.0), 0.9, 0.1)
+    sc.add('box', BOX, Pose2D(0.0, 0.0, 0.0))
+    out = sc.simulate({'box': (0.0, 1.5, 0.0)})
+    assert [c.names for c in out.events] == [('box', 'y_max')]
+    assert out.events[0].point == pytest.approx((0.0, 0.35), abs=1e-9)
+    assert out.poses['box'].theta == 0.0 and out.poses['box'].x == 0.0
