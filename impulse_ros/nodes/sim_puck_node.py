@@ -134,24 +134,13 @@ class SimPuckNode(Node):
             n: (body, now.get(n) or params.neighbour_start(values, n))
             for n, body in bodies.items()}
 
-    def _check_surroundings(self, values, obj, bodies, moved=None):
-        """
-        Refuse (ValueError) a table or neighbours the objects overlap or lie off.
-
-        Each object where it is (or starts); ``moved`` ({name: pose}) puts some elsewhere.
-        """
+    def _check_surroundings(self, values, obj, bodies):
+        """Refuse (ValueError) a table or neighbours the objects overlap or lie off."""
         table, neighbours = self._surroundings(values, bodies)
         pose = self.puck.pose if self.puck is not None else Pose2D(
             values['sim.initial_x'], values['sim.initial_y'], values['sim.initial_theta'])
-        objects = {'puck': (obj, pose), **neighbours}
-        for name, at in (moved or {}).items():
-            objects[name] = (objects[name][0], at)
-        place_scene(table, values['scene.restitution'], values['scene.friction'], objects)
-
-    def _check_teleport(self, name, pose):
-        """Refuse (ValueError) a teleport off the table or onto another object."""
-        setup = self.setup
-        self._check_surroundings(setup.values, setup.obj, setup.neighbours, {name: pose})
+        place_scene(table, values['scene.restitution'], values['scene.friction'],
+                    {'puck': (obj, pose), **neighbours})
 
     def _place_surroundings(self, setup):
         """Give the sim its table and neighbours (where they are now, or where they start)."""
@@ -247,13 +236,12 @@ class SimPuckNode(Node):
 
     def _on_set_pose(self, msg, name='puck'):
         topic = 'sim/set_pose' if name == 'puck' else f'neighbours/{name}/set_pose'
-        try:
+        try:   # off the table or onto another object: refused by the puck, nothing moved
             pose = pose_from_msg(msg)
-            self._check_teleport(name, pose)
+            self.puck.teleport(pose, name)
         except ValueError as exc:
             self._ignored(topic, str(exc))
             return
-        self.puck.teleport(pose, name)
         (self.tracker if name == 'puck' else self.neighbour_trackers[name]).clear()
         self.get_logger().info(f'{name} teleported to ({pose.x:.3f}, {pose.y:.3f}, '
                                f'{pose.theta:.3f})')

@@ -222,14 +222,22 @@ class SimulatedPuck:
         return self.neighbours[name][1], velocity, omega
 
     def teleport(self, pose: Pose2D, name=PUCK):
-        """Put the puck (or the neighbour ``name``) at ``pose``, at rest; ends a slide."""
+        """
+        Put the puck (or the neighbour ``name``) at ``pose``, at rest; ends a slide.
+
+        ValueError, and nothing moves, when the object would lie off the table or on another
+        (the check of :meth:`set_surroundings`; before, a later strike failed over it).
+        """
+        if name != PUCK and name not in self.neighbours:
+            raise ValueError(f'no object named {name!r} on the table')
+        if self.table is not None or self.neighbours:
+            place_scene(self.table, self.contact_restitution, self.contact_friction,
+                        {n: (body, pose if n == name else at) for n, body, at in self._objects()})
         if name == PUCK:
             self.pose = pose
-        elif name in self.neighbours:
+        else:
             self.neighbours[name][1] = pose
             self.neighbour_motion.pop(name, None)
-        else:
-            raise ValueError(f'no object named {name!r} on the table')
         self.slide, self.velocity, self.omega = None, (0.0, 0.0), 0.0
 
     def strike(self, t, contact, velocity):

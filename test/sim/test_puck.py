@@ -146,6 +146,21 @@ def test_surroundings_that_overlap_are_refused():
         sim.set_surroundings(None, {'other': (ring, Pose2D(0.05, 0.0, 0.0))})
 
 
+def test_a_teleport_off_the_table_or_onto_another_object_is_refused_and_moves_nothing():
+    # Both were taken, and the next strike failed over something else.
+    ring = SlidingObject(0.17, 0.03165, support='ring')
+    sim = SimulatedPuck(ring, Striker(), Pose2D(0.0, 0.0, 0.0))
+    sim.set_surroundings(Table((-0.98, -0.52, 0.98, 0.52)), {'other': (ring,
+                                                                       Pose2D(0.4, 0.0, 0.0))})
+    with pytest.raises(ValueError, match="'other' overlaps 'puck'"):
+        sim.teleport(Pose2D(0.4, 0.01, 0.0))
+    with pytest.raises(ValueError, match="'other' at .* beyond the table edge x_max"):
+        sim.teleport(Pose2D(5.0, 0.0, 0.0), 'other')
+    assert sim.pose == Pose2D(0.0, 0.0, 0.0) and sim.neighbours['other'][1].x == 0.4
+    sim.teleport(Pose2D(0.98 - 0.03165, 0.0, 0.0), 'other')      # touching the cushion
+    assert sim.neighbours['other'][1].x == 0.98 - 0.03165
+
+
 def test_the_striker_hits_whichever_object_the_contact_is_on():
     ring = SlidingObject(0.17, 0.03165, support='ring')
     sim = SimulatedPuck(ring, Striker(), Pose2D(0.0, 0.0, 0.0))
