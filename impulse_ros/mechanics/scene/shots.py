@@ -451,9 +451,8 @@ def _carom_seed(cue, cue_start, target, start, goal, restitution):
     ghost = np.array([start.x, start.y]) - (cue.radius + target.radius) * n
     d = ghost - np.array([cue_start.x, cue_start.y])
     length = float(np.hypot(*d))
-    if length == 0.0:
-        return None
-    u = d / length
+    # A cue already touching the target where it must hit it is struck along the normal.
+    u = n if length == 0.0 else d / length
     cut = float(u @ n)
     if cut < math.cos(MAX_CUT):
         return None
@@ -572,6 +571,8 @@ def carom(cue, cue_start: Pose2D, obj, start: Pose2D, goal: Pose2D, striker, wor
     seed = _carom_seed(cue, cue_start, obj, start, goal, world.restitution)
     if seed is not None:
         seed = _strikeable_seed(cue, striker, seed)
+    if seed is None and start.distance_to(goal) == 0.0:
+        raise ShotRefused('the goal is where the object already is: no carom moves it there')
     if seed is None:
         raise ShotRefused(f'{cue_name} cannot reach a contact that sends the object to the goal '
                           f'(cut beyond {math.degrees(MAX_CUT):.0f}°)')

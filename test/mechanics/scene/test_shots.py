@@ -120,6 +120,18 @@ def test_a_carom_turns_its_target_only_through_the_contact_friction():
                     angle_tolerance=0.05)
 
 
+def test_a_cue_touching_its_target_is_struck_along_the_line_of_centres():
+    # At zero distance the seed had no direction, and the carom was refused as a cut
+    # beyond 75° (a head-on one); the goal where the target stands likewise.
+    cue_start = Pose2D(-RING.radius - PUCK.radius, 0.0, 0.0)
+    bodies = {'cue': (RING, cue_start), 'object': (PUCK, START)}
+    goal = Pose2D(0.4, 0.0, 0.0)
+    shot = shots.carom(RING, cue_start, PUCK, START, goal, STRIKER, world(), angle_tolerance=0.5)
+    assert_lands(shot, brute_force(shot, bodies), goal)
+    with pytest.raises(shots.ShotRefused, match='the goal is where the object already is'):
+        shots.carom(RING, cue_start, PUCK, START, START, STRIKER, world(), angle_tolerance=0.5)
+
+
 def test_a_cut_beyond_the_limit_is_refused():
     behind = Pose2D(0.3, 0.0, 0.0)    # the target must go away from where the cue lies
     with pytest.raises(shots.ShotRefused, match='cut beyond'):
