@@ -173,9 +173,10 @@ def primitive_gap(pa, pb):
 def wall_gap(prim, wall):
     """Return the :class:`Gap` from a placed primitive to a cushion (normal: into the wall)."""
     kind, geom, r = prim
-    pts = np.asarray(geom, dtype=float).reshape(-1, 2)
-    g = wall.gap(pts)
-    least = float(np.min(g))
-    x, y = pts[g <= least + TIE].mean(axis=0)    # a face flat on the wall: its middle
+    pts = [geom] if kind == 'circle' else geom
+    g = wall.gap(pts).tolist()      # a few points: Python from here on is the quicker
+    least = min(g)
+    tied = [p for p, gp in zip(pts, g) if gp <= least + TIE]   # a face flat on it: its middle
+    x, y = sum(p[0] for p in tied) / len(tied), sum(p[1] for p in tied) / len(tied)
     ox, oy = wall.normal
-    return Gap(least - r, (float(x) + r * ox, float(y) + r * oy), (ox, oy))
+    return Gap(least - r, (x + r * ox, y + r * oy), (ox, oy))
