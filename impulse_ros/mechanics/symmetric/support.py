@@ -156,10 +156,7 @@ def _disc_series(n):
     each array is the series of P/m, Q and S/n².
     """
     e, _ = _series_coefficients(n + 2)
-    k = np.empty(n + 3)
-    k[0] = 1.0
-    for j in range(1, n + 3):
-        k[j] = k[j - 1] * ((2 * j - 1) / (2 * j)) ** 2
+    k = e * (1.0 - 2.0 * np.arange(n + 3))      # e_j = k_j / (1 − 2j)
 
     def shift(x, j):
         return np.concatenate([np.zeros(j), x[:x.size - j]])
