@@ -148,8 +148,7 @@ class SlideTable:
         roots = sorted(roots) + [HALF_PI]
         signs = []
         for lo, hi in zip(roots[:-1], roots[1:]):
-            mid = grid[(grid > lo) & (grid < hi)]
-            signs.append(float(np.sign(np.median(self.coefficients_unchecked(mid)[1]))))
+            signs.append(float(np.sign(np.median(b[(grid > lo) & (grid < hi)]))))
         return roots, signs
 
     # -- construction ------------------------------------------------------
