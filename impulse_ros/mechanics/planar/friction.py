@@ -649,9 +649,8 @@ class WrenchTable:
             a3 = ((r3[3] * t + r3[2]) * t + r3[1]) * t + r3[0]
             out.append(((a3 * s + a2) * s + a1) * s + a0)
         # Residual back to the full wrench: + (−v̂, 0) and + |v| (direction units).
-        sign_d = sign
-        return (sign_d * out[0] - d1 * sign / rxy, sign_d * out[1] - d2 * sign / rxy,
-                sign_d * out[2], out[3] + rxy)
+        return (sign * out[0] - d1 * sign / rxy, sign * out[1] - d2 * sign / rxy,
+                sign * out[2], out[3] + rxy)
 
 
 def _translation(d):
