@@ -54,6 +54,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from .impact import approach_blocked, striker_velocity
+from .inverse import remember
 from .slide import rest_jacobian, slide, TOL
 from .support import EDGE_END
 from ..body import kinetic_energy
@@ -313,6 +314,7 @@ class _Chain:
         self.obj, self.goal = obj, goal
         self.fs = [table.features[k] for k in feats]
         self.phi, self.w = table.phi_max, table.weight
+        self.slide_jacobians = None     # per strike ∂rest/∂twist, of the last Jacobian
 
     def evaluate(self, uu, itol):
         """Return (residual (x, y, R θ) [m], twists, rest poses, prefix poses), or None."""
@@ -334,7 +336,7 @@ class _Chain:
         obj, w = self.obj, self.w
         _, tws, poses, pre = cur
         nl = len(uu)
-        blocks = []
+        blocks, slides = [], []
         suf = (0.0, 0.0, 0.0)
         sufs = [None] * nl
         for i in range(nl - 1, -1, -1):
@@ -349,7 +351,9 @@ class _Chain:
                             [sa, ca, sa * -qy + ca * qx],
                             [0.0, 0.0, w]])
             js = rest_jacobian(obj, *tws[i], t, TOL if itol is None else itol)
+            slides.append(js)
             blocks.append(dft @ js @ _twist_jacobian(obj, self.fs[i], uu[i], self.phi))
+        self.slide_jacobians = slides
         return np.hstack(blocks)
 
     def fresh_jacobian(self, u, cur, itol, loose):
@@ -419,8 +423,20 @@ def solve_legs(obj, table, feats, u0, goal, max_iter=30, bound=math.inf, accept=
     that comes near enough (a last strike within tolerance, where no exact one exists).
     ``min_drop`` (a fraction) gives up as soon as an accepted step leaves more than that
     fraction of the residual (a chain stalling short of an unreachable goal).
+    A converged chain's strikes are remembered as inverse slides (:func:`.inverse.remember`):
+    re-planned from where the first strike left the object, the next one starts from its own.
     """
     chain = _Chain(obj, table, feats, goal)
+    got = _refine(chain, u0, max_iter, bound, accept, min_drop)
+    if got is not None and chain.slide_jacobians is not None:
+        for tw, jac in zip(got[1], chain.slide_jacobians):
+            remember(obj, tw, _rest(obj, tw), jac)
+    return got
+
+
+def _refine(chain, u0, max_iter, bound, accept, min_drop):
+    """Return (parameters, twists) of :func:`solve_legs`'s iteration on ``chain``, or None."""
+    obj, goal = chain.obj, chain.goal
     u = [list(v) for v in u0]
     scale = max(math.hypot(goal[0], goal[1]), 0.05)
     loose, tol = 1e-8, 1e-10 * scale

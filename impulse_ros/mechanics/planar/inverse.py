@@ -13,10 +13,15 @@ cheapest; the least kinetic energy wins.  Its first Jacobian is the disc's (no s
 :func:`disc_jacobian`), later ones finite differences; its stages slide at tolerances 1e-6,
 1e-8 and finally 1e-11 (:data:`LADDER`), so only the last one or two slides are accurate
 ones, and a branch whose energy is clearly above the other's is dropped before it is polished.
+A goal near one solved before (:class:`RecentRoots`: a re-plan, a chain's next strike)
+starts instead from that root's predictor step, with its Jacobian, at the stage the
+predictor already meets.
 """
 from __future__ import annotations
 
+from collections import deque
 import math
+import threading
 
 import numpy as np
 
@@ -25,13 +30,96 @@ from .. import validate as check
 from ..body import kinetic_energy
 from ..geometry import TWO_PI, wrap_angle
 
-__all__ = ['ADMIT', 'LADDER', 'disc_jacobian', 'guess', 'newton', 'residual', 'solve_branch',
-           'solve_inverse']
+__all__ = ['ADMIT', 'LADDER', 'NEAR_FRICTION', 'NEAR_ROOT', 'RECENT_ROOTS', 'RecentRoots',
+           'disc_jacobian', 'guess', 'newton', 'remember', 'residual', 'scaled_jacobian',
+           'solve_branch', 'solve_inverse']
 
 #: Newton stages (slide tolerance, residual target per metre of goal): cheap slides while far.
 LADDER = ((1e-6, 1e-5), (LOOSE, 1e-7), (TOL, 2e-11))
 #: Residual per metre of goal within which a loose root is judged by ``admissible``.
 ADMIT = 1e-6
+#: Roots an object (with its friction copies) remembers, :class:`RecentRoots`.
+RECENT_ROOTS = 8
+#: Largest miss of a remembered root's goal, per metre of goal, that Newton starts from.
+NEAR_ROOT = 0.25
+#: Largest relative difference of μ g between a remembered root and the slide asked for.
+NEAR_FRICTION = 0.05
+
+
+class RecentRoots:
+    """
+    The last :data:`RECENT_ROOTS` inverse slides solved for one object and its friction copies.
+
+    Each root: the goal (x, y, ρθ) [m] it reaches, μ g [m/s²], its scaled unknowns
+    u = (vx, vy, ρω) and the Jacobian ∂(x, y, ρθ)/∂u there.  A re-plan asks nearly what a
+    plan solved: a chain's next leg from where its last strike left the object, or the same
+    goal after the friction estimate moved.  Newton then starts from the nearest root, one
+    predictor step along its Jacobian, and keeps that Jacobian: a few slides where the
+    equivalent disc's guess needs about ten.  The root found is the same to the inverse's
+    tolerance.  Thread-safe (a report's analysis solves alongside the planner).
+    """
+
+    def __init__(self):
+        self._roots = deque(maxlen=RECENT_ROOTS)
+        self._lock = threading.Lock()
+
+    def put(self, goal, mu_g, u, jac):
+        """Remember the root u (scaled) of ``goal`` (x, y, ρθ) [m] at ``mu_g`` [m/s²]."""
+        with self._lock:
+            self._roots.append((np.array(goal, dtype=float), float(mu_g),
+                                np.array(u, dtype=float), np.array(jac, dtype=float)))
+
+    def start(self, goal, mu_g, scale):
+        """
+        Return (u, Jacobian, miss [m]) to start Newton on ``goal`` (x, y, ρθ) at ``mu_g``, or None.
+
+        From the root nearest the goal among those within :data:`NEAR_ROOT` × ``scale`` [m]
+        and :data:`NEAR_FRICTION` of μ g: its predictor step, scaled to the friction asked
+        (distance ∝ speed² / μ, so u ∝ √(μ g) and the Jacobian ∝ 1 / √(μ g)).
+        """
+        goal = np.asarray(goal, dtype=float)
+        best, best_miss = None, NEAR_ROOT * scale
+        with self._lock:
+            roots = list(self._roots)
+        for root in roots:
+            miss = float(np.linalg.norm(goal - root[0]))
+            if abs(mu_g / root[1] - 1.0) <= NEAR_FRICTION and miss <= best_miss:
+                best, best_miss = root, miss
+        if best is None:
+            return None
+        g, mg, u, jac = best
+        try:
+            step = np.linalg.solve(jac, goal - g)
+        except np.linalg.LinAlgError:
+            return None
+        if not np.linalg.norm(step) <= 0.5 * np.linalg.norm(u):
+            return None         # a step the root's Jacobian cannot be trusted for
+        f = math.sqrt(mu_g / mg)
+        return [float(v) for v in f * (u + step)], jac / f, best_miss
+
+    def clear(self):
+        """Forget every root (a benchmark timing a cold inverse clears it first)."""
+        with self._lock:
+            self._roots.clear()
+
+
+def scaled_jacobian(obj, jac):
+    """Return ∂(x, y, θ)/∂(vx, vy, ω) of a rest pose as ∂(x, y, ρθ)/∂(vx, vy, ρω)."""
+    return jac * np.array([[1.0, 1.0, 1.0 / obj.rho], [1.0, 1.0, 1.0 / obj.rho],
+                           [obj.rho, obj.rho, 1.0]])
+
+
+def remember(obj, twist, rest, jac):
+    """
+    Remember that ``twist`` (vx, vy, ω) slides ``obj`` to ``rest`` (x, y, θ), θ literal.
+
+    ``jac`` is ∂rest/∂twist there (:func:`.slide.rest_jacobian`); an object without
+    ``recent_roots`` remembers nothing.
+    """
+    roots = getattr(obj, 'recent_roots', None)
+    if roots is not None:
+        roots.put((rest[0], rest[1], obj.rho * rest[2]), obj.mu_g,
+                  (twist[0], twist[1], obj.rho * twist[2]), scaled_jacobian(obj, jac))
 
 
 def _energy(obj, u):
@@ -92,10 +180,7 @@ def _fd_jacobian(obj, u, goal, r, slide_tol):
     jac_tol = max(slide_tol, LOOSE)
     base = r if slide_tol == jac_tol else residual(obj, u, goal, jac_tol)
     rest = (base[0] + goal[0], base[1] + goal[1], base[2] / obj.rho + goal[2])
-    jac = rest_jacobian(obj, *_twist(obj, u), rest, jac_tol)
-    # In the scaled unknowns u = (vx, vy, ρω) and residual (x, y, ρθ).
-    return jac * np.array([[1.0, 1.0, 1.0 / obj.rho], [1.0, 1.0, 1.0 / obj.rho],
-                           [obj.rho, obj.rho, 1.0]])
+    return scaled_jacobian(obj, rest_jacobian(obj, *_twist(obj, u), rest, jac_tol))
 
 
 def _first_jacobian(obj, u, goal, r, slide_tol):
@@ -107,8 +192,14 @@ def _first_jacobian(obj, u, goal, r, slide_tol):
 
 
 def _line_search(obj, u, step, goal, nr, slide_tol):
-    """Return (u, residual, |residual|) of the first halving of ``step`` that descends, or None."""
-    lam = 1.0
+    """
+    Return (u, residual, |residual|) of the first halving of ``step`` that descends, or None.
+
+    A step longer than u itself is first cut to |u|: a twist several times too fast slides
+    for seconds (and a nearly singular Jacobian asks for one).
+    """
+    size, length = math.sqrt(sum(v * v for v in u)), math.sqrt(sum(v * v for v in step))
+    lam = min(1.0, size / length) if length > 0.0 else 1.0
     for _ in range(12):
         un = [u[k] + lam * step[k] for k in range(3)]
         rn = residual(obj, un, goal, slide_tol)
@@ -119,26 +210,30 @@ def _line_search(obj, u, step, goal, nr, slide_tol):
     return None
 
 
-def newton(obj, u, goal, scale, bound=math.inf, max_iter=40, admissible=None):
+def newton(obj, u, goal, scale, bound=math.inf, max_iter=40, admissible=None, jac=None,
+           ladder=LADDER):
     """
     Damped Newton with Broyden updates in the scaled unknowns u = (vx, vy, ρω).
 
-    The stages of :data:`LADDER` share one Jacobian (the equivalent disc's first, finite
-    differences on loose slides when it fails to descend): each slides at its tolerance
-    until the residual is within its target times the goal ``scale`` [m] or stops falling
-    (its noise floor); the last, accurate one then takes one or two iterations.
+    The stages of ``ladder`` (:data:`LADDER` or its tail) share one Jacobian: ``jac`` if
+    given (a remembered root's), else the equivalent disc's, then finite differences on loose
+    slides when it fails to descend.  Each stage slides at its tolerance until the residual is
+    within its target times the goal ``scale`` [m] or stops falling (its noise floor); the
+    last, accurate one then takes one or two iterations.
     An iterate whose energy is clearly above ``bound`` [J] (another branch's) is given up, and
     so is one that ``admissible`` (given the twist (vx, vy, ω), None: any) refuses before the
     accurate stage: the loose stages leave the twist within ~1e-7 of its root, so what it
-    refuses with a margin the accurate slides cannot bring back (a strike's cone, say).
-    Returns (u, |residual|), the residual infinite when given up.
+    refuses with a margin the accurate slides cannot bring back (a strike's cone, say).  A
+    start already that near (a ladder of the accurate stage alone) is judged at its root.
+    Returns (u, |residual|, Jacobian), the residual infinite when given up.
     """
-    jac, tried_disc, fresh, nr = None, False, False, math.inf
-    for slide_tol, target in LADDER:
+    tried_disc, fresh, nr, judged = jac is not None, False, math.inf, admissible is None
+    for slide_tol, target in ladder:
         # Only a twist the loose stages brought near its root is judged (else continuation).
-        if slide_tol == TOL and admissible is not None and nr <= ADMIT * scale \
-                and not admissible(_twist(obj, u)):
-            return u, math.inf
+        if slide_tol == TOL and not judged and nr <= ADMIT * scale:
+            if not admissible(_twist(obj, u)):
+                return u, math.inf, jac
+            judged = True
         target *= scale
         r = residual(obj, u, goal, slide_tol)
         nr = math.sqrt(sum(v * v for v in r))
@@ -146,7 +241,7 @@ def newton(obj, u, goal, scale, bound=math.inf, max_iter=40, admissible=None):
             # The energy is known to about the relative residual (distance ∝ speed²):
             # give up once even 3x that margin cannot bring it under the bound.
             if _energy(obj, u) > bound * (1.0 + 3.0 * nr / scale + 1e-6):
-                return u, math.inf
+                return u, math.inf, jac
             if nr <= target:
                 break
             if jac is None and not tried_disc:
@@ -170,7 +265,9 @@ def newton(obj, u, goal, scale, bound=math.inf, max_iter=40, admissible=None):
             df = np.array(rn) - r
             jac = jac + np.outer(df - jac @ dx, dx) / float(dx @ dx)
             u, r, nr = un, rn, nn
-    return u, nr
+    if not judged and nr <= ADMIT * scale and not admissible(_twist(obj, u)):
+        return u, math.inf, jac
+    return u, nr, jac
 
 
 def _twist(obj, u):
@@ -190,10 +287,13 @@ def solve_branch(obj, gx, gy, alpha, bound=math.inf, admissible=None):
     scale = max(dist, obj.rho * abs(alpha))
     tol = 2e-11 * scale         # a few times the slide's own accuracy
     goal = (gx, gy, alpha)
-    u, nr = newton(obj, guess(obj, dist, heading, alpha), goal, scale, bound,
-                   admissible=admissible)
-    if math.isinf(nr):
+    warm = _from_root(obj, goal, scale, bound, admissible)
+    if warm is not None and math.isinf(warm[1]):
         return None             # dearer than the branch already solved, or refused
+    u, nr, jac = warm if warm is not None and warm[1] <= tol else \
+        newton(obj, guess(obj, dist, heading, alpha), goal, scale, bound, admissible=admissible)
+    if math.isinf(nr):
+        return None
     if nr > tol:
         # Continuation in the size of the goal from where the disc guess is good.
         u = None
@@ -202,11 +302,35 @@ def solve_branch(obj, gx, gy, alpha, bound=math.inf, admissible=None):
             g = (f * gx, f * gy, f * alpha)
             start = guess(obj, f * dist, heading, f * alpha) if u is None else \
                 [v * math.sqrt(f / prev) for v in u]
-            u, nr = newton(obj, start, g, f * scale)
+            u, nr, jac = newton(obj, start, g, f * scale)
             if nr > 1e-9 * f * scale:
                 return None
             prev = f
+    roots = getattr(obj, 'recent_roots', None)
+    if roots is not None and jac is not None:
+        roots.put((gx, gy, obj.rho * alpha), obj.mu_g, u, jac)
     return _twist(obj, u)
+
+
+def _from_root(obj, goal, scale, bound, admissible):
+    """
+    Newton (u, |residual|, Jacobian) from the nearest remembered root, or None if none is near.
+
+    It skips the stages the predictor already meets: it leaves about q² + 10⁻⁴ q of the goal
+    scale for a root q goal scales away (curvature, and a Jacobian of loose slides).
+    """
+    roots = getattr(obj, 'recent_roots', None)
+    start = None if roots is None else \
+        roots.start((goal[0], goal[1], obj.rho * goal[2]), obj.mu_g, scale)
+    if start is None:
+        return None
+    u, jac, miss = start
+    q = miss / scale
+    k = 0
+    while k < len(LADDER) - 1 and q * q + 1e-4 * q <= LADDER[k][1]:
+        k += 1
+    return newton(obj, u, goal, scale, bound, admissible=admissible, jac=jac,
+                  ladder=LADDER[k:])
 
 
 def _branches(obj, gx, gy, base):

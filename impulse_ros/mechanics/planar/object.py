@@ -45,8 +45,10 @@ class PlanarObject(Body):
     'barbell', 'polygon', …), the support's ``points``, ``weights``, ``end_radius``,
     ``vertices`` and ``area`` (None where they do not apply) and ``strike_tables``, the
     planner's cache {striker μ_s: :class:`.chain.StrikeTable`} (:func:`.chain.strike_table`),
-    and ``recent_slides``, its last few slides (:class:`.slide.RecentSlides`, one per copy).
-    ``support``, ``dynamics`` and ``strike_tables`` are shared by :meth:`with_friction` copies.
+    ``recent_slides``, its last few slides (:class:`.slide.RecentSlides`, one per copy), and
+    ``recent_roots``, its last few inverse slides (:class:`.inverse.RecentRoots`).
+    ``support``, ``dynamics``, ``strike_tables`` and ``recent_roots`` are shared by
+    :meth:`with_friction` copies.
     Body frame REP-103 with the origin at the centre of mass.
     """
 
@@ -71,6 +73,7 @@ class PlanarObject(Body):
         self.dynamics = support.dynamics(self.rho)
         self.strike_tables = {}
         self.recent_slides = slider.RecentSlides()
+        self.recent_roots = inverse.RecentRoots()
         self._disc = None
 
     # Geometry, read through to the support (one home for each).
@@ -136,7 +139,8 @@ class PlanarObject(Body):
         Shares the support, its dynamics (with the far-field wrench table, per unit μMg so
         independent of μ), the strike tables (which serve any μ,
         :meth:`.chain.StrikeTable.speed_factor`) and the equivalent disc's symmetric table:
-        all are built once, not in every copy.
+        all are built once, not in every copy.  The remembered inverse slides are shared too:
+        each records its μ, and a root found at a μ near enough starts the next Newton.
         """
         friction = check.positive('friction', friction)
         clone = object.__new__(PlanarObject)

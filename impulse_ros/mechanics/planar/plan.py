@@ -301,8 +301,10 @@ def plan_planar_strikes(obj: Body, striker: Striker, start, goal, max_strikes=4,
     (:mod:`impulse_ros.mechanics.planar.chain`).  Every seed is refined (one dearer than the
     best chain so far is given up early) and the least total kinetic energy [J] among the
     converged chains with the fewest strikes wins.  The answer depends on the arguments
-    alone: nothing is remembered between calls.  Raises InfeasibleStrike, with the reason,
-    when no chain within ``max_strikes`` reaches the goal.
+    alone, to the inverse slide's tolerance: all that carries over between calls is the
+    object's remembered inverse slides (:class:`.inverse.RecentRoots`, a chain's strikes
+    among them), which only choose where Newton starts.  Raises InfeasibleStrike, with the
+    reason, when no chain within ``max_strikes`` reaches the goal.
 
     ``tolerance`` (position [m], angle [rad]) also accepts one strike that lands within
     ``NEAR_FRACTION`` of it when no strike reaches the goal exactly.  That ends a goal on a

@@ -2,7 +2,7 @@
 import math
 
 from impulse_ros.mechanics import Pose2D
-from impulse_ros.mechanics.planar import slide as slider
+from impulse_ros.mechanics.planar import inverse, slide as slider
 from impulse_ros.mechanics.planar.chain import FRICTION_STEP, leg_twist, strike_table, TABLE_TOL
 from impulse_ros.mechanics.planar.chain import table_friction
 from impulse_ros.mechanics.planar.impact import approach_blocked, planar_impact, strike_for_twist
@@ -112,6 +112,26 @@ def test_barbell_multi_strike_plan_reaches_the_goal(bar, goal):
         pose = _play(bar, pose, p.strike)
         assert _reached(pose, p.predicted, 1e-8, 1e-8)
     assert _reached(pose, goal, 1e-8, 1e-8)
+
+
+def test_a_chain_continued_from_its_first_rest_starts_from_its_own_next_strike(monkeypatch):
+    # Re-planned where the first strike left the object, the rest of a chain is one strike
+    # that the chain has already solved: the re-plan starts from it (a few slides, not ~10).
+    bar = PlanarObject.barbell(0.2, 0.12, 0.3)
+    start, goal = Pose2D(0.0, 0.0, 0.3), BAR_GOALS[0]
+    plans = plan_planar_strikes(bar, STRIKER, start, goal, max_strikes=4)
+    assert len(plans) == 2
+    asked = []
+    slide = inverse.slide
+
+    def counted(*args):
+        asked.append(args)
+        return slide(*args)
+    monkeypatch.setattr(inverse, 'slide', counted)
+    again = plan_planar_strikes(bar, STRIKER, plans[0].predicted, goal, max_strikes=4)
+    assert len(again) == 1 and len(asked) <= 3
+    assert again[0].twist == pytest.approx(plans[1].twist, rel=1e-9)
+    assert _reached(again[0].predicted, goal, 1e-8, 1e-8)
 
 
 def test_closed_loop_with_a_perturbed_striker_reaches_goals(bar, box):

@@ -336,3 +336,96 @@ def test_inverse_of_an_object_without_an_equivalent_disc():
     goal = bar.slide(1.0, 0.0, 2.0)
     tw = bar.solve_inverse(*goal)
     assert bar.slide(*tw) == pytest.approx(goal, abs=1e-9)
+
+
+# -- remembered roots (inverse.RecentRoots) ----------------------------------------------------
+def _counting(monkeypatch):
+    """Record the twist (vx, vy, ω) of every slide the inverse asks for."""
+    asked = []
+
+    def counted(obj, vx, vy, omega, record=None, tol=slider.TOL):
+        asked.append((vx, vy, omega))
+        return slider.slide(obj, vx, vy, omega, record, tol)
+    monkeypatch.setattr(inverse, 'slide', counted)
+    return asked
+
+
+@pytest.mark.parametrize('shape', ['barbell', 'box'])
+def test_a_remembered_root_starts_a_nearby_goal_and_finds_the_same_root(shape, monkeypatch):
+    def make():
+        return PlanarObject.barbell(0.2, 0.12, 0.3) if shape == 'barbell' else \
+            PlanarObject.polygon(BOX, 0.2)
+    goal, near = (0.25, 0.06, 1.2), (0.255, 0.057, 1.22)
+    obj, fresh = make(), make()
+    obj.solve_inverse(*goal)
+    asked = _counting(monkeypatch)
+    cold = fresh.solve_inverse(*near)
+    cold_slides = len(asked)
+    del asked[:]
+    warm = obj.solve_inverse(*near)
+    # The same root to the inverse's tolerance, from fewer slides: the first one asked is the
+    # predictor's, 20x nearer the goal than the disc's guess.
+    assert np.allclose(warm, cold, rtol=1e-9, atol=0.0)
+    assert len(asked) <= cold_slides - 2
+    assert obj.slide(*warm) == pytest.approx(near, abs=1e-9)
+    first = np.subtract(obj.slide(*asked[0]), near) * (1.0, 1.0, obj.rho)
+    assert np.linalg.norm(first) <= 1e-3 * math.hypot(*near[:2])
+
+
+def test_friction_copies_share_their_roots_each_at_its_own_friction(monkeypatch):
+    bar = PlanarObject.barbell(0.2, 0.12, 0.3, friction=0.3)
+    goal = (0.2, -0.05, -0.8)
+    bar.solve_inverse(*goal)
+    learnt = bar.with_friction(0.306)             # the estimate moved by 2 %
+    assert learnt.recent_roots is bar.recent_roots
+    asked = _counting(monkeypatch)
+    warm = learnt.solve_inverse(*goal)
+    warm_slides = len(asked)
+    cold = PlanarObject.barbell(0.2, 0.12, 0.3, friction=0.306).solve_inverse(*goal)
+    assert np.allclose(warm, cold, rtol=1e-9, atol=0.0)
+    assert warm_slides <= len(asked) - warm_slides - 3
+    # A surface 10 % off is too far for a root to start from: solved as if cold.
+    del asked[:]
+    bar.with_friction(0.33).solve_inverse(*goal)
+    far_slides = len(asked)
+    del asked[:]
+    PlanarObject.barbell(0.2, 0.12, 0.3, friction=0.33).solve_inverse(*goal)
+    assert far_slides == len(asked)
+
+
+def test_recent_roots_start_from_the_nearest_within_reach():
+    roots = inverse.RecentRoots()
+    jac = np.array([[2.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.5, 1.0]])
+    roots.put((0.2, 0.0, 0.1), 2.0, (1.0, 0.1, 0.5), jac)
+    roots.put((0.3, 0.0, 0.1), 2.0, (1.3, 0.1, 0.5), jac)
+    u, got_jac, miss = roots.start((0.21, 0.01, 0.1), 2.0, 0.2)
+    # The predictor step along the remembered Jacobian from the nearer root.
+    assert miss == pytest.approx(math.hypot(0.01, 0.01))
+    assert u == pytest.approx(np.array([1.0, 0.1, 0.5]) + np.linalg.solve(jac, [0.01, 0.01, 0]))
+    assert np.array_equal(got_jac, jac)
+    # At 4 % more friction: speeds × √1.04, the Jacobian ÷ √1.04.
+    u2, jac2, _ = roots.start((0.21, 0.01, 0.1), 2.08, 0.2)
+    assert u2 == pytest.approx(math.sqrt(1.04) * np.array(u))
+    assert jac2 == pytest.approx(jac / math.sqrt(1.04))
+    assert roots.start((0.21, 0.01, 0.1), 2.2, 0.2) is None      # friction 10 % off
+    assert roots.start((0.2, 0.1, 0.1), 2.0, 0.2) is None        # half the goal scale away
+    # A nearly singular Jacobian would ask for a step longer than half the root: not trusted.
+    roots.clear()
+    roots.put((0.2, 0.0, 0.1), 2.0, (1.0, 0.1, 0.5), np.diag([1.0, 1.0, 1e-4]))
+    assert roots.start((0.2, 0.0, 0.11), 2.0, 0.2) is None
+    assert roots.start((0.2, 0.0, 0.1), 2.0, 0.2)[0] == pytest.approx([1.0, 0.1, 0.5])
+
+
+def test_newton_cuts_a_step_longer_than_the_twist(monkeypatch):
+    # A Jacobian 1000x too small asks for a step 1000x too long: a twist that fast slides for
+    # seconds (a warm start from a near-singular Jacobian took 7 s).  Cut to |u|, then halved.
+    bar = PlanarObject.barbell(0.2, 0.12, 0.3)
+    goal = (0.2, 0.05, 0.7)
+    u0 = inverse.guess(bar, math.hypot(0.2, 0.05), math.atan2(0.05, 0.2), 0.7)
+    jac = inverse.disc_jacobian(bar, u0) * 1e-3
+    asked = _counting(monkeypatch)
+    u, nr, _ = inverse.newton(bar, u0, goal, 0.2, jac=jac)
+    size = math.sqrt(sum(v * v for v in u0))
+    assert all(math.hypot(vx, vy, bar.rho * w) <= 2.0 * size + 1e-12 for vx, vy, w in asked)
+    assert nr <= 2e-11 * 0.2
+    assert bar.slide(u[0], u[1], u[2] / bar.rho) == pytest.approx(goal, abs=1e-9)
