@@ -496,7 +496,17 @@ class SlideTable:
         return self._xl[i] + s
 
     @staticmethod
-    @functools.lru_cache(maxsize=64)
     def for_shape(support: SupportDistribution, kappa: float, grid=EXACT_GRID) -> 'SlideTable':
-        """Shared table for a support shape, κ and grid (cached: built once per shape)."""
-        return SlideTable(support, kappa, grid)
+        """
+        Shared table for a support shape, κ and grid (cached: built once per shape).
+
+        The grid is checked first (:func:`check_grid`), so a list or an array serves as the
+        pair it holds.
+        """
+        return _shared_table(support, kappa, check_grid(grid))
+
+
+@functools.lru_cache(maxsize=64)
+def _shared_table(support, kappa, grid):
+    """Return :meth:`SlideTable.for_shape`'s table (a pure memo of the constructor)."""
+    return SlideTable(support, kappa, grid)

@@ -14,7 +14,7 @@ import numpy as np
 from scipy import integrate
 
 from .impact import cone_limit, impact, strike_for
-from .slide_table import check_grid, EXACT_GRID, HALF_PI, SlideTable
+from .slide_table import EXACT_GRID, HALF_PI, SlideTable
 from .support import make_support, NARROWEST_ANNULUS, SupportDistribution
 from .. import validate as check
 from ..body import Body, Circle, Slide, StrikeOutcome, Trajectory
@@ -134,7 +134,7 @@ class SlidingObject(Body):
             raise ValueError("support='profile' needs support_profile=(radii [m], pressures)")
         self.support = make_support(support, inner / self.radius, profile)
         self.kappa = kappa
-        self.table = SlideTable.for_shape(self.support, self.kappa, check_grid(grid))
+        self.table = SlideTable.for_shape(self.support, self.kappa, grid)
 
     def __repr__(self):
         return (

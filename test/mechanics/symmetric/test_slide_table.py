@@ -99,6 +99,10 @@ def test_a_table_refuses_a_bad_grid():
     # A list is taken as the pair it holds, by the object too (its table cache needs a tuple).
     obj = SlidingObject(0.2, 0.05, grid=[0.02, 1.3])
     assert obj.table is SlideTable.for_shape(obj.support, obj.kappa, GUESS_GRID)
+    assert SlideTable.for_shape(obj.support, obj.kappa, list(GUESS_GRID)) is obj.table
+    assert SlideTable.for_shape(obj.support, obj.kappa, np.array(GUESS_GRID)) is obj.table
+    with pytest.raises(TypeError, match='grid must be'):
+        SlideTable.for_shape(obj.support, obj.kappa, {0.02, 1.3})
     with pytest.raises(TypeError, match='grid must be'):
         SlidingObject(0.2, 0.05, grid=0.02)
 
