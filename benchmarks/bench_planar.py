@@ -36,11 +36,12 @@ GOALS = [(0.3, 0.05, 1.0), (0.2, -0.1, -2.0), (0.05, 0.02, 3.0), (0.15, 0.1, -0.
 
 
 def _median_ms(fn, repeat, obj=None):
-    """Median [ms] of ``repeat`` calls, ``obj``'s remembered slides forgotten before each."""
+    """Median [ms] of ``repeat`` calls, ``obj``'s remembered slides and roots forgotten first."""
     times = []
     for _ in range(repeat):
         if obj is not None:
             obj.recent_slides.clear()
+            obj.recent_roots.clear()
         t0 = time.perf_counter()
         fn()
         times.append(time.perf_counter() - t0)

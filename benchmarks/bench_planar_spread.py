@@ -7,7 +7,9 @@ the three the issue names (a barbell of mass ratio 0.65, a 14 × 6 cm rectangle,
 then random barbells (mass ratio 0.2–0.8, length 8–20 cm), rectangles (5–20 cm, aspect
 0.2–1) and convex polygons (5–8 vertices); the twists: centre-of-mass speed 0.2–1.2 m/s in
 any direction, spin −25…25 rad/s; the goals: 5–50 cm in any direction, rotation −π…π.  Each
-timed once on a twist or goal never slid before (the object's remembered slides cleared).
+timed once on a twist or goal never slid before (the object's remembered slides and inverse
+roots cleared); each *re-plan* then solves that goal moved by 3 % of its distance and
+±0.02 rad, as a re-plan after a ±3 % speed error would, from the root just found.
 *Cold* is the first slide and the first inverse of a freshly built object (its wrench table
 and its equivalent disc's tables built on the way), *warm* every later one.
     python benchmarks/bench_planar_spread.py [shapes] [--seed S]
@@ -82,12 +84,23 @@ def timed_ms(fn):
     return (time.perf_counter() - t0) * 1e3
 
 
-def measure(make, rng, twists, goals):
-    """(cold slide, cold inverse, [warm slides], [warm inverses], failures) [ms] of a shape."""
+def nudged(g, rng):
+    """A re-plan's goal: ``g`` moved by 3 % of its distance, any direction, and ±0.02 rad."""
+    d, h = 0.03 * math.hypot(g[0], g[1]), rng.uniform(-math.pi, math.pi)
+    return g[0] + d * math.cos(h), g[1] + d * math.sin(h), g[2] + rng.uniform(-0.02, 0.02)
+
+
+def measure(make, rng, twists, goals, nudge):
+    """
+    (cold slide, cold inverse, [warm slides], [warm inverses], [re-plans], failures) [ms].
+
+    Warm inverses solve goals never solved before (the object's remembered slides and
+    roots forgotten first); each re-plan then solves its goal :func:`nudged` by ``nudge``.
+    """
     cold_slide = timed_ms(lambda: make().slide(*twist(rng)))
     obj = make()
     cold_inverse = timed_ms(lambda: obj.solve_inverse(*goal(rng)))
-    slides, inverses, failed = [], [], 0
+    slides, inverses, replans, failed = [], [], [], 0
     for _ in range(twists):
         tw = twist(rng)
         obj.recent_slides.clear()
@@ -95,11 +108,14 @@ def measure(make, rng, twists, goals):
     for _ in range(goals):
         g = goal(rng)
         obj.recent_slides.clear()
+        obj.recent_roots.clear()
         try:
             inverses.append(timed_ms(lambda: obj.solve_inverse(*g)))
+            near = nudged(g, nudge)
+            replans.append(timed_ms(lambda: obj.solve_inverse(*near)))
         except ValueError:
             failed += 1
-    return cold_slide, cold_inverse, slides, inverses, failed
+    return cold_slide, cold_inverse, slides, inverses, replans, failed
 
 
 def _line(label, values):
@@ -115,20 +131,24 @@ def main(argv=None):
     ap.add_argument('--twists', type=int, default=10)
     ap.add_argument('--goals', type=int, default=5)
     args = ap.parse_args(argv)
-    rng = random.Random(args.seed)
-    cold_s, cold_i, warm_s, warm_i, failed = [], [], [], [], 0
+    rng, nudge = random.Random(args.seed), random.Random(args.seed + 1)
+    cold_s, cold_i, warm_s, warm_i, replan, failed = [], [], [], [], [], 0
     for name, make in shapes(args.shapes, rng):
-        cs, ci, ws, wi, f = measure(make, rng, args.twists, args.goals)
+        cs, ci, ws, wi, rp, f = measure(make, rng, args.twists, args.goals, nudge)
         cold_s.append(cs)
         cold_i.append(ci)
         warm_s += ws
         warm_i += wi
+        replan += rp
         failed += f
         print(f'{name}: cold slide {cs:.1f} ms, cold inverse {ci:.1f} ms; warm slide median '
               f'{statistics.median(ws):.2f} ms, inverse median '
-              f'{statistics.median(wi) if wi else math.nan:.1f} ms', flush=True)
+              f'{statistics.median(wi) if wi else math.nan:.1f} ms, re-plan median '
+              f'{statistics.median(rp) if rp else math.nan:.1f} ms', flush=True)
     print(_line('warm slide', warm_s))
     print(_line('warm solve_inverse', warm_i) + f' ({failed} goals without an answer)')
+    print(_line('re-plan solve_inverse (the goal just solved, moved 3 % and ±0.02 rad)',
+                replan))
     print(_line('cold slide (a fresh object)', cold_s))
     print(_line('cold solve_inverse (a fresh object)', cold_i))
     ok = statistics.median(warm_s) <= SLIDE_TARGET and statistics.median(warm_i) <= INVERSE_TARGET
