@@ -85,7 +85,7 @@ def timed_ms(fn):
 
 
 def nudged(g, rng):
-    """A re-plan's goal: ``g`` moved by 3 % of its distance, any direction, and ±0.02 rad."""
+    """Return a re-plan's goal: ``g`` moved by 3 % of its distance, any way, and ±0.02 rad."""
     d, h = 0.03 * math.hypot(g[0], g[1]), rng.uniform(-math.pi, math.pi)
     return g[0] + d * math.cos(h), g[1] + d * math.sin(h), g[2] + rng.uniform(-0.02, 0.02)
 
