@@ -71,6 +71,28 @@ def test_answers_do_not_depend_on_the_chunking():
     assert other['single'] == whole['single']
 
 
+def test_a_planar_goal_does_not_depend_on_the_goals_before_it(monkeypatch):
+    # A planar object remembers its inverse roots, and a goal 1 cm from one solved would start
+    # Newton from it: each goal is answered on a fresh copy, so each row is, bit for bit, the
+    # planner's answer on a new object.  The object is built once per process, not per chunk.
+    box = dict(VALUES, **{'object.support': 'polygon', 'object.mass': 0.2})
+    goals = [(0.3, 0.0, 0.2), (0.31, 0.0, 0.2), (0.3, 0.02, 0.25)]     # one strike each
+    made = []
+    make = config.make_object
+    monkeypatch.setattr(config, 'make_object', lambda v: made.append(1) or make(v))
+    whole = evaluate_chunk(box, START, list(enumerate(goals)))
+    again = evaluate_chunk(box, START, list(enumerate(goals)))
+    assert same(again, whole) and whole['strikes'] == [1, 1, 1]
+    assert len(made) <= 1
+    striker, model = config.make_striker(box), config.make_error_model(box, 'planner.error.')
+    for k, goal in enumerate(goals):
+        plan = plan_goal_for(make(box), striker, Pose2D(*START), Pose2D(*goal), model,
+                             position_tolerance=box['goal.position_tolerance'],
+                             angle_tolerance=box['goal.angle_tolerance'],
+                             max_strikes=box['planner.max_strikes'])
+        assert whole['striker_speed_mps'][k] == plan.strikes[0].strike.speed
+
+
 def test_a_scene_goal_on_a_neighbour_is_answered_no_with_its_reason():
     scene = config.load_yaml([config.default_config(), config.default_config('air_hockey.yaml')])
     out = evaluate_chunk(scene, START, [(0, (0.3, 0.0, 0.0)), (1, (0.6, 0.0, 0.5))])

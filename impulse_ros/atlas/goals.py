@@ -2,13 +2,16 @@
 The atlas's work, without Dask: the grid of goals, its chunks, and one goal's answers.
 
 A chunk is a list of (index, goal) pairs; :func:`evaluate_chunk` answers each goal from the
-parameter values alone (it builds the object, striker, error model and world itself, so a
-worker on another machine needs nothing but the values), and every random draw of a goal is
+parameter values alone (it builds the object, striker, error model and world itself, once per
+process, so a worker on another machine needs nothing but the values), each goal on fresh
+copies of the bodies (nothing remembered of another goal), and every random draw of a goal is
 seeded by (seed, goal index): the answers do not depend on the chunking or on which worker
 ran them.  Units are in the column names: ``_m``, ``_rad``, ``_mps`` (m/s).
 """
 from __future__ import annotations
 
+import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -78,11 +81,13 @@ def evaluate_chunk(values, start, items, mc=0, seed=0):
 
     ``values``: the parameter values (:func:`config.load_yaml`); ``start``: (x, y, θ);
     ``items``: [(index, (x, y, θ))]; ``mc``: closed-loop Monte Carlo trials per goal (0: none,
-    the success column is NaN).
+    the success column is NaN).  Each goal is answered on fresh copies of the bodies
+    (:meth:`~..mechanics.Body.fresh_copy`): what they built serves every chunk of the process,
+    what they remember of other goals none.
     """
     models = _models(values)
     start = Pose2D(*start)
-    rows = [evaluate_goal(models, start, Pose2D(*goal), index, mc, seed)
+    rows = [evaluate_goal(_fresh(models), start, Pose2D(*goal), index, mc, seed)
             for index, goal in items]
     return {name: [r[name] for r in rows] for name, _ in COLUMNS}
 
@@ -104,7 +109,24 @@ def warm_up(values):
 
 
 def _models(values):
-    """Build what planning needs from the values: object, striker, model, world, tolerances."""
+    """
+    Return what planning needs from the values: object, striker, model, world, tolerances.
+
+    Built once per process for the same values (:func:`_built`): a planar object's strike
+    table takes 0.2–0.8 s, which every chunk paid again.
+    """
+    return _built(_frozen(values))
+
+
+def _frozen(values):
+    """Return the values as a hashable key: sorted (name, value) pairs, lists as tuples."""
+    return tuple(sorted((k, tuple(v) if isinstance(v, list) else v) for k, v in values.items()))
+
+
+@functools.lru_cache(maxsize=4)
+def _built(key):
+    """Build :func:`_models`'s dictionary from its key (a pure memo of the construction)."""
+    values = {k: list(v) if isinstance(v, tuple) else v for k, v in key}
     return {'obj': config.make_object(values).warm_up(), 'striker': config.make_striker(values),
             'model': config.make_error_model(values, 'planner.error.'),
             'world': world_of(values),
@@ -112,6 +134,15 @@ def _models(values):
                     'angle_tolerance': values['goal.angle_tolerance'],
                     'max_strikes': values['planner.max_strikes']},
             'values': values}
+
+
+def _fresh(models):
+    """Return ``models`` with fresh copies of the object and of the world's neighbours."""
+    world = models['world']
+    if world.neighbours:
+        world = dataclasses.replace(world, neighbours={
+            name: (body.fresh_copy(), pose) for name, (body, pose) in world.neighbours.items()})
+    return dict(models, obj=models['obj'].fresh_copy(), world=world)
 
 
 def plan(models, start, goal):

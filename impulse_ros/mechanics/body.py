@@ -195,6 +195,17 @@ class Body(abc.ABC):
         """Build now what the first slide would otherwise build; returns self."""
         return self
 
+    def fresh_copy(self) -> Body:
+        """
+        Return a copy sharing all this object has built and none of what it remembers.
+
+        A kind that remembers earlier calls (a planar object's inverse roots, which choose
+        where Newton starts) answers through the copy as a new object would, bit for bit:
+        an atlas's goal does not depend on the goals solved before it.  A kind that
+        remembers nothing returns itself.
+        """
+        return self
+
     # -- the slide -----------------------------------------------------------------------------
     @abc.abstractmethod
     def slide_twist(self, vx, vy, omega):

@@ -538,3 +538,19 @@ def test_require_body_passes_bodies_and_refuses_anything_else(body):
     for thing in (object(), POSE, {'mass': 0.1}, None):
         with pytest.raises(TypeError, match=type(thing).__name__):
             require_body(thing)
+
+
+def test_a_fresh_copy_answers_as_a_new_object(body):
+    # It shares what was built and none of what was remembered: after other inverses on the
+    # original (whose remembered roots would start Newton), the copy's inverse is the one a
+    # newly built object gives, bit for bit.
+    name, obj = body
+    goal = (0.21, 0.04, 0.62)
+    for other in ((0.2, 0.04, 0.6), (0.22, 0.03, 0.6)):
+        obj.inverse_twist(*other)
+    copy = obj.fresh_copy()
+    assert copy.inverse_twist(*goal) == _build(name).inverse_twist(*goal)
+    assert (copy.mass, copy.inertia, copy.friction) == (obj.mass, obj.inertia, obj.friction)
+    if name in PLANAR:
+        assert copy.strike_tables is obj.strike_tables and copy.support is obj.support
+        assert copy.recent_roots is not obj.recent_roots

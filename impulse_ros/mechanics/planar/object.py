@@ -154,6 +154,12 @@ class PlanarObject(Body):
             clone._disc = None
         return clone
 
+    def fresh_copy(self):
+        """Return a copy sharing the tables and no remembered slides or roots (:class:`Body`)."""
+        clone = self.with_friction(self.friction)
+        clone.recent_roots = inverse.RecentRoots()
+        return clone
+
     def __repr__(self):
         return (f'PlanarObject.{self.kind}(mass={self.mass}, inertia={self.inertia:.6g}, '
                 f'friction={self.friction}, gravity={self.gravity}, radius={self.radius:.6g})')
