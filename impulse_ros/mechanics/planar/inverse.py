@@ -64,10 +64,15 @@ class RecentRoots:
         self._lock = threading.Lock()
 
     def put(self, goal, mu_g, u, jac):
-        """Remember the root u (scaled) of ``goal`` (x, y, ρθ) [m] at ``mu_g`` [m/s²]."""
+        """
+        Remember the root u (scaled) of ``goal`` (x, y, ρθ) [m] at ``mu_g`` [m/s²].
+
+        Raises ValueError (TypeError) naming what is not finite, positive or of its shape.
+        """
+        root = (_vector('root goal', goal, (3,)), check.positive('root mu_g', mu_g, 'm/s²'),
+                _vector('root unknowns', u, (3,)), _vector('root Jacobian', jac, (3, 3)))
         with self._lock:
-            self._roots.append((np.array(goal, dtype=float), float(mu_g),
-                                np.array(u, dtype=float), np.array(jac, dtype=float)))
+            self._roots.append(root)
 
     def start(self, goal, mu_g, scale):
         """
@@ -101,6 +106,14 @@ class RecentRoots:
         """Forget every root (a benchmark timing a cold inverse clears it first)."""
         with self._lock:
             self._roots.clear()
+
+
+def _vector(name, value, shape):
+    """Return ``value`` as a finite float array of ``shape``, or raise naming it."""
+    arr = check.real_array(name, value)
+    if arr.shape != shape:
+        raise ValueError(f'{name} must have shape {shape}; got {arr.shape}')
+    return arr
 
 
 def scaled_jacobian(obj, jac):
@@ -329,8 +342,11 @@ def _from_root(obj, goal, scale, bound, admissible):
     k = 0
     while k < len(LADDER) - 1 and q * q + 1e-4 * q <= LADDER[k][1]:
         k += 1
-    return newton(obj, u, goal, scale, bound, admissible=admissible, jac=jac,
-                  ladder=LADDER[k:])
+    try:
+        return newton(obj, u, goal, scale, bound, admissible=admissible, jac=jac,
+                      ladder=LADDER[k:])
+    except (ArithmeticError, ValueError):
+        return None     # a root that was none (a slide it cannot follow): start as if cold
 
 
 def _branches(obj, gx, gy, base):

@@ -416,6 +416,27 @@ def test_recent_roots_start_from_the_nearest_within_reach():
     assert roots.start((0.2, 0.0, 0.1), 2.0, 0.2)[0] == pytest.approx([1.0, 0.1, 0.5])
 
 
+def test_a_false_root_costs_slides_and_never_the_answer():
+    # Only the solver remembers roots; one put by hand that is none (or that a slide cannot
+    # follow) leaves Newton where the disc's guess would have: the answer is the same.
+    goal = (0.25, 0.06, 1.2)
+    truth = PlanarObject.barbell(0.2, 0.12, 0.3).solve_inverse(*goal)
+    for u in ((3.0, -2.0, 1.0), (1e300, 1e300, 1e300), (0.0, 0.0, 0.0)):
+        bar = PlanarObject.barbell(0.2, 0.12, 0.3)
+        bar.recent_roots.put((goal[0], goal[1], bar.rho * goal[2]), bar.mu_g, u, np.eye(3))
+        with np.errstate(all='ignore'):
+            assert np.allclose(bar.solve_inverse(*goal), truth, rtol=1e-9, atol=0.0)
+    roots = inverse.RecentRoots()
+    good = [(0.1, 0.0, 0.0), 1.0, (1.0, 0.0, 0.0), np.eye(3)]
+    for k, bad, match in ((0, (math.nan, 0.0, 0.0), 'root goal must be'),
+                          (1, 0.0, 'root mu_g must be'),
+                          (2, (1.0, 0.0), 'root unknowns must have'),
+                          (3, np.eye(2), 'root Jacobian must')):
+        with pytest.raises(ValueError, match=match):
+            roots.put(*(good[:k] + [bad] + good[k + 1:]))
+    roots.put(*good)
+
+
 def test_newton_cuts_a_step_longer_than_the_twist(monkeypatch):
     # A Jacobian 1000x too small asks for a step 1000x too long: a twist that fast slides for
     # seconds (a warm start from a near-singular Jacobian took 7 s).  Cut to |u|, then halved.
