@@ -275,12 +275,17 @@ def strike_table(obj, friction):
 
     The table is built on :func:`table_friction` (μ_s): at most one per step of the ladder.
     Shared with :meth:`PlanarObject.with_friction` copies: use :meth:`StrikeTable.speed_factor`.
+    It is built on the surface ``obj.strike_surface`` whichever copy asks first: its speeds
+    are a fixed ladder, so a table built at another μ holds other rest poses, seeds other
+    chains and would make a plan depend on which copy planned first.
     """
     cache = obj.strike_tables
     key = table_friction(friction)
     with _TABLE_LOCK:   # built once, also when a preparing thread and a planning one ask at once
         if key not in cache:
-            cache[key] = StrikeTable(obj, key)
+            base = obj if obj.friction == obj.strike_surface else \
+                obj.with_friction(obj.strike_surface)
+            cache[key] = StrikeTable(base, key)
         return cache[key]
 
 

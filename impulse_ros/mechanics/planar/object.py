@@ -45,10 +45,11 @@ class PlanarObject(Body):
     'barbell', 'polygon', …), the support's ``points``, ``weights``, ``end_radius``,
     ``vertices`` and ``area`` (None where they do not apply) and ``strike_tables``, the
     planner's cache {striker μ_s: :class:`.chain.StrikeTable`} (:func:`.chain.strike_table`),
+    built on the surface μ ``strike_surface`` (this object's, and its copies' too),
     ``recent_slides``, its last few slides (:class:`.slide.RecentSlides`, one per copy), and
     ``recent_roots``, its last few inverse slides (:class:`.inverse.RecentRoots`).
-    ``support``, ``dynamics``, ``strike_tables`` and ``recent_roots`` are shared by
-    :meth:`with_friction` copies.
+    ``support``, ``dynamics``, ``strike_tables``, ``strike_surface`` and ``recent_roots`` are
+    shared by :meth:`with_friction` copies.
     Body frame REP-103 with the origin at the centre of mass.
     """
 
@@ -72,6 +73,7 @@ class PlanarObject(Body):
         self.support = support
         self.dynamics = support.dynamics(self.rho)
         self.strike_tables = {}
+        self.strike_surface = self.friction
         self.recent_slides = slider.RecentSlides()
         self.recent_roots = inverse.RecentRoots()
         self._disc = None

@@ -129,9 +129,24 @@ def test_a_chain_continued_from_its_first_rest_starts_from_its_own_next_strike(m
         return slide(*args)
     monkeypatch.setattr(inverse, 'slide', counted)
     again = plan_planar_strikes(bar, STRIKER, plans[0].predicted, goal, max_strikes=4)
-    assert len(again) == 1 and len(asked) <= 3
+    assert len(again) == 1 and len(set(asked)) <= 2     # a repeated slide is remembered
     assert again[0].twist == pytest.approx(plans[1].twist, rel=1e-9)
     assert _reached(again[0].predicted, goal, 1e-8, 1e-8)
+
+
+def test_a_plan_does_not_depend_on_which_friction_copy_built_the_strike_table():
+    # The table's speeds are a fixed ladder: built at another μ it holds other rest poses and
+    # seeds another chain (0.135 or 0.149 J where a new object plans 0.134 J).
+    goal, start = Pose2D(0.25, 0.06, 1.2), Pose2D(0.0, 0.0, 0.0)
+    fresh = plan_planar_strikes(PlanarObject.barbell(0.2, 0.12, 0.3), STRIKER, start, goal,
+                                max_strikes=4, tolerance=(5e-3, 0.05))
+    for mu in (0.35, 0.2):
+        bar = PlanarObject.barbell(0.2, 0.12, 0.3)
+        strike_table(bar.with_friction(mu), STRIKER.friction)
+        again = plan_planar_strikes(bar, STRIKER, start, goal, max_strikes=4,
+                                    tolerance=(5e-3, 0.05))
+        assert [p.twist for p in again] == [p.twist for p in fresh]
+        assert strike_table(bar, STRIKER.friction).mu_g == bar.mu_g
 
 
 def test_closed_loop_with_a_perturbed_striker_reaches_goals(bar, box):
