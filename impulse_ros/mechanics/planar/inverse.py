@@ -330,7 +330,8 @@ def _from_root(obj, goal, scale, bound, admissible):
     Newton (u, |residual|, Jacobian) from the nearest remembered root, or None if none is near.
 
     It skips the stages the predictor already meets: it leaves about q² + 10⁻⁴ q of the goal
-    scale for a root q goal scales away (curvature, and a Jacobian of loose slides).
+    scale for a root q goal scales away (curvature, and a Jacobian of loose slides); None too
+    when the first slide misses by ten times that (and by 1e-6 of the goal scale).
     """
     roots = getattr(obj, 'recent_roots', None)
     start = None if roots is None else \
@@ -339,10 +340,16 @@ def _from_root(obj, goal, scale, bound, admissible):
         return None
     u, jac, miss = start
     q = miss / scale
+    expected = q * q + 1e-4 * q
     k = 0
-    while k < len(LADDER) - 1 and q * q + 1e-4 * q <= LADDER[k][1]:
+    while k < len(LADDER) - 1 and expected <= LADDER[k][1]:
         k += 1
     try:
+        # A start far from what its root promises (a false root, put by hand) is not followed:
+        # from it the accurate stage would slide wild twists.  Newton's first slide is this one.
+        r = residual(obj, u, goal, LADDER[k][0])
+        if not math.sqrt(sum(v * v for v in r)) <= max(10.0 * expected, 1e-6) * scale:
+            return None
         return newton(obj, u, goal, scale, bound, admissible=admissible, jac=jac,
                       ladder=LADDER[k:])
     except (ArithmeticError, ValueError):

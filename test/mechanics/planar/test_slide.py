@@ -340,11 +340,16 @@ def test_inverse_of_an_object_without_an_equivalent_disc():
 
 # -- remembered roots (inverse.RecentRoots) ----------------------------------------------------
 def _counting(monkeypatch):
-    """Record the twist (vx, vy, ω) of every slide the inverse asks for."""
+    """
+    Record (vx, vy, ω, tolerance) of every slide the inverse asks for.
+
+    A slide asked again is answered from the object's remembered slides: the slides paid for
+    are the distinct entries.
+    """
     asked = []
 
     def counted(obj, vx, vy, omega, record=None, tol=slider.TOL):
-        asked.append((vx, vy, omega))
+        asked.append((vx, vy, omega, tol))
         return slider.slide(obj, vx, vy, omega, record, tol)
     monkeypatch.setattr(inverse, 'slide', counted)
     return asked
@@ -360,15 +365,15 @@ def test_a_remembered_root_starts_a_nearby_goal_and_finds_the_same_root(shape, m
     obj.solve_inverse(*goal)
     asked = _counting(monkeypatch)
     cold = fresh.solve_inverse(*near)
-    cold_slides = len(asked)
+    cold_slides = len(set(asked))
     del asked[:]
     warm = obj.solve_inverse(*near)
     # The same root to the inverse's tolerance, from fewer slides: the first one asked is the
     # predictor's, 20x nearer the goal than the disc's guess.
     assert np.allclose(warm, cold, rtol=1e-9, atol=0.0)
-    assert len(asked) <= cold_slides - 2
+    assert len(set(asked)) <= cold_slides - 2
     assert obj.slide(*warm) == pytest.approx(near, abs=1e-9)
-    first = np.subtract(obj.slide(*asked[0]), near) * (1.0, 1.0, obj.rho)
+    first = np.subtract(obj.slide(*asked[0][:3]), near) * (1.0, 1.0, obj.rho)
     assert np.linalg.norm(first) <= 1e-3 * math.hypot(*near[:2])
 
 
@@ -380,17 +385,18 @@ def test_friction_copies_share_their_roots_each_at_its_own_friction(monkeypatch)
     assert learnt.recent_roots is bar.recent_roots
     asked = _counting(monkeypatch)
     warm = learnt.solve_inverse(*goal)
-    warm_slides = len(asked)
+    warm_slides = len(set(asked))
+    del asked[:]
     cold = PlanarObject.barbell(0.2, 0.12, 0.3, friction=0.306).solve_inverse(*goal)
     assert np.allclose(warm, cold, rtol=1e-9, atol=0.0)
-    assert warm_slides <= len(asked) - warm_slides - 3
+    assert warm_slides <= len(set(asked)) - 3
     # A surface 10 % off is too far for a root to start from: solved as if cold.
     del asked[:]
     bar.with_friction(0.33).solve_inverse(*goal)
-    far_slides = len(asked)
+    far_slides = len(set(asked))
     del asked[:]
     PlanarObject.barbell(0.2, 0.12, 0.3, friction=0.33).solve_inverse(*goal)
-    assert far_slides == len(asked)
+    assert far_slides == len(set(asked))
 
 
 def test_recent_roots_start_from_the_nearest_within_reach():
@@ -416,16 +422,21 @@ def test_recent_roots_start_from_the_nearest_within_reach():
     assert roots.start((0.2, 0.0, 0.1), 2.0, 0.2)[0] == pytest.approx([1.0, 0.1, 0.5])
 
 
-def test_a_false_root_costs_slides_and_never_the_answer():
+def test_a_false_root_costs_one_slide_and_never_the_answer(monkeypatch):
     # Only the solver remembers roots; one put by hand that is none (or that a slide cannot
-    # follow) leaves Newton where the disc's guess would have: the answer is the same.
+    # follow) costs its first slide, then Newton starts from the disc's guess: the same answer.
     goal = (0.25, 0.06, 1.2)
+    asked = _counting(monkeypatch)
     truth = PlanarObject.barbell(0.2, 0.12, 0.3).solve_inverse(*goal)
-    for u in ((3.0, -2.0, 1.0), (1e300, 1e300, 1e300), (0.0, 0.0, 0.0)):
+    cold = len(set(asked))
+    for u in ((3.0, -2.0, 1.0), (1.3 * truth[0], truth[1], truth[2] / 1.3 * 0.3),
+              (1e300, 1e300, 1e300), (0.0, 0.0, 0.0)):
         bar = PlanarObject.barbell(0.2, 0.12, 0.3)
         bar.recent_roots.put((goal[0], goal[1], bar.rho * goal[2]), bar.mu_g, u, np.eye(3))
+        del asked[:]
         with np.errstate(all='ignore'):
             assert np.allclose(bar.solve_inverse(*goal), truth, rtol=1e-9, atol=0.0)
+        assert len(set(asked)) <= cold + 1
     roots = inverse.RecentRoots()
     good = [(0.1, 0.0, 0.0), 1.0, (1.0, 0.0, 0.0), np.eye(3)]
     for k, bad, match in ((0, (math.nan, 0.0, 0.0), 'root goal must be'),
@@ -447,6 +458,6 @@ def test_newton_cuts_a_step_longer_than_the_twist(monkeypatch):
     asked = _counting(monkeypatch)
     u, nr, _ = inverse.newton(bar, u0, goal, 0.2, jac=jac)
     size = math.sqrt(sum(v * v for v in u0))
-    assert all(math.hypot(vx, vy, bar.rho * w) <= 2.0 * size + 1e-12 for vx, vy, w in asked)
+    assert all(math.hypot(vx, vy, bar.rho * w) <= 2.0 * size + 1e-12 for vx, vy, w, _ in asked)
     assert nr <= 2e-11 * 0.2
     assert bar.slide(u[0], u[1], u[2] / bar.rho) == pytest.approx(goal, abs=1e-9)
