@@ -30,14 +30,17 @@ from .. import validate as check
 from ..body import kinetic_energy
 from ..geometry import TWO_PI, wrap_angle
 
-__all__ = ['ADMIT', 'LADDER', 'NEAR_FRICTION', 'NEAR_ROOT', 'RECENT_ROOTS', 'RecentRoots',
-           'disc_jacobian', 'guess', 'newton', 'remember', 'residual', 'scaled_jacobian',
-           'solve_branch', 'solve_inverse']
+__all__ = ['ADMIT', 'LADDER', 'NEAR_FRICTION', 'NEAR_ROOT', 'NOISE', 'RECENT_ROOTS',
+           'RecentRoots', 'disc_jacobian', 'guess', 'newton', 'remember', 'residual',
+           'scaled_jacobian', 'solve_branch', 'solve_inverse']
 
 #: Newton stages (slide tolerance, residual target per metre of goal): cheap slides while far.
 LADDER = ((1e-6, 1e-5), (LOOSE, 1e-7), (TOL, 2e-11))
 #: Residual per metre of goal within which a loose root is judged by ``admissible``.
 ADMIT = 1e-6
+#: A loose stage's noise floor per metre of goal, in units of its slide tolerance: slides at
+#: 1e-6 miss by up to ~1e-5 m over the spread of shapes and twists.
+NOISE = 100.0
 #: Roots an object (with its friction copies) remembers, :class:`RecentRoots`.
 RECENT_ROOTS = 8
 #: Largest miss of a remembered root's goal, per metre of goal, that Newton starts from.
@@ -231,8 +234,10 @@ def newton(obj, u, goal, scale, bound=math.inf, max_iter=40, admissible=None, ja
     The stages of ``ladder`` (:data:`LADDER` or its tail) share one Jacobian: ``jac`` if
     given (a remembered root's), else the equivalent disc's, then finite differences on loose
     slides when it fails to descend.  Each stage slides at its tolerance until the residual is
-    within its target times the goal ``scale`` [m] or stops falling (its noise floor); the
-    last, accurate one then takes one or two iterations.
+    within its target times the goal ``scale`` [m] or stops falling (its noise floor: no
+    descent along a fresh Newton step, or, within :data:`NOISE` × its tolerance of the goal
+    scale, a step that keeps over half of the residual); the last, accurate one then takes
+    one or two iterations.
     An iterate whose energy is clearly above ``bound`` [J] (another branch's) is given up, and
     so is one that ``admissible`` (given the twist (vx, vy, ω), None: any) refuses before the
     accurate stage: the loose stages leave the twist within ~1e-7 of its root, so what it
@@ -277,7 +282,10 @@ def newton(obj, u, goal, scale, bound=math.inf, max_iter=40, admissible=None, ja
             dx = np.array(un) - u
             df = np.array(rn) - r
             jac = jac + np.outer(df - jac @ dx, dx) / float(dx @ dx)
+            creep = nn > 0.5 * nr
             u, r, nr = un, rn, nn
+            if creep and slide_tol != TOL and nr <= NOISE * slide_tol * scale:
+                break   # creeping down within this stage's own noise: on to finer slides
     if not judged and nr <= ADMIT * scale and not admissible(_twist(obj, u)):
         return u, math.inf, jac
     return u, nr, jac

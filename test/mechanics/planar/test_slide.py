@@ -448,6 +448,17 @@ def test_a_false_root_costs_one_slide_and_never_the_answer(monkeypatch):
     roots.put(*good)
 
 
+def test_a_loose_stage_stops_at_its_noise_floor(monkeypatch):
+    # Near a half turn this barbell's slides at 1e-6 miss by ~1e-5 m, above the stage's target
+    # (1.7e-6 m): Newton crept down 1e-7 m a step through 95 of them (2 s) before going on.
+    bar = PlanarObject.barbell(0.2, 0.12, 0.3)
+    asked = _counting(monkeypatch)
+    goal = (-0.0747, -0.0834, 3.1226)
+    tw = bar.solve_inverse(*goal)
+    assert len({a for a in asked if a[3] == inverse.LADDER[0][0]}) <= 40
+    assert bar.slide(*tw) == pytest.approx(goal, abs=1e-9)
+
+
 def test_newton_cuts_a_step_longer_than_the_twist(monkeypatch):
     # A Jacobian 1000x too small asks for a step 1000x too long: a twist that fast slides for
     # seconds (a warm start from a near-singular Jacobian took 7 s).  Cut to |u|, then halved.
