@@ -30,9 +30,9 @@ from .. import validate as check
 from ..body import kinetic_energy
 from ..geometry import TWO_PI, wrap_angle
 
-__all__ = ['ADMIT', 'LADDER', 'NEAR_FRICTION', 'NEAR_ROOT', 'NOISE', 'RECENT_ROOTS',
-           'RecentRoots', 'disc_jacobian', 'guess', 'newton', 'remember', 'residual',
-           'scaled_jacobian', 'solve_branch', 'solve_inverse']
+__all__ = ['ADMIT', 'LADDER', 'NEAR_ROOT', 'NOISE', 'RECENT_ROOTS', 'RecentRoots',
+           'disc_jacobian', 'guess', 'newton', 'remember', 'residual', 'scaled_jacobian',
+           'solve_branch', 'solve_inverse']
 
 #: Newton stages (slide tolerance, residual target per metre of goal): cheap slides while far.
 LADDER = ((1e-6, 1e-5), (LOOSE, 1e-7), (TOL, 2e-11))
@@ -45,8 +45,6 @@ NOISE = 100.0
 RECENT_ROOTS = 8
 #: Largest miss of a remembered root's goal, per metre of goal, that Newton starts from.
 NEAR_ROOT = 0.25
-#: Largest relative difference of μ g between a remembered root and the slide asked for.
-NEAR_FRICTION = 0.05
 
 
 class RecentRoots:
@@ -58,8 +56,10 @@ class RecentRoots:
     plan solved: a chain's next leg from where its last strike left the object, or the same
     goal after the friction estimate moved.  Newton then starts from the nearest root, one
     predictor step along its Jacobian, and keeps that Jacobian: a few slides where the
-    equivalent disc's guess needs about ten.  The root found is the same to the inverse's
-    tolerance.  Thread-safe (a report's analysis solves alongside the planner).
+    equivalent disc's guess needs about ten.  A root serves any μ exactly: scaling μ g by c
+    and the twist by √c keeps every rest pose (:meth:`.chain.StrikeTable.speed_factor`).
+    The root found is the same to the inverse's tolerance.  Thread-safe (a report's analysis
+    solves alongside the planner).
     """
 
     def __init__(self):
@@ -81,9 +81,9 @@ class RecentRoots:
         """
         Return (u, Jacobian, miss [m]) to start Newton on ``goal`` (x, y, ρθ) at ``mu_g``, or None.
 
-        From the root nearest the goal among those within :data:`NEAR_ROOT` × ``scale`` [m]
-        and :data:`NEAR_FRICTION` of μ g: its predictor step, scaled to the friction asked
-        (distance ∝ speed² / μ, so u ∝ √(μ g) and the Jacobian ∝ 1 / √(μ g)).
+        From the root nearest the goal among those within :data:`NEAR_ROOT` × ``scale`` [m]:
+        its predictor step, scaled to the friction asked (u ∝ √(μ g) reaches the same rest
+        pose, so the Jacobian ∝ 1 / √(μ g)).
         """
         goal = np.asarray(goal, dtype=float)
         best, best_miss = None, NEAR_ROOT * scale
@@ -91,7 +91,7 @@ class RecentRoots:
             roots = list(self._roots)
         for root in roots:
             miss = float(np.linalg.norm(goal - root[0]))
-            if abs(mu_g / root[1] - 1.0) <= NEAR_FRICTION and miss <= best_miss:
+            if miss <= best_miss:
                 best, best_miss = root, miss
         if best is None:
             return None

@@ -142,7 +142,7 @@ class PlanarObject(Body):
         independent of μ), the strike tables (which serve any μ,
         :meth:`.chain.StrikeTable.speed_factor`) and the equivalent disc's symmetric table:
         all are built once, not in every copy.  The remembered inverse slides are shared too:
-        each records its μ, and a root found at a μ near enough starts the next Newton.
+        each records its μ, and serves any other exactly (scaled as the strike tables are).
         """
         friction = check.positive('friction', friction)
         clone = object.__new__(PlanarObject)

@@ -378,25 +378,22 @@ def test_a_remembered_root_starts_a_nearby_goal_and_finds_the_same_root(shape, m
 
 
 def test_friction_copies_share_their_roots_each_at_its_own_friction(monkeypatch):
+    # μ g × c with the twist × √c keeps every rest pose, so a root solved at one friction
+    # starts the same goal at any other exactly: the predictor is the root, scaled.
     bar = PlanarObject.barbell(0.2, 0.12, 0.3, friction=0.3)
     goal = (0.2, -0.05, -0.8)
     bar.solve_inverse(*goal)
-    learnt = bar.with_friction(0.306)             # the estimate moved by 2 %
-    assert learnt.recent_roots is bar.recent_roots
     asked = _counting(monkeypatch)
-    warm = learnt.solve_inverse(*goal)
-    warm_slides = len(set(asked))
-    del asked[:]
-    cold = PlanarObject.barbell(0.2, 0.12, 0.3, friction=0.306).solve_inverse(*goal)
-    assert np.allclose(warm, cold, rtol=1e-9, atol=0.0)
-    assert warm_slides <= len(set(asked)) - 3
-    # A surface 10 % off is too far for a root to start from: solved as if cold.
-    del asked[:]
-    bar.with_friction(0.33).solve_inverse(*goal)
-    far_slides = len(set(asked))
-    del asked[:]
-    PlanarObject.barbell(0.2, 0.12, 0.3, friction=0.33).solve_inverse(*goal)
-    assert far_slides == len(set(asked))
+    for mu in (0.306, 0.45):                    # the estimate moved by 2 %, or by half
+        learnt = bar.with_friction(mu)
+        assert learnt.recent_roots is bar.recent_roots
+        del asked[:]
+        warm = learnt.solve_inverse(*goal)
+        warm_slides = len(set(asked))
+        del asked[:]
+        cold = PlanarObject.barbell(0.2, 0.12, 0.3, friction=mu).solve_inverse(*goal)
+        assert np.allclose(warm, cold, rtol=1e-9, atol=0.0)
+        assert warm_slides <= 2 and len(set(asked)) >= 6
 
 
 def test_recent_roots_start_from_the_nearest_within_reach():
@@ -409,11 +406,10 @@ def test_recent_roots_start_from_the_nearest_within_reach():
     assert miss == pytest.approx(math.hypot(0.01, 0.01))
     assert u == pytest.approx(np.array([1.0, 0.1, 0.5]) + np.linalg.solve(jac, [0.01, 0.01, 0]))
     assert np.array_equal(got_jac, jac)
-    # At 4 % more friction: speeds × √1.04, the Jacobian ÷ √1.04.
+    # At 4 % more friction: speeds × √1.04, the Jacobian ÷ √1.04 (exactly, at any friction).
     u2, jac2, _ = roots.start((0.21, 0.01, 0.1), 2.08, 0.2)
     assert u2 == pytest.approx(math.sqrt(1.04) * np.array(u))
     assert jac2 == pytest.approx(jac / math.sqrt(1.04))
-    assert roots.start((0.21, 0.01, 0.1), 2.2, 0.2) is None      # friction 10 % off
     assert roots.start((0.2, 0.1, 0.1), 2.0, 0.2) is None        # half the goal scale away
     # A nearly singular Jacobian would ask for a step longer than half the root: not trusted.
     roots.clear()
