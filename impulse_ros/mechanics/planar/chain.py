@@ -435,7 +435,7 @@ def solve_legs(obj, table, feats, u0, goal, max_iter=30, bound=math.inf, accept=
     got = _refine(chain, u0, max_iter, bound, accept, min_drop)
     if got is not None and chain.slide_jacobians is not None:
         for tw, jac in zip(got[1], chain.slide_jacobians):
-            remember(obj, tw, _rest(obj, tw), jac)
+            remember(obj, tw, _rest(obj, tw), jac)     # the chain's last slides: remembered
     return got
 
 
