@@ -124,7 +124,7 @@ def run(time_scale, goals, rate=200.0, learn=False, extra=(), floor=False):
             if floor:
                 continue
             _spin_until(ex, lambda: client.outcome() is not None, 60)
-            # This process lags a 1000 Hz stream on two cores by up to a few tenths of a
+            # This process can lag the odometry on two cores by a few tenths of a
             # second: the rest is the truth's odometry once what was stamped after the
             # outcome has arrived (at 500x the slide is over long before).
             done = time.time()
@@ -174,9 +174,11 @@ def main(argv=None):
                   f'once, the same sim and client): median {floor[0]:.2f} ms, p99 '
                   f'{floor[1]:.2f} ms, max {floor[2]:.2f} ms; the planner adds a median '
                   f'{ours[0] - floor[0]:.2f} ms')
-        some = goals[:8]
-        _, wall_rt, rest_rt = run(1.0, some, rate=1000.0, extra=shape)
-        _, wall_fast, rest_fast = run(500.0, some, rate=1000.0, extra=shape)
+        some = goals[:16]
+        # At the latency runs' 200 Hz: the sim publishes each rest when it is due, not on a
+        # tick, and a faster tick would only load the two cores the three processes share.
+        _, wall_rt, rest_rt = run(1.0, some, extra=shape)
+        _, wall_fast, rest_fast = run(500.0, some, extra=shape)
         timed = [(w1, w2) for w1, w2 in zip(wall_rt, wall_fast) if w1 and w2]
         wall_rt, wall_fast = [w for w, _ in timed], [w for _, w in timed]
         ratios = [w1 / w2 for w1, w2 in timed]
@@ -184,7 +186,7 @@ def main(argv=None):
         da = max(abs(r1[2] - r2[2]) for r1, r2 in zip(rest_rt, rest_fast))
         if not timed:
             print(f'slide wall time: the odometry of all {len(some)} slides was lost in one of '
-                  f'the runs (1000 Hz on a loaded machine); rest poses differ by at most '
+                  f'the runs (on a loaded machine); rest poses differ by at most '
                   f'{dp:.1e} m, {da:.1e} rad')
             return 1
         print(
@@ -196,7 +198,8 @@ def main(argv=None):
             f'rest poses differ by at most {dp:.1e} m, {da:.1e} rad'
         )
         print(
-            '(at 500x the slide itself takes ~1 ms; the rest is the sim tick and executor latency)'
+            '(at 500x the slide itself takes ~1 ms; the rest is the command on its way to the sim '
+            'and the three processes sharing two cores)'
         )
     finally:
         rclpy.shutdown()

@@ -17,6 +17,7 @@ node wires them to topics, parameters and timers.
 from __future__ import annotations
 
 from dataclasses import dataclass
+import math
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Pose2D as Pose2DMsg
@@ -60,6 +61,9 @@ class SimPuckNode(Node):
         self._flood = LogThrottle()   # a flood of refusals is logged in part, counted whole
         self._last_tick = self.get_clock().now()
         self._tick_timer = self._publish_timer = None
+        # A slide's end is published when it is due, not at the next tick: at a fast
+        # sim.time_scale a whole slide is shorter than a tick.
+        self._rest_timer = self.create_timer(1.0, self._on_rest_due, autostart=False)
         self.pose_pub = self.create_publisher(Pose2DMsg, 'puck/pose', 10)
         self.odom_pub = self.create_publisher(Odometry, 'puck/odom', 10)
         self.diag_pub = self.create_publisher(DiagnosticArray, 'diagnostics', 10)
@@ -119,6 +123,7 @@ class SimPuckNode(Node):
                               v['sim.pose_dropout'], v['sim.pose_latency'],
                               v['sim.pose_outliers'])
         self._place_surroundings(setup)
+        self._schedule_rest()       # sim.time_scale may have changed under a slide
         rates = ('sim.rate', 'sim.publish_rate')
         if previous is None or any(previous.values[k] != v[k] for k in rates):
             for timer in (self._tick_timer, self._publish_timer):
@@ -195,6 +200,7 @@ class SimPuckNode(Node):
             self._refused(self.gate.refuse('physics', str(exc), request.stamp))
             return
         self.gate.accept()
+        self._schedule_rest()
         self._publish_counts('accepted')
         self.get_logger().info(   # after what it says is out: a line costs rclpy ~0.5 ms
             f'strike {self.puck.strikes} ({self.puck.last_struck}): v0={hit.speed:.4f} m/s '
@@ -243,6 +249,7 @@ class SimPuckNode(Node):
             self._ignored(topic, str(exc))
             return
         (self.tracker if name == 'puck' else self.neighbour_trackers[name]).clear()
+        self._schedule_rest()       # a teleport ends the slide under way
         self.get_logger().info(f'{name} teleported to ({pose.x:.3f}, {pose.y:.3f}, '
                                f'{pose.theta:.3f})')
         self._publish()
@@ -259,6 +266,21 @@ class SimPuckNode(Node):
         self.sim_time += (now - self._last_tick).nanoseconds * 1e-9 * \
             self.setup.values['sim.time_scale']
         self._last_tick = now
+
+    def _schedule_rest(self):
+        """Tick once when the slide under way is due to end (wall time; none when paused)."""
+        self._rest_timer.cancel()
+        ends, scale = self.puck.ends_at, self.setup.values['sim.time_scale']
+        if ends is None or scale <= 0.0:
+            return
+        # 1 µs late rather than early: the tick then finds the slide over.
+        delay_ns = math.ceil(max(ends - self.sim_time, 0.0) / scale * 1e9) + 1000
+        self._rest_timer.timer_period_ns = delay_ns
+        self._rest_timer.reset()
+
+    def _on_rest_due(self):
+        self._rest_timer.cancel()
+        self._tick()
 
     def _tick(self):
         self._advance()

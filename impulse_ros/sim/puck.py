@@ -180,6 +180,11 @@ class SimulatedPuck:
         """Whether a slide is under way."""
         return self.slide is not None
 
+    @property
+    def ends_at(self):
+        """Time [s] (the sim's clock) at which the slide under way ends; None when none is."""
+        return None if self.slide is None else self.slide.t0 + self.slide.duration
+
     def inward_normal(self, contact):
         """
         Yaw [rad] of the inward normal at ``contact`` on the struck object now; None off all.

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.parameter import Parameter
+from rogue import NS, Rig
 from ros_harness import Loop
 
 
@@ -217,6 +218,27 @@ def test_sim_rejects_bad_strikes_and_teleports(loop):
         o.twist.twist.linear.y < 0 and abs(o.twist.twist.linear.x) < 1e-9 for o in moving
     )
     assert all(o.child_frame_id == 'puck' and o.header.frame_id == 'odom' for o in odoms)
+
+
+def test_sim_publishes_a_slides_rest_when_it_is_due_not_at_the_next_tick():
+    # One tick a second at 1000x: each 0.1 s slide is over 0.1 ms after its strike.  Each
+    # strike follows the previous rest at once, so a rest published on a tick would come
+    # ~1 s after its strike.
+    rig = Rig(**{'sim.time_scale': 1000.0, 'sim.rate': 1.0, 'sim.publish_rate': 1.0})
+    try:
+        for k in range(3):
+            stamp = rig.strike(speed=0.3, settle=0.0)
+            sent = stamp.sec * NS + stamp.nanosec
+
+            def at_rest():
+                return any(o.header.stamp.sec * NS + o.header.stamp.nanosec > sent
+                           and o.twist.twist.linear.x == 0.0 and rig.sim.puck.strikes == k + 1
+                           and not rig.sim.puck.sliding for o in rig.odoms)
+            assert rig.spin_until(at_rest, 0.4), f'strike {k + 1}: no rest within 0.4 s'
+            rest = rig.sim.puck.pose
+            assert rig.odoms[-1].pose.pose.position.x == rest.x
+    finally:
+        rig.close()
 
 
 @pytest.mark.parametrize('node_cls', [PlannerNode, SimPuckNode])

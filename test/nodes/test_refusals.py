@@ -525,8 +525,9 @@ def test_sim_rate_set_at_run_time_rebuilds_its_timer(rig):
     rig.sim._tick = lambda: (ticks.append(1), tick())   # what a rebuilt timer will call
     (res,) = rig.set_params(SIM, {'sim.rate': 10.0})
     assert res.successful, res.reason
-    periods = sorted(t.timer_period_ns for t in rig.sim.timers)
-    assert periods == [NS // 100, NS // 10]             # publish at 100 Hz, tick at 10 Hz; no leak
+    periods = sorted(t.timer_period_ns for t in rig.sim.timers if not t.is_canceled())
+    assert periods == [NS // 100, NS // 10]             # publish at 100 Hz, tick at 10 Hz
+    assert len(list(rig.sim.timers)) == 3               # and the slide's end (idle): no leak
     rig.spin_for(0.2)
     del ticks[:]
     rig.spin_for(2.0)

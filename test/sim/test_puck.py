@@ -202,6 +202,19 @@ def test_a_slide_passed_over_in_one_step_ends_at_its_rest_unsampled():
     assert struck[0][1:] == struck[1][1:] == (struck[0][1], (0.0, 0.0), 0.0)
 
 
+def test_ends_at_is_when_the_slide_or_the_scene_comes_to_rest():
+    ring = SlidingObject(0.17, 0.03165, support='ring')
+    for table, others in ((None, {}), (Table((-0.98, -0.52, 0.98, 0.52)),
+                                       {'other': (ring, Pose2D(0.4, 0.0, 0.0))})):
+        sim = SimulatedPuck(ring, Striker(), Pose2D(0.0, 0.0, 0.0))
+        sim.set_surroundings(table, others)
+        assert sim.ends_at is None
+        _, duration = sim.strike(2.5, (-0.03165, 0.0), (2.0, 0.0))
+        assert sim.ends_at == 2.5 + duration
+        assert not sim.advance(math.nextafter(sim.ends_at, 0.0)) and sim.sliding
+        assert sim.advance(sim.ends_at) and sim.ends_at is None
+
+
 def test_a_slide_whose_samples_fail_ends_at_its_rest_and_raises_nothing(monkeypatch):
     ring = SlidingObject(0.17, 0.038, support='ring', friction=0.25)
     start = Pose2D(0.1, -0.2, 0.4)
