@@ -7,12 +7,15 @@ it), with the accuracy of both against a tight reference; then closed-loop multi
 planning over random goals (optional argument: the number of goals, default 30), where
 each re-plan may end with one strike that lands within a quarter of the tolerance.  Targets
 (issue 11): slide median ≤ 2 ms, solve_inverse median ≤ 20 ms, round trip ≤ 1e-9 m; absolute
-times on a shared machine, so the ratios to the baseline in the same run say more.
+times on a shared machine, so the ratios to the baseline in the same run say more.  Last, the
+slides a cold first plan integrates (issue 19's first plan ≤ 20 ms rests on their count).
     python benchmarks/bench_planar.py [goals]
 """
 from __future__ import annotations
 
+import cProfile
 import math
+import pstats
 import random
 import statistics
 import sys
@@ -31,6 +34,7 @@ from scipy.integrate import solve_ivp
 
 BOX = [(-0.06, -0.02), (0.06, -0.02), (0.06, 0.02), (-0.06, 0.02)]
 SLIDE_TARGET, INVERSE_TARGET, ROUND_TRIP_TARGET = 2.0, 20.0, 1e-9   # [ms], [ms], [m]
+FIRST_PLAN_TARGET = 20.0    #: [ms] a first plan's median (issue 19)
 TWISTS = [(1.0, 0.2, 3.0), (0.5, 0.0, 20.0), (1.0, 0.0, 0.5), (0.5, 0.1, -5.0), (0.3, 0.0, 15.0)]
 GOALS = [(0.3, 0.05, 1.0), (0.2, -0.1, -2.0), (0.05, 0.02, 3.0), (0.15, 0.1, -0.3)]
 
@@ -137,6 +141,49 @@ def planning(obj, name, goals=30, noise=0.0, seed=1):
           f'(once per object)')
 
 
+def first_plan_floor(obj, name, slide_ms, goals=30, seed=1):
+    """
+    Print the slides a cold first plan integrates and their share of its time (cProfile).
+
+    The goals are drawn as :func:`planning` draws them; each plan starts with nothing
+    remembered.  A first plan within FIRST_PLAN_TARGET would need slides of the target over
+    that count each, beside ``slide_ms``, this run's median slide at the default tolerance.
+    """
+    striker = Striker(0.3, 0.5, 3.0)
+    rng = random.Random(seed)
+    counts, legs, share = [], [], []
+    for _ in range(goals):
+        d, h = rng.uniform(0.1, 0.5), rng.uniform(-math.pi, math.pi)
+        pose = Pose2D(0.0, 0.0, rng.uniform(-math.pi, math.pi))
+        goal = Pose2D(d * math.cos(h), d * math.sin(h), rng.uniform(-math.pi, math.pi))
+        obj.recent_slides.clear()
+        obj.recent_roots.clear()
+        prof = cProfile.Profile()
+        t0 = time.perf_counter()
+        prof.enable()
+        try:
+            legs.append(len(plan_planar_strikes(obj, striker, pose, goal, max_strikes=4,
+                                                tolerance=(2e-3, 0.02))))
+        except InfeasibleStrike:
+            legs.append(0)
+        finally:
+            prof.disable()
+        spent = time.perf_counter() - t0
+        rows = [v for (f, _, fn), v in pstats.Stats(prof).stats.items()
+                if fn == '_slide' and f.endswith('slide.py')]
+        counts.append(sum(v[1] for v in rows))
+        share.append(sum(v[3] for v in rows) / spent)
+    one = [c for c, k in zip(counts, legs) if k == 1]
+    more = [c for c, k in zip(counts, legs) if k > 1]
+    med = statistics.median(counts)
+    print(f'{name} cold first plans ({len(one)} of one strike, {len(more)} of more): '
+          f'{med:.0f} slides at the median ({statistics.median(one or [0]):.0f} for one '
+          f'strike, {statistics.median(more or [0]):.0f} for more), '
+          f'{100 * statistics.median(share):.0f} % of the time in them (profiled); a first '
+          f'plan of {FIRST_PLAN_TARGET:g} ms would need slides of {FIRST_PLAN_TARGET / med:.2f} '
+          f'ms (median slide here {slide_ms:.2f} ms)')
+
+
 def main():
     t0 = time.perf_counter()
     box = PlanarObject.polygon(BOX, 0.2)
@@ -147,7 +194,7 @@ def main():
           f'built in {built:.0f} ms (table max error {box.table.max_error:.1e}, every cell)')
     bar = PlanarObject.barbell(0.2, 0.12, 0.3)
     bar.equivalent_disc()
-    ok = True
+    ok, slide_ms = True, {}
     for name, obj in (('barbell 0.3', bar), ('box 0.12x0.04', box)):
         ours = [_median_ms(lambda tw=tw: obj.slide(*tw), 15, obj) for tw in TWISTS]
         base = [_median_ms(lambda tw=tw: baseline_slide(obj, *tw), 2) for tw in TWISTS[:3]]
@@ -176,12 +223,14 @@ def main():
               f'{rt:.1e} m; root+solve_ivp baseline {tb:.0f} ms (one goal, residual '
               f'{np.max(np.abs(obj.slide(*sol) - np.array(g))):.1e}); ratio {tb / mi:.0f}x')
         ok &= mo <= SLIDE_TARGET and mi <= INVERSE_TARGET and rt <= ROUND_TRIP_TARGET
+        slide_ms[name] = mo
     print(f'targets (issue 11: slide median ≤ {SLIDE_TARGET:g} ms, solve_inverse median ≤ '
           f'{INVERSE_TARGET:g} ms, round trip ≤ {ROUND_TRIP_TARGET:g}): '
           f'{"met" if ok else "NOT met (absolute times: judge them by the ratios under load)"}')
     for name, obj in (('barbell 0.3', bar), ('box 0.12x0.04', box)):
         planning(obj, name, goals=int(sys.argv[1]) if len(sys.argv) > 1 else 30)
         planning(obj, name, goals=int(sys.argv[1]) if len(sys.argv) > 1 else 30, noise=0.03)
+        first_plan_floor(obj, name, slide_ms[name])
     return 0 if ok else 1
 
 
