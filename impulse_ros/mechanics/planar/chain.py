@@ -464,6 +464,8 @@ def _refine(chain, u0, max_iter, bound, accept, min_drop):
             nr = float(np.linalg.norm(cur[0]))
         if itol is None and nr <= tol:
             return u, cur[1]
+        if itol is not None and it == max_iter - 1:
+            return None             # a step on loose slides that no check would see
         if it == 5 and nr > 0.05 * start_nr:
             return None             # not converging from this seed: let the next one try
         if _energy(obj, cur[1]) > bound * (1.0 + 3.0 * nr / scale):
