@@ -412,7 +412,7 @@ def _accepted(chain, u, cur, itol, accept):
 
 
 def solve_legs(obj, table, feats, u0, goal, max_iter=30, bound=math.inf, accept=None,
-               min_drop=None):
+               min_drop=None, reach=None):
     """
     Refine the strike parameters of a chain (see module docstring) to reach ``goal``.
 
@@ -427,19 +427,22 @@ def solve_legs(obj, table, feats, u0, goal, max_iter=30, bound=math.inf, accept=
     residual (x [m], y [m], R × θ [m]), may end the iteration early on accurate slides: a chain
     that comes near enough (a last strike within tolerance, where no exact one exists).
     ``min_drop`` (a fraction) gives up as soon as an accepted step leaves more than that
-    fraction of the residual (a chain stalling short of an unreachable goal).
+    fraction of the residual (a chain stalling short of an unreachable goal), and ``reach``
+    [m] after the first step when even quadratic convergence from its rate (each later step
+    squaring the last one's ratio) would leave the residual above it within ``max_iter``
+    (later steps are damped, their rates erratic: they are not judged).
     A converged chain's strikes are remembered as inverse slides (:func:`.inverse.remember`):
     re-planned from where the first strike left the object, the next one starts from its own.
     """
     chain = _Chain(obj, table, feats, goal)
-    got = _refine(chain, u0, max_iter, bound, accept, min_drop)
+    got = _refine(chain, u0, max_iter, bound, accept, min_drop, reach)
     if got is not None and chain.slide_jacobians is not None:
         for tw, jac in zip(got[1], chain.slide_jacobians):
             remember(obj, tw, _rest(obj, tw), jac)     # the chain's last slides: remembered
     return got
 
 
-def _refine(chain, u0, max_iter, bound, accept, min_drop):
+def _refine(chain, u0, max_iter, bound, accept, min_drop, reach=None):
     """Return (parameters, twists) of :func:`solve_legs`'s iteration on ``chain``, or None."""
     obj, goal = chain.obj, chain.goal
     u = [list(v) for v in u0]
@@ -494,6 +497,8 @@ def _refine(chain, u0, max_iter, bound, accept, min_drop):
         nn = float(np.linalg.norm(new[0]))
         if min_drop is not None and nn > min_drop * nr:
             return None             # stalling: this goal is out of the chain's reach
+        if reach is not None and it == 0 and nn * (nn / nr) ** (2 ** (max_iter - 1) - 2) > reach:
+            return None             # even converging quadratically from here: out of reach
         if nn > 0.1 * nr:
             jac = None              # slow progress: refresh the Jacobian
         lm *= 0.3

@@ -230,10 +230,10 @@ class _Search:
         return [(e, f, u) for e, _, f, u in sorted(rated)]
 
     def attempt(self, feats, seed, bound=math.inf, accept=None, within=None, max_iter=30,
-                min_drop=None):
+                min_drop=None, reach=None):
         """Refine a seed; (plans, energy) when its chain ends within ``within`` of the goal."""
         got = solve_legs(self.obj, self.table, feats, seed, self.rel, bound=bound,
-                         accept=accept, max_iter=max_iter, min_drop=min_drop)
+                         accept=accept, max_iter=max_iter, min_drop=min_drop, reach=reach)
         if got is None:
             return None
         try:
@@ -255,10 +255,11 @@ class _Search:
 
         def close(r):
             return math.hypot(r[0], r[1]) <= tol_p and abs(r[2]) <= tol_a * weight
-        best = None
+        # Within ``close`` only if |r| ≤ reach: a chain's first step can rule that out.
+        best, reach = None, math.hypot(tol_p, tol_a * weight)
         for _, feats, seed in self.seeds(1, 1):
             got = self.attempt(feats, seed, math.inf if best is None else best[1], close,
-                               (tol_p, tol_a), NEAR_ITER, NEAR_DROP)
+                               (tol_p, tol_a), NEAR_ITER, NEAR_DROP, reach)
             if got is not None and (best is None or got[1] < best[1]):
                 best = got
         return best

@@ -3,8 +3,8 @@ import math
 
 from impulse_ros.mechanics import Pose2D
 from impulse_ros.mechanics.planar import inverse, slide as slider
-from impulse_ros.mechanics.planar.chain import FRICTION_STEP, leg_twist, strike_table, TABLE_TOL
-from impulse_ros.mechanics.planar.chain import table_friction
+from impulse_ros.mechanics.planar.chain import FRICTION_STEP, leg_twist, solve_legs, strike_table
+from impulse_ros.mechanics.planar.chain import table_friction, TABLE_TOL
 from impulse_ros.mechanics.planar.impact import approach_blocked, planar_impact, strike_for_twist
 from impulse_ros.mechanics.planar.object import PlanarObject
 from impulse_ros.mechanics.planar.plan import plan_planar_strike, plan_planar_strikes
@@ -215,6 +215,28 @@ def test_a_goal_just_off_the_single_strike_slab_ends_with_one_near_strike():
     assert not _reached(near[0].predicted, goal, 1e-6, 1e-6)
     assert _reached(_play(bar, start, near[0].strike, striker=striker), goal, 0.25 * tol[0],
                     0.25 * tol[1])
+
+
+def test_a_near_strike_out_of_reach_is_given_up_after_its_first_step(bar, monkeypatch):
+    # Four Gauss-Newton steps from the table's nearest single strike: for a goal that needs
+    # two strikes the first step's rate says that even quadratic convergence from there would
+    # not come within reach (the goal just off the slab above still ends in one strike).
+    table = strike_table(bar, STRIKER.friction)
+    goal = (0.25, 0.06, 1.2)
+    (feats, seed), = table.seeds(goal, 1, STRIKER, 1)
+    slide, paid = slider.slide, {}
+    for reach in (None, 1e-3):
+        asked = []
+
+        def counted(obj, vx, vy, omega, record=None, tol=slider.TOL):
+            asked.append((vx, vy, omega, tol))
+            return slide(obj, vx, vy, omega, record, tol)
+        monkeypatch.setattr('impulse_ros.mechanics.planar.chain.slide', counted)
+        monkeypatch.setattr(slider, 'slide', counted)     # the Jacobian's differences
+        assert solve_legs(bar, table, feats, seed, goal, max_iter=4, min_drop=0.9, reach=reach,
+                          accept=lambda r: math.hypot(*r) <= 1e-3) is None
+        paid[reach] = len(set(asked))
+    assert paid[1e-3] == 4 < paid[None]      # the seed, one Jacobian (two), the first step
 
 
 def test_a_refused_turn_leaves_the_other_one_to_a_single_strike():
