@@ -38,6 +38,9 @@ __all__ = ['ADMIT', 'LADDER', 'NEAR_ROOT', 'NOISE', 'RECENT_ROOTS', 'RecentRoots
 LADDER = ((1e-6, 1e-5), (LOOSE, 1e-7), (TOL, 2e-11))
 #: Residual per metre of goal within which a loose root is judged by ``admissible``.
 ADMIT = 1e-6
+#: After the first stage a root is judged early, its neighbourhood of this radius [of |u|]
+#: refused as a whole, when the Newton step left is within EARLY_STEP |u| (:func:`newton`).
+EARLY_WITHIN, EARLY_STEP = 1e-3, 1e-4
 #: A loose stage's noise floor per metre of goal, in units of its slide tolerance: slides at
 #: 1e-6 miss by up to ~1e-5 m over the spread of shapes and twists.
 NOISE = 100.0
@@ -239,15 +242,22 @@ def newton(obj, u, goal, scale, bound=math.inf, max_iter=40, admissible=None, ja
     scale, a step that keeps over half of the residual); the last, accurate one then takes
     one or two iterations.
     An iterate whose energy is clearly above ``bound`` [J] (another branch's) is given up, and
-    so is one that ``admissible`` (given the twist (vx, vy, ω), None: any) refuses before the
-    accurate stage: the loose stages leave the twist within ~1e-7 of its root, so what it
-    refuses with a margin the accurate slides cannot bring back (a strike's cone, say).  A
-    start already that near (a ladder of the accurate stage alone) is judged at its root.
+    so is one that ``admissible`` refuses before the accurate stage: the loose stages leave
+    the twist within ~1e-7 of its root, so what it refuses with a margin the accurate slides
+    cannot bring back (a strike's cone, say).  ``admissible(twist, within=None)`` (None: any)
+    says whether the twist (vx, vy, ω) or one within ``within`` |u| of it (None: its own
+    margin, ≤ EARLY_STEP) is admissible; it is asked first after the first stage
+    (:func:`_refused_early`).  A start already near its root (a ladder of the accurate
+    stage alone) is judged at its root.
     Returns (u, |residual|, Jacobian), the residual infinite when given up.
     """
     tried_disc, fresh, nr, judged = jac is not None, False, math.inf, admissible is None
+    r = None
     for slide_tol, target in ladder:
         # Only a twist the loose stages brought near its root is judged (else continuation).
+        if slide_tol == LOOSE and not judged and r is not None and jac is not None \
+                and _refused_early(obj, u, r, jac, admissible):
+            return u, math.inf, jac
         if slide_tol == TOL and not judged and nr <= ADMIT * scale:
             if not admissible(_twist(obj, u)):
                 return u, math.inf, jac
@@ -289,6 +299,25 @@ def newton(obj, u, goal, scale, bound=math.inf, max_iter=40, admissible=None, ja
     if not judged and nr <= ADMIT * scale and not admissible(_twist(obj, u)):
         return u, math.inf, jac
     return u, nr, jac
+
+
+def _refused_early(obj, u, r, jac, admissible):
+    """
+    Whether ``admissible`` refuses every twist within EARLY_WITHIN |u| of a first-stage root.
+
+    Asked only when the Newton step left, |J⁻¹ r|, is within EARLY_STEP |u|: the root then
+    lies well inside that neighbourhood, and so does any twist the judgment of the loose root
+    (within its own margin ≤ EARLY_STEP |u|) would admit, where the edge of the admissible
+    twists is flat on that scale.  A root refused here (a strike far outside the cone) saves
+    the loose stage's slides.
+    """
+    try:
+        left = float(np.linalg.norm(np.linalg.solve(jac, r)))
+    except np.linalg.LinAlgError:
+        return False
+    if not left <= EARLY_STEP * math.sqrt(sum(v * v for v in u)):
+        return False
+    return not admissible(_twist(obj, u), EARLY_WITHIN)
 
 
 def _twist(obj, u):

@@ -71,17 +71,20 @@ class _Strikable:
     and refuses it when the twist and its six neighbours ±PROBE λ along (vx, vy, ρω) all
     have no strike (λ = |(vx, vy, ρω)|), so that no twist within PROBE λ/√3 of it has one
     where the edge of the strikable twists is flat on that scale; polishing moves the root
-    ~1e-7 λ.  ``reasons`` keeps why each refused twist had no strike.
+    ~1e-7 λ.  Asked ``within`` a wider radius (a fraction of λ: a root judged early, before
+    the loose stage), its neighbours lie that far.  ``reasons`` keeps why each refused twist
+    had no strike.
     """
 
     def __init__(self, obj, striker, start):
         self.obj, self.striker, self.start = obj, striker, start
         self.reasons = []
 
-    def __call__(self, tw):
+    def __call__(self, tw, within=None):
         """Return True when ``tw`` (vx, vy [m/s], ω [rad/s]) or a neighbour has a strike."""
         rho = self.obj.rho
-        h = PROBE * math.sqrt(tw[0] ** 2 + tw[1] ** 2 + (rho * tw[2]) ** 2)
+        h = (PROBE if within is None else within) * \
+            math.sqrt(tw[0] ** 2 + tw[1] ** 2 + (rho * tw[2]) ** 2)
         probes = [tw]
         for k, step in ((0, h), (1, h), (2, h / rho)):
             for sign in (1.0, -1.0):

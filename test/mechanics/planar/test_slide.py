@@ -250,17 +250,21 @@ def test_inverse_admissible_refuses_a_turn_before_polishing_it():
     goal = (0.15, 0.03, 2.0)
     asked = []
 
-    def spin_left(tw):
-        asked.append(tw)
+    def spin_left(tw, within=None):
+        asked.append((tw, within))
         return tw[2] < 0.0
     tw = inverse.solve_inverse(obj, *goal, admissible=spin_left)
     assert tw[2] < 0.0 and obj.slide(*tw)[2] == pytest.approx(goal[2] - 2 * math.pi, abs=1e-9)
     assert tw == obj.solve_inverse(goal[0], goal[1], goal[2] - 2 * math.pi, branches=False)
-    # Each turn is judged once, on its loose root (within ~1e-7 of the polished twist).
+    # The near turn is refused as a whole neighbourhood after the first stage (its iterate
+    # within 1e-4 of the polished twist), before any loose slide; the far one is asked then
+    # too, and again on its loose root (within ~1e-7 of the polished twist).
     near = obj.solve_inverse(*goal)
-    assert len(asked) == 2 and np.allclose(asked[0], near, rtol=1e-5)
+    early = inverse.EARLY_WITHIN
+    assert [w for _, w in asked] == [early, early, None]
+    assert np.allclose(asked[0][0], near, rtol=1e-4) and np.allclose(asked[2][0], tw, rtol=1e-6)
     with pytest.raises(ValueError, match='refused'):
-        inverse.solve_inverse(obj, *goal, admissible=lambda tw: False)
+        inverse.solve_inverse(obj, *goal, admissible=lambda tw, within=None: False)
 
 
 @pytest.mark.parametrize('shape', ['barbell', 'box'])
