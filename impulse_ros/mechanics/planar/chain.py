@@ -55,7 +55,7 @@ from scipy.spatial import cKDTree
 
 from .impact import approach_blocked, striker_velocity
 from .inverse import remember
-from .slide import rest_jacobian, slide, TOL
+from .slide import LOOSE, rest_jacobian, slide, TOL
 from .support import EDGE_END
 from ..body import kinetic_energy
 from ..geometry import wrap
@@ -63,7 +63,7 @@ from ..striker import Infeasibility, InfeasibleStrike
 
 __all__ = ['StrikeTable', 'features', 'leg_geometry', 'leg_twist', 'solve_legs', 'strike_table',
            'table_friction', 'FRICTION_STEP',
-           'compose', 'inverse', 'EDGE_END', 'MARGIN', 'SPEEDS', 'TABLE_TOL']
+           'compose', 'inverse', 'CHAIN_LADDER', 'EDGE_END', 'MARGIN', 'SPEEDS', 'TABLE_TOL']
 
 MARGIN = 0.7                #: fraction of the friction-cone angle planned strikes may use
 #: Table energy speeds λ = |(v, ρ ω)| = √(2E/M) [m/s] (the slide's scale is λ²/μg).
@@ -71,6 +71,10 @@ SPEEDS = (0.3, 0.5, 0.75, 1.05, 1.45)
 _N_BETA = 24                #: contact angles per barbell disc in the table
 _S_MIN = 0.02               #: smallest centre-of-mass speed a refined strike may take [m/s]
 TABLE_TOL = 1e-7            #: integrator tolerance of the table's slides (seeds: ~1e-7 relative)
+#: A chain's refinement (:func:`solve_legs`): slide tolerance (None: the slide's own), and the
+#: residual per metre of goal at which it hands over to the next (the last: converged).
+#: Cheap slides while far (1e-6 slides miss by ~1e-5 m: their noise floor is 1e-4).
+CHAIN_LADDER = ((1e-6, 1e-4), (LOOSE, 1e-7), (None, 1e-10))
 
 
 def features(obj):
@@ -362,7 +366,7 @@ class _Chain:
         return np.hstack(blocks)
 
     def fresh_jacobian(self, u, cur, itol, loose):
-        """Return a Jacobian on loose slides (the residual's own when it is loose), or None."""
+        """Return a Jacobian on the residual's own slides, or on loose ones if it is accurate."""
         try:
             if itol:
                 return self.jacobian(u, cur, itol)
@@ -419,9 +423,10 @@ def solve_legs(obj, table, feats, u0, goal, max_iter=30, bound=math.inf, accept=
     ``feats``: feature index per strike; ``u0``: their starting parameters; ``goal``: the body
     frame pose (x, y, θ) to reach (θ modulo 2π).  Returns (parameters, twists) or None.
 
-    Two phases: Gauss–Newton on slides at a loose integrator tolerance (1e-8; the Jacobian's
-    differences reuse the residual's slides as their base) down to 1e-7 of the goal scale,
-    then chord iterations on accurate slides (the default tolerance) to 1e-10 of it.  A chain
+    Three stages (:data:`CHAIN_LADDER`): Gauss–Newton on coarse slides (integrator tolerance
+    1e-6) down to 1e-4 of the goal scale or their noise floor, on loose ones (1e-8) to 1e-7
+    of it (the Jacobian's differences reuse the residual's slides as their base), then chord
+    iterations on accurate slides (the default tolerance) to 1e-10 of it.  A chain
     whose kinetic energy [J] stays above ``bound`` (one already found) by more than its
     residual could account for is given up at once.  ``accept(r)``, given the
     residual (x [m], y [m], R × θ [m]), may end the iteration early on accurate slides: a chain
@@ -442,29 +447,37 @@ def solve_legs(obj, table, feats, u0, goal, max_iter=30, bound=math.inf, accept=
     return got
 
 
+def _evaluated(chain, u, itol):
+    """Return (evaluation, |residual|) of :meth:`_Chain.evaluate` at ``itol``, or None."""
+    cur = chain.evaluate(u, itol)
+    return None if cur is None else (cur, float(np.linalg.norm(cur[0])))
+
+
 def _refine(chain, u0, max_iter, bound, accept, min_drop, reach=None):
     """Return (parameters, twists) of :func:`solve_legs`'s iteration on ``chain``, or None."""
     obj, goal = chain.obj, chain.goal
     u = [list(v) for v in u0]
     scale = max(math.hypot(goal[0], goal[1]), 0.05)
-    loose, tol = 1e-8, 1e-10 * scale
-    itol = loose
-    cur = chain.evaluate(u, itol)
-    if cur is None:
+    (coarse, to_loose), (loose, to_fine), (_, to_end) = CHAIN_LADDER
+    tol = to_end * scale
+    itol = coarse
+    got = _evaluated(chain, u, itol)
+    if got is None:
         return None
-    nr = float(np.linalg.norm(cur[0]))
+    cur, nr = got
     jac, lm, start_nr = None, 0.0, nr
     for it in range(max_iter):
         if accept is not None and accept(cur[0]):
             done = _accepted(chain, u, cur, itol, accept)
             if done is not None:
                 return done
-        if itol == loose and nr <= 1e-7 * scale:
-            itol = None                 # polish on accurate slides, keeping the Jacobian
-            cur = chain.evaluate(u, itol)
-            if cur is None:
-                return None
-            nr = float(np.linalg.norm(cur[0]))
+        for here, there, target in ((coarse, loose, to_loose), (loose, None, to_fine)):
+            if itol == here and nr <= target * scale:
+                itol = there            # finer slides, keeping the Jacobian
+                got = _evaluated(chain, u, itol)
+                if got is None:
+                    return None
+                cur, nr = got
         if itol is None and nr <= tol:
             return u, cur[1]
         if itol is not None and it == max_iter - 1:
@@ -486,13 +499,13 @@ def _refine(chain, u0, max_iter, bound, accept, min_drop, reach=None):
             # No descent even on a fresh Jacobian: the noise floor of this tolerance.
             if itol is None and nr <= 100.0 * tol:
                 return u, cur[1]
-            if itol != loose or nr > 1e-5 * scale:
+            if itol != coarse and (itol != loose or nr > 1e-5 * scale):
                 return None
-            itol = None
-            cur = chain.evaluate(u, itol)
-            if cur is None:
+            itol = loose if itol == coarse else None
+            got = _evaluated(chain, u, itol)
+            if got is None:
                 return None
-            nr = float(np.linalg.norm(cur[0]))
+            cur, nr = got
             continue
         nn = float(np.linalg.norm(new[0]))
         if min_drop is not None and nn > min_drop * nr:
