@@ -254,10 +254,10 @@ def newton(obj, u, goal, scale, bound=math.inf, max_iter=40, admissible=None, ja
     tried_disc, fresh, nr, judged = jac is not None, False, math.inf, admissible is None
     r = None
     for slide_tol, target in ladder:
-        # Only a twist the loose stages brought near its root is judged (else continuation).
         if slide_tol == LOOSE and not judged and r is not None and jac is not None \
                 and _refused_early(obj, u, r, jac, admissible):
-            return u, math.inf, jac
+            return u, math.inf, jac     # far outside: refused before any loose slide
+        # Only a twist the loose stages brought near its root is judged (else continuation).
         if slide_tol == TOL and not judged and nr <= ADMIT * scale:
             if not admissible(_twist(obj, u)):
                 return u, math.inf, jac
