@@ -379,15 +379,20 @@ class _Chain:
         Return (u, evaluation, λ) of a minimum-norm Levenberg–Marquardt step that descends.
 
         The evaluation is None when none does (after raising λ up to 8 times on a fresh
-        Jacobian, at once on an old one).  Steps are capped at 1 rad or 1 m/s (trust region).
+        Jacobian, tenfold from the least eigenvalue of JJᵀ over its trace; at once on an old
+        one).  Steps are capped at 1 rad or 1 m/s (trust region).
         """
         jj = jac @ jac.T
         nl = len(u)
+        # λ tr(JJᵀ) below the least eigenvalue of JJᵀ leaves the step as it was (a slide or two
+        # per trial for nothing, 4-5 trials in a row on small goals): damping starts there.
+        tr = float(np.trace(jj))
+        floor = max(1e-8, float(np.linalg.eigvalsh(jj)[0]) / tr) if tr > 0.0 else 1e-8
         for _ in range(8):
             try:
                 y = np.linalg.solve(jj + lm * np.trace(jj) * np.eye(3), r)
             except np.linalg.LinAlgError:
-                lm = max(10.0 * lm, 1e-8)
+                lm = max(10.0 * lm, floor)
                 continue
             step = -(jac.T @ y)
             big = float(np.max(np.abs(step)))
@@ -401,7 +406,7 @@ class _Chain:
                 return un, new, lm
             if not fresh:
                 break
-            lm = max(10.0 * lm, 1e-8)
+            lm = max(10.0 * lm, floor)
         return u, None, lm
 
 
