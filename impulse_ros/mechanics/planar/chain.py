@@ -390,7 +390,7 @@ class _Chain:
         floor = max(1e-8, float(np.linalg.eigvalsh(jj)[0]) / tr) if tr > 0.0 else 1e-8
         for _ in range(8):
             try:
-                y = np.linalg.solve(jj + lm * np.trace(jj) * np.eye(3), r)
+                y = np.linalg.solve(jj + lm * tr * np.eye(3), r)
             except np.linalg.LinAlgError:
                 lm = max(10.0 * lm, floor)
                 continue
