@@ -39,13 +39,25 @@ TWISTS = [(1.0, 0.2, 3.0), (0.5, 0.0, 20.0), (1.0, 0.0, 0.5), (0.5, 0.1, -5.0), 
 GOALS = [(0.3, 0.05, 1.0), (0.2, -0.1, -2.0), (0.05, 0.02, 3.0), (0.15, 0.1, -0.3)]
 
 
+def _forget(obj):
+    """Forget ``obj``'s remembered slides and inverse roots: the next call starts cold."""
+    obj.recent_slides.clear()
+    obj.recent_roots.clear()
+
+
+def random_goal(rng):
+    """Return (start, goal) Pose2D: the goal 0.1–0.5 m away in any direction, any yaw."""
+    d, h = rng.uniform(0.1, 0.5), rng.uniform(-math.pi, math.pi)
+    pose = Pose2D(0.0, 0.0, rng.uniform(-math.pi, math.pi))
+    return pose, Pose2D(d * math.cos(h), d * math.sin(h), rng.uniform(-math.pi, math.pi))
+
+
 def _median_ms(fn, repeat, obj=None):
     """Median [ms] of ``repeat`` calls, ``obj``'s remembered slides and roots forgotten first."""
     times = []
     for _ in range(repeat):
         if obj is not None:
-            obj.recent_slides.clear()
-            obj.recent_roots.clear()
+            _forget(obj)
         t0 = time.perf_counter()
         fn()
         times.append(time.perf_counter() - t0)
@@ -109,9 +121,7 @@ def planning(obj, name, goals=30, noise=0.0, seed=1):
     rng = random.Random(seed)
     ok, first, replan, strikes, legs = 0, [], [], [], []
     for _ in range(goals):
-        d, h = rng.uniform(0.1, 0.5), rng.uniform(-math.pi, math.pi)
-        pose = Pose2D(0.0, 0.0, rng.uniform(-math.pi, math.pi))
-        goal = Pose2D(d * math.cos(h), d * math.sin(h), rng.uniform(-math.pi, math.pi))
+        pose, goal = random_goal(rng)
         used = 0
         while used < 8:
             if pose.distance_to(goal) < 2e-3 and \
@@ -145,7 +155,7 @@ def first_plan_floor(obj, name, slide_ms, goals=30, seed=1):
     """
     Print the slides a cold first plan integrates and their share of its time (cProfile).
 
-    The goals are drawn as :func:`planning` draws them; each plan starts with nothing
+    The goals are :func:`planning`'s (:func:`random_goal`); each plan starts with nothing
     remembered.  A first plan within FIRST_PLAN_TARGET would need slides of the target over
     that count each, beside ``slide_ms``, this run's median slide at the default tolerance.
     """
@@ -153,11 +163,8 @@ def first_plan_floor(obj, name, slide_ms, goals=30, seed=1):
     rng = random.Random(seed)
     counts, legs, share = [], [], []
     for _ in range(goals):
-        d, h = rng.uniform(0.1, 0.5), rng.uniform(-math.pi, math.pi)
-        pose = Pose2D(0.0, 0.0, rng.uniform(-math.pi, math.pi))
-        goal = Pose2D(d * math.cos(h), d * math.sin(h), rng.uniform(-math.pi, math.pi))
-        obj.recent_slides.clear()
-        obj.recent_roots.clear()
+        pose, goal = random_goal(rng)
+        _forget(obj)
         prof = cProfile.Profile()
         t0 = time.perf_counter()
         prof.enable()
